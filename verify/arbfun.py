@@ -1,0 +1,75 @@
+"""Small Arb helpers whose enclosures are tighter or safer than the generic operators (exact conversions)."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+from flint import arb, fmpq
+
+
+def to_fmpq(value) -> fmpq:
+    """Exact conversion of int, Fraction or fmpq to fmpq."""
+    if isinstance(value, fmpq):
+        return value
+    if isinstance(value, Fraction):
+        return fmpq(value.numerator, value.denominator)
+    if isinstance(value, int) and not isinstance(value, bool):
+        return fmpq(value)
+    raise TypeError(f"expected an exact rational, got {value!r}")
+
+
+def arb_pow(x: arb, k: int) -> arb:
+    """Encloses ``x**k`` (k >= 0); even powers of a ball around 0 give [0, |x|^k], never NaN.
+
+    (``arb.__pow__`` with an integer goes through the real power and returns NaN for balls
+    containing 0, which is sound but useless.)
+    """
+    if k == 0:
+        return arb(1)
+    if k == 1:
+        return x
+    result = arb(1)
+    base = x
+    while k:
+        if k & 1:
+            result *= base
+        k >>= 1
+        if k:
+            base = _square(base)
+    return result
+
+
+def _square(x: arb) -> arb:
+    """Encloses x**2, with lower end >= 0 when x straddles 0."""
+    if x > 0 or x < 0:
+        return x * x
+    top = x.abs_upper()
+    return arb(0).union(top * top)
+
+
+def arb_endpoints(x: arb) -> tuple[fmpq, fmpq]:
+    """The exact endpoints (mid - rad, mid + rad) of a finite ball, as rationals."""
+    if not x.is_finite():
+        raise ValueError(f"ball {x} is not finite")
+    m, e = x.mid().man_exp()
+    mid = fmpq(m) * _pow2(e)
+    r, f = x.rad().man_exp()
+    rad = fmpq(r) * _pow2(f)
+    return mid - rad, mid + rad
+
+
+def _pow2(e: int) -> fmpq:
+    return fmpq(2) ** e if e >= 0 else fmpq(1, 2 ** (-e))
+
+
+def arb_from_interval(lo: fmpq, hi: fmpq) -> arb:
+    """A ball containing the real interval [lo, hi] (at the current precision)."""
+    if lo == hi:
+        return arb(lo)
+    return arb(lo).union(arb(hi))
+
+
+def float_to_fmpq(x: float) -> fmpq:
+    """The exact rational value of a finite float."""
+    q = Fraction(x)
+    return fmpq(q.numerator, q.denominator)

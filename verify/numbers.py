@@ -1,0 +1,293 @@
+"""Exact numbers of the design-file grammar: rationals and sums of rational multiples of square roots.
+
+DESIGN.md, "Numbers in input files": TOML integers, TOML floats read exactly as decimals, and strings
+holding an integer, a decimal, a rational, or a sum of terms ``q``, ``q*sqrt(r)``, ``sqrt(r)``,
+``sqrt(r)/n`` (q, r rational, r >= 0). Every value is represented exactly as a :class:`Surd`,
+``sum_i c_i * sqrt(m_i)`` with rational ``c_i`` and distinct square-free integers ``m_i >= 1``.
+Since square roots of distinct square-free integers are linearly independent over Q, the
+representation is unique, so zero tests and rationality tests are exact.
+"""
+
+from __future__ import annotations
+
+import decimal
+import math
+import re
+from fractions import Fraction
+from typing import Any, Mapping
+
+from flint import arb, fmpq, fmpz
+
+from .errors import NumberError
+from .precision import workprec
+
+_DECIMAL = r"(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?"
+_RATIONAL = rf"{_DECIMAL}(?:/\d+)?"
+_TERM_PLAIN = re.compile(rf"^({_RATIONAL})$")
+_TERM_SQRT = re.compile(rf"^(?:({_RATIONAL})\*)?sqrt\(\s*({_RATIONAL})\s*\)(?:/(\d+))?$")
+_SPLIT = re.compile(r"(?<![eE])([+-])")
+_MAX_DIGITS = 4000  # refuse absurdly long numbers before doing arithmetic with them
+_MAX_EXPONENT = 1000  # |decimal exponent|: "1e999999" would build a million-digit integer
+
+
+def _decimal(text: str) -> Fraction:
+    number = decimal.Decimal(text)
+    if not number.is_finite() or abs(number.adjusted()) > _MAX_EXPONENT:
+        raise ValueError(text)
+    return Fraction(number)
+
+
+def _parse_rational(text: str) -> Fraction:
+    num, _, den = text.partition("/")
+    value = _decimal(num)
+    if den:
+        d = int(den)
+        if d == 0:
+            raise ZeroDivisionError
+        value /= d
+    return value
+
+
+def _squarefree(n: int) -> tuple[int, int]:
+    """Return (k, m) with n = k**2 * m and m square-free (n >= 1)."""
+    if n == 1:
+        return 1, 1
+    k, m = 1, 1
+    for p, e in fmpz(n).factor():
+        p = int(p)
+        k *= p ** (e // 2)
+        if e % 2:
+            m *= p
+    return k, m
+
+
+class Surd:
+    """An exact real number ``sum c_m * sqrt(m)`` (m square-free, c_m rational, c_m != 0)."""
+
+    __slots__ = ("_terms",)
+
+    def __init__(self, terms: Mapping[int, Fraction] | None = None):
+        self._terms: dict[int, Fraction] = {m: Fraction(c) for m, c in (terms or {}).items() if c != 0}
+
+    # construction -------------------------------------------------------------------------
+    @classmethod
+    def rational(cls, q: Fraction | int) -> "Surd":
+        return cls({1: Fraction(q)})
+
+    @classmethod
+    def sqrt_of(cls, r: Fraction) -> "Surd":
+        """The exact square root of a non-negative rational."""
+        r = Fraction(r)
+        if r < 0:
+            raise ValueError("negative radicand")
+        if r == 0:
+            return cls()
+        k, m = _squarefree(r.numerator * r.denominator)
+        return cls({m: Fraction(k, r.denominator)})
+
+    # queries ------------------------------------------------------------------------------
+    @property
+    def terms(self) -> dict[int, Fraction]:
+        return dict(self._terms)
+
+    def is_rational(self) -> bool:
+        return all(m == 1 for m in self._terms)
+
+    def as_rational(self) -> Fraction:
+        """The value as a Fraction; raises ValueError if it is irrational."""
+        if not self.is_rational():
+            raise ValueError(f"{self} is irrational")
+        return self._terms.get(1, Fraction(0))
+
+    def as_fmpq(self) -> fmpq:
+        q = self.as_rational()
+        return fmpq(q.numerator, q.denominator)
+
+    def is_zero(self) -> bool:
+        return not self._terms
+
+    def to_arb(self, prec: int | None = None) -> arb:
+        """A ball containing the value, at ``prec`` bits (default: the current precision)."""
+        if prec is not None:
+            with workprec(prec):
+                return self.to_arb()
+        total = arb(0)
+        for m, c in self._terms.items():
+            term = arb(fmpq(c.numerator, c.denominator))
+            if m != 1:
+                term *= arb(m).sqrt()
+            total += term
+        return total
+
+    def sign(self) -> int:
+        """The exact sign (-1, 0, 1): a non-zero Surd is decided by Arb at a finite precision."""
+        if not self._terms:
+            return 0
+        prec = 64
+        while True:
+            ball = self.to_arb(prec)
+            if ball > 0:
+                return 1
+            if ball < 0:
+                return -1
+            prec *= 2  # terminates: the value is a non-zero real
+
+    def __float__(self) -> float:
+        return float(self.to_arb(80).mid())
+
+    # arithmetic ---------------------------------------------------------------------------
+    def __add__(self, other: Any) -> "Surd":
+        other = _coerce(other)
+        out = dict(self._terms)
+        for m, c in other._terms.items():
+            out[m] = out.get(m, Fraction(0)) + c
+        return Surd(out)
+
+    __radd__ = __add__
+
+    def __neg__(self) -> "Surd":
+        return Surd({m: -c for m, c in self._terms.items()})
+
+    def __sub__(self, other: Any) -> "Surd":
+        return self + (-_coerce(other))
+
+    def __rsub__(self, other: Any) -> "Surd":
+        return _coerce(other) - self
+
+    def __mul__(self, other: Any) -> "Surd":
+        other = _coerce(other)
+        out: dict[int, Fraction] = {}
+        for m1, c1 in self._terms.items():
+            for m2, c2 in other._terms.items():
+                g = math.gcd(m1, m2)
+                m = (m1 // g) * (m2 // g)
+                c = c1 * c2 * g
+                out[m] = out.get(m, Fraction(0)) + c
+        return Surd(out)
+
+    __rmul__ = __mul__
+
+    def __eq__(self, other: object) -> bool:
+        try:
+            return (self - _coerce(other)).is_zero()
+        except TypeError:
+            return NotImplemented
+
+    def __hash__(self) -> int:
+        return hash(tuple(sorted(self._terms.items())))
+
+    def __lt__(self, other: Any) -> bool:
+        return (self - _coerce(other)).sign() < 0
+
+    def __le__(self, other: Any) -> bool:
+        return (self - _coerce(other)).sign() <= 0
+
+    def __gt__(self, other: Any) -> bool:
+        return (self - _coerce(other)).sign() > 0
+
+    def __ge__(self, other: Any) -> bool:
+        return (self - _coerce(other)).sign() >= 0
+
+    def __str__(self) -> str:
+        if not self._terms:
+            return "0"
+        parts = []
+        for m in sorted(self._terms):
+            c = self._terms[m]
+            if m == 1:
+                parts.append(str(c))
+            elif c == 1:
+                parts.append(f"sqrt({m})")
+            elif c == -1:
+                parts.append(f"-sqrt({m})")
+            else:
+                parts.append(f"{c}*sqrt({m})")
+        return " + ".join(parts).replace("+ -", "- ")
+
+    def __repr__(self) -> str:
+        return f"Surd('{self}')"
+
+
+def _coerce(value: Any) -> Surd:
+    if isinstance(value, Surd):
+        return value
+    if isinstance(value, (int, Fraction)) and not isinstance(value, bool):
+        return Surd.rational(value)
+    if isinstance(value, fmpq):
+        return Surd.rational(Fraction(int(value.p), int(value.q)))
+    raise TypeError(f"cannot use {value!r} as an exact number")
+
+
+def parse_number(value: Any, field: str) -> Surd:
+    """Read one design-file number exactly; raise NumberError naming ``field`` and the value.
+
+    Accepts int, decimal.Decimal (TOML floats read with ``parse_float=Decimal``), Fraction, float
+    (read as its shortest decimal representation, i.e. what was written), and strings of the grammar.
+    """
+    if isinstance(value, bool):
+        raise NumberError(f"expected a number, got the boolean {value!r}", field=field)
+    if isinstance(value, int):
+        return Surd.rational(value)
+    if isinstance(value, Fraction):
+        return Surd.rational(value)
+    if isinstance(value, float):
+        value = decimal.Decimal(repr(value))
+    if isinstance(value, decimal.Decimal):
+        try:
+            return Surd.rational(_decimal(str(value)))
+        except ValueError:
+            raise NumberError(f"expected a finite number of moderate size, got {value}", field=field) from None
+    if isinstance(value, str):
+        return _parse_string(value, field)
+    raise NumberError(f"expected a number, got {type(value).__name__} {value!r}", field=field)
+
+
+def parse_rational(value: Any, field: str) -> Fraction:
+    """Read a number that must be rational (e.g. a driver range or a tolerance)."""
+    number = parse_number(value, field)
+    if not number.is_rational():
+        raise NumberError(f"expected a rational number, got irrational {value!r}", field=field)
+    return number.as_rational()
+
+
+def _parse_string(text: str, field: str) -> Surd:
+    s = text.strip()
+    if not s or len(s) > _MAX_DIGITS:
+        raise NumberError(f"expected a number, got {text!r}", field=field)
+    pieces = _SPLIT.split(s.replace(" ", ""))
+    # pieces alternate: [first, sign, term, sign, term, ...]; first may be "" for a leading sign
+    terms: list[tuple[int, str]] = []
+    first = pieces[0]
+    if first:
+        terms.append((1, first))
+    elif len(pieces) == 1:
+        raise NumberError(f"expected a number, got {text!r}", field=field)
+    for i in range(1, len(pieces), 2):
+        sign = -1 if pieces[i] == "-" else 1
+        if i + 1 >= len(pieces) or not pieces[i + 1]:
+            raise NumberError(f"expected a number, got {text!r}", field=field)
+        terms.append((sign, pieces[i + 1]))
+    total = Surd()
+    try:
+        for sign, term in terms:
+            total = total + _parse_term(term) * sign
+    except (ValueError, ZeroDivisionError, decimal.InvalidOperation):
+        raise NumberError(f"expected a number, got {text!r}", field=field) from None
+    return total
+
+
+def _parse_term(term: str) -> Surd:
+    if term.lower() in {"inf", "infinity", "nan"}:
+        raise ValueError(term)
+    plain = _TERM_PLAIN.match(term)
+    if plain:
+        return Surd.rational(_parse_rational(plain.group(1)))
+    root = _TERM_SQRT.match(term)
+    if root:
+        q = _parse_rational(root.group(1)) if root.group(1) else Fraction(1)
+        r = _parse_rational(root.group(2))
+        n = int(root.group(3)) if root.group(3) else 1
+        if n == 0:
+            raise ZeroDivisionError
+        return Surd.sqrt_of(r) * Surd.rational(q / n)
+    raise ValueError(term)
