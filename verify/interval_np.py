@@ -84,68 +84,65 @@ def _next_up(x):
     return x
 
 
-def _next_down(x):
-    """In place: x <- nextafter(x, -inf), as -nextafter(-x, +inf) (negation is exact)."""
-    np.negative(x, out=x)
-    _next_up(x)
-    return np.negative(x, out=x)
+# Internal form: an interval [lo, hi] is stored stacked on axis 0 as (-lo, hi), so both ends round
+# the same way (up) in one call. Invariants: both stored ends are > -inf, or both are NaN (the
+# whole line); NaN arises only from products whose endpoint products are all 0 * inf.
 
 
-def _mul(al, ah, bl, bh):
-    """Outward-rounded interval product [al, ah] * [bl, bh] (arrays broadcast).
+def _mul(a, b):
+    """Outward-rounded interval product of stacked (-lo, hi) arrays a and b (same shape).
 
-    A 0 * inf endpoint product is NaN; fmin/fmax skip it, which is sound because the finite
-    factor's other endpoint product is also taken. The result is NaN only when every endpoint
-    product is 0 * inf; a NaN interval means the whole line (and stays NaN through + and *).
+    Endpoint products p = (lo or hi) * (lo or hi): from x = a * b = (p_ll, p_hh) and
+    y = a * b[::-1] = (-p_lh, -p_hl), hi = max p and -lo = max -p. fmax/fmin skip a NaN
+    (0 * inf) endpoint product, which is sound: the other endpoint products are still taken.
     """
-    p1 = al * bl
-    p2 = al * bh
-    p3 = ah * bl
-    p4 = ah * bh
-    lo = np.fmin(np.fmin(p1, p2), np.fmin(p3, p4))
-    hi = np.fmax(np.fmax(p1, p2, out=p1), np.fmax(p3, p4, out=p3), out=p1)
-    return _next_down(lo), _next_up(hi)
+    x = a * b
+    y = a * b[::-1]
+    out = np.empty_like(x)
+    lo = np.fmin(x[0], x[1])
+    np.negative(lo, out=lo)
+    np.fmax(np.fmax(y[0], y[1], out=out[0]), lo, out=out[0])
+    hi = np.fmin(y[0], y[1], out=y[0])
+    np.negative(hi, out=hi)
+    np.fmax(np.fmax(x[0], x[1], out=out[1]), hi, out=out[1])
+    return _next_up(out)
 
 
-def _magnitude_powers(a, degree):
-    """Lists of lower and upper float bounds of a**k, k = 1..degree (index k), for floats a >= 0."""
-    dn = [None, a]
-    up = [None, a]
-    for _ in range(2, degree + 1):
-        # a product of non-negatives is >= 0: clamping the rounded-down bound at 0 keeps it valid
-        dn.append(np.maximum(_next_down(dn[-1] * a), 0.0))
-        up.append(_next_up(up[-1] * a))
-    return dn, up
+def _power_table(lo, hi, degree):
+    """Stacked (-lo, hi) enclosures of [lo, hi]**k, shape (2, degree, m, n), for k = 1..degree.
 
-
-def _interval_powers(lo, hi, degree):
-    """Lists (plo, phi), index k = 1..degree, of outward enclosures of [lo, hi]**k."""
-    plo = [None, lo]
-    phi = [None, hi]
+    lo, hi: shape (m, n). Powers of the end magnitudes are computed by repeated outward-rounded
+    multiplication; even powers of an interval containing 0 have lower end 0.
+    """
+    table = np.empty((2, degree) + lo.shape)
+    table[0, 0] = -lo
+    table[1, 0] = hi
     if degree < 2:
-        return plo, phi
-    lo_dn, lo_up = _magnitude_powers(np.abs(lo), degree)
-    hi_dn, hi_up = _magnitude_powers(np.abs(hi), degree)
+        return table
+    mag = np.stack([np.abs(lo), np.abs(hi)])  # (2 ends, m, n)
+    # chain[0] = -(lower bound of |end|**k), chain[1] = upper bound; both round up
+    chain = np.stack([-mag, mag])
     lo_neg = lo < 0
     hi_neg = hi < 0
     straddles = lo_neg & ~hi_neg
     for k in range(2, degree + 1):
+        chain = _next_up(chain * mag)
+        np.minimum(chain[0], 0.0, out=chain[0])  # |end|**k >= 0
+        (ndn_lo, ndn_hi), (up_lo, up_hi) = chain
         if k % 2:  # odd power: increasing
-            plo.append(np.where(lo_neg, -lo_up[k], lo_dn[k]))
-            phi.append(np.where(hi_neg, -hi_dn[k], hi_up[k]))
-        else:  # even power: |x|**k, lower end 0 when the interval contains 0
-            kl = np.where(hi_neg, hi_dn[k], lo_dn[k])
-            kl[straddles] = 0.0
-            plo.append(kl)
-            phi.append(np.where(straddles, np.fmax(lo_up[k], hi_up[k]),
-                                np.where(hi_neg, lo_up[k], hi_up[k])))
-    return plo, phi
+            table[0, k - 1] = np.where(lo_neg, up_lo, ndn_lo)
+            table[1, k - 1] = np.where(hi_neg, ndn_hi, up_hi)
+        else:  # even power: |x|**k
+            table[0, k - 1] = np.where(straddles, 0.0, np.where(hi_neg, ndn_hi, ndn_lo))
+            table[1, k - 1] = np.where(straddles, np.fmax(up_lo, up_hi),
+                                       np.where(hi_neg, up_lo, up_hi))
+    return table
 
 
 class FloatIntervalEvaluator:
     """Encloses the ranges of polynomials over many boxes at once (float64, outward rounding)."""
 
-    chunk = 2048  # boxes per pass: keeps the working arrays in cache
+    chunk = 2048  # boxes per pass over the terms: keeps the working arrays in cache
 
     def __init__(self, polynomials, nvars):
         """Compile ``polynomials``, a sequence of (exponents, coefficients) pairs in ``nvars`` variables.
@@ -207,52 +204,61 @@ class FloatIntervalEvaluator:
             self._factor_steps.append(np.array(rows, dtype=np.intp))
 
     def _compile_terms(self, terms):
-        """Group terms by coefficient kind (+-1, float, bracket), then lay out the sums."""
+        """Lay out the pool of summands and the sums.
+
+        Pool rows: monomials, then terms with a float coefficient (not +-1), then terms with a
+        bracketed coefficient, then constants. A term c * m with c = +-1 is monomial m itself,
+        its ends swapped when c < 0 (-[lo, hi] = [-hi, -lo] is (hi, -lo) in stacked form).
+        """
         nm = self._nmonomials
-        groups = {"unit": [], "point": [], "bracket": []}
-        constants = []
-        for t in terms:
-            poly, u, c = t
+        point, bracket, constants = [], [], []
+        summands = [[] for _ in range(self.npolys)]  # per poly: (pool row, swapped)
+        for poly, u, c in terms:
+            c_lo, c_hi = _bracket(abs(c))
+            swap = c < 0
             if u < 0:
-                constants.append(t)
+                constants.append((poly, _bracket(c)))
                 continue
-            c_lo, c_hi = _bracket(c)
-            kind = "unit" if abs(c) == 1 else "point" if c_lo == c_hi else "bracket"
             r = self._monomial_rank[u]
-            # rows of the stacked monomial array [lo; hi]: for c > 0 the product's lower end
-            # comes from the monomial's lower end, for c < 0 from its upper end
-            src = (r, nm + r) if c > 0 else (nm + r, r)
-            groups[kind].append((poly, src, c_lo, c_hi))
-        self._groups = []  # (kind, first row, src_lo, src_hi, c_lo, c_hi)
-        row_of = []  # (poly, term row)
-        start = 0
-        for kind in ("unit", "point", "bracket"):
-            g = groups[kind]
-            if not g:
-                continue
-            self._groups.append((kind, start,
-                                 np.array([x[1][0] for x in g], dtype=np.intp),
-                                 np.array([x[1][1] for x in g], dtype=np.intp),
-                                 np.array([x[2] for x in g])[:, None],
-                                 np.array([x[3] for x in g])[:, None]))
-            row_of += [(x[0], start + n) for n, x in enumerate(g)]
-            start += len(g)
-        self._const_start = start
-        self._const_lo = np.array([_bracket(t[2])[0] for t in constants])[:, None]
-        self._const_hi = np.array([_bracket(t[2])[1] for t in constants])[:, None]
-        self._nrows = start + len(constants)
-        slots = [[] for _ in range(self.npolys)]
-        for n, t in enumerate(constants):
-            slots[t[0]].append(start + n)  # each sum starts from its constant
-        for poly, row in row_of:
-            slots[poly].append(row)
-        order = sorted(range(self.npolys), key=lambda p: -len(slots[p]))
+            if abs(c) == 1:
+                summands[poly].append((r, swap))
+            elif c_lo == c_hi:
+                point.append((poly, r, swap, c_lo))
+            else:
+                bracket.append((poly, r, swap, c_lo, c_hi))
+        pool = nm
+
+        def sources(group):
+            # stacked (2, k) rows of the stacked (2 * nm) monomial array, ends swapped for c < 0
+            r = np.array([t[1] for t in group], dtype=np.intp)
+            s = np.array([t[2] for t in group], dtype=bool)
+            return np.stack([np.where(s, nm + r, r), np.where(s, r, nm + r)])
+
+        self._point_terms = (pool, sources(point), np.array([t[3] for t in point])[:, None])
+        summands_rows = [(t[0], pool + n) for n, t in enumerate(point)]
+        pool += len(point)
+        self._bracket_terms = (pool, sources(bracket), np.array([t[3] for t in bracket])[:, None],
+                         np.array([t[4] for t in bracket])[:, None])
+        summands_rows += [(t[0], pool + n) for n, t in enumerate(bracket)]
+        pool += len(bracket)
+        self._const_start = pool
+        self._constants = np.array([[-b[0] for _, b in constants],
+                                    [b[1] for _, b in constants]]).reshape(2, -1, 1)
+        for n, (poly, _) in enumerate(constants):
+            summands[poly].insert(0, (pool + n, False))  # each sum starts from its constant
+        pool += len(constants)
+        for poly, row in summands_rows:
+            summands[poly].append((row, False))
+        self._pool_size = pool
+        order = sorted(range(self.npolys), key=lambda p: -len(summands[p]))
         self._poly_order = np.array(order, dtype=np.intp)
-        nslots = max((len(s) for s in slots), default=0)
-        self._sum_steps = []  # per step j: term rows of summand j, for a prefix of polynomials
+        nslots = max((len(s) for s in summands), default=0)
+        self._sum_steps = []  # per step j: (2, k) rows of the stacked pool, for a prefix of polys
         for j in range(nslots):
-            rows = [slots[p][j] for p in order if len(slots[p]) > j]
-            self._sum_steps.append(np.array(rows, dtype=np.intp))
+            picks = [summands[p][j] for p in order if len(summands[p]) > j]
+            self._sum_steps.append(np.array([[pool + r if s else r for r, s in picks],
+                                             [r if s else pool + r for r, s in picks]],
+                                            dtype=np.intp))
 
     def evaluate(self, lo, hi):
         """Enclosures (out_lo, out_hi), shape (nboxes, npolys), of every polynomial over every box.
@@ -266,80 +272,64 @@ class FloatIntervalEvaluator:
             raise ValueError(f"lo and hi must both have shape (nboxes, {self.nvars}), "
                              f"got {lo.shape} and {hi.shape}")
         nboxes = lo.shape[0]
+        sums = np.empty((2, self.npolys, nboxes))
         with np.errstate(all="ignore"):
             # boxes along the last axis; NaN -> unbounded; a lower end +inf (upper end -inf) holds
-            # no real point: clamp it to the largest float so lower ends stay < +inf throughout
+            # no real point: clamp it to the largest float so the stored ends stay > -inf
             lo = np.ascontiguousarray(lo.T)
             hi = np.ascontiguousarray(hi.T)
             lo[np.isnan(lo)] = _NEG_INF
             hi[np.isnan(hi)] = _POS_INF
             np.minimum(lo, _DBL_MAX, out=lo)
             np.maximum(hi, -_DBL_MAX, out=hi)
-            out_lo = np.zeros((self.npolys, nboxes))
-            out_hi = np.zeros((self.npolys, nboxes))
+            table = _power_table(lo, hi, self._stride)  # (2, stride, nvars, nboxes)
+            table = np.ascontiguousarray(table.transpose(0, 2, 1, 3)).reshape(2, -1, nboxes)
             for a in range(0, nboxes, self.chunk):
                 b = min(a + self.chunk, nboxes)
-                slo, shi = self._evaluate_chunk(lo[:, a:b], hi[:, a:b])
-                out_lo[self._poly_order, a:b] = slo
-                out_hi[self._poly_order, a:b] = shi
+                sums[:, :, a:b] = self._evaluate_chunk(table[:, :, a:b])
+        out_lo = np.empty((nboxes, self.npolys))
+        out_hi = np.empty((nboxes, self.npolys))
+        out_lo[:, self._poly_order] = np.subtract(0.0, sums[0]).T  # 0 - 0 is +0
+        out_hi[:, self._poly_order] = sums[1].T
         out_lo[np.isnan(out_lo)] = _NEG_INF  # NaN intervals mean the whole line
         out_hi[np.isnan(out_hi)] = _POS_INF
-        return np.ascontiguousarray(out_lo.T), np.ascontiguousarray(out_hi.T)
+        return out_lo, out_hi
 
-    def _evaluate_chunk(self, lo, hi):
-        """Sums, shape (npolys, n) in ``_poly_order``, for boxes lo, hi of shape (nvars, n)."""
-        n = lo.shape[1]
+    def _evaluate_chunk(self, table):
+        """Stacked sums, shape (2, npolys, n) in ``_poly_order``, from a power table chunk."""
+        n = table.shape[2]
         nm = self._nmonomials
-        # power table: row v * stride + k - 1 encloses x_v ** k
-        table_lo = np.empty((self.nvars * self._stride, n))
-        table_hi = np.empty_like(table_lo)
-        for v, d in enumerate(self.max_degree):
-            plo, phi = _interval_powers(lo[v], hi[v], d)
-            for k in range(1, d + 1):
-                table_lo[v * self._stride + k - 1] = plo[k]
-                table_hi[v * self._stride + k - 1] = phi[k]
-        # monomials, stacked [lo; hi]: one product step per factor, on a prefix of monomials
-        mono = np.empty((2 * nm, n))
+        pool = np.empty((2, self._pool_size, n))
+        # monomials: one product step per factor, on a prefix of the monomials
         if nm:
-            mono[:nm] = table_lo[self._factor_steps[0]]
-            mono[nm:] = table_hi[self._factor_steps[0]]
+            pool[:, :nm] = table[:, self._factor_steps[0]]
             for rows in self._factor_steps[1:]:
                 k = len(rows)
-                mono[:k], mono[nm:nm + k] = _mul(mono[:k], mono[nm:nm + k],
-                                                 table_lo[rows], table_hi[rows])
-        # terms: coefficient times monomial, grouped by coefficient kind
-        tlo = np.empty((self._nrows, n))
-        thi = np.empty_like(tlo)
-        for kind, start, src_lo, src_hi, c_lo, c_hi in self._groups:
-            stop = start + len(src_lo)
-            a = mono[src_lo]
-            b = mono[src_hi]
-            if kind == "unit":  # exact
-                np.multiply(a, c_lo, out=tlo[start:stop])
-                np.multiply(b, c_hi, out=thi[start:stop])
-                continue
-            if kind == "point":
-                np.multiply(a, c_lo, out=tlo[start:stop])
-                np.multiply(b, c_hi, out=thi[start:stop])
-            else:  # c_lo, c_hi of one sign (a bracket of a nonzero rational never straddles 0)
-                np.fmin(a * c_lo, a * c_hi, out=tlo[start:stop])
-                np.fmax(b * c_lo, b * c_hi, out=thi[start:stop])
-            _next_down(tlo[start:stop])
-            _next_up(thi[start:stop])
-        tlo[self._const_start:] = self._const_lo
-        thi[self._const_start:] = self._const_hi
+                pool[:, :k] = _mul(pool[:, :k], table[:, rows])
+        mono = pool[:, :nm].reshape(2 * nm, n)
+        # terms with a float coefficient |c| (c < 0 swaps the ends)
+        start, src, c = self._point_terms
+        if len(c):
+            stop = start + len(c)
+            pool[:, start:stop] = _next_up(mono[src] * c)
+        # terms with a bracketed coefficient |c| in [c_lo, c_hi], 0 <= c_lo
+        start, src, c_lo, c_hi = self._bracket_terms
+        if len(c_lo):
+            stop = start + len(c_lo)
+            x = mono[src]
+            pool[:, start:stop] = _next_up(np.fmax(x * c_lo, x * c_hi))
+        pool[:, self._const_start:] = self._constants
         # sums: polynomials ordered by term count, so each step adds to a prefix
-        slo = np.zeros((self.npolys, n))
-        shi = np.zeros((self.npolys, n))
+        flat = pool.reshape(2 * self._pool_size, n)
+        sums = np.zeros((2, self.npolys, n))
         if self._sum_steps:
             first = self._sum_steps[0]
-            slo[:len(first)] = tlo[first]
-            shi[:len(first)] = thi[first]
+            sums[:, :first.shape[1]] = flat[first]
             for rows in self._sum_steps[1:]:
-                k = len(rows)
-                _next_down(np.add(slo[:k], tlo[rows], out=slo[:k]))
-                _next_up(np.add(shi[:k], thi[rows], out=shi[:k]))
-        return slo, shi
+                part = sums[:, :rows.shape[1]]
+                np.add(part, flat[rows], out=part)
+                _next_up(part)
+        return sums
 
 
 def exclude_mask(evaluator, lo, hi):

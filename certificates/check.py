@@ -1,0 +1,962 @@
+"""Independent checker: re-verifies a kinecert certificate (format kinecert.certificate/1) from the file alone.
+
+What it trusts, and nothing else:
+
+* Python's ``json`` parser and ``hashlib.sha256``, and ``fractions.Fraction`` (exact rational
+  arithmetic and comparisons);
+* mpmath's interval context (``mpmath.ctx_iv``) for ``+ - * /`` of intervals with outward rounding
+  at the certificate's precision, and the exact dyadic representation of its endpoints
+  (read back exactly as Fractions for every comparison). Square roots and transcendental
+  functions are not used; integer powers are products of endpoint intervals;
+* ``kinecert.certificates.canonical`` (standard library only) for canonical bytes and for parsing
+  rationals and polynomial text.
+
+It imports neither ``kinecert.verify`` nor ``kinecert.search`` (nor flint or numpy), executes nothing
+from a certificate, and refuses oversized or malformed input (``Limits``) as *unreadable*. Every
+interval predicate is decided on exact endpoints: "certainly true" passes, anything else fails —
+an undecided comparison never reads as success.
+
+What a valid certificate proves, per kind (F = ``problem.equations``, J = its Jacobian in
+``problem.variables``, computed here exactly from the parsed terms; P = the parameter box):
+
+* ``krawczyk``: K = y - Y F(y, P) + (I - Y J(X, P))(X - y) lies strictly inside X, with y in X, so
+  F(., p) has exactly one root in X for every p in P (Krawczyk 1969, Moore 1977).
+* ``exclusion``: the natural interval extension of F_i over X x P excludes 0: no root in X.
+* ``paving``: a subdivision tree of the domain D whose leaves are excluded, emptied or contracted
+  by Krawczyk, or inside a certified root box; the root boxes' enclosures are pairwise disjoint
+  and inside D (or disjoint from D): F has exactly ``claim.count`` roots in D.
+* ``branch``: a chain of parametric Krawczyk pieces over consecutive t intervals, glued by
+  Krawczyk images at the junctions: one continuous branch x(t) of roots over the whole range.
+* ``range-bound``: a witness value and a subdivision tree of interval / mean-value enclosures:
+  max (or min) of the polynomial over the box lies in the stated bound.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import heapq
+import json
+import os
+import re
+from fractions import Fraction
+from pathlib import Path
+
+from mpmath import libmp
+from mpmath.ctx_iv import MPIntervalContext
+
+from kinecert.certificates import canonical
+
+__all__ = [
+    "FORMAT",
+    "KINDS",
+    "Limits",
+    "DEFAULT_LIMITS",
+    "Report",
+    "CheckerError",
+    "UnreadableCertificate",
+    "LimitExceeded",
+    "load_certificate",
+    "parse_certificate",
+    "check_document",
+    "check_file",
+    "recheck_paths",
+]
+
+FORMAT = "kinecert.certificate/1"
+KINDS = ("krawczyk", "exclusion", "paving", "branch", "range-bound")
+VERDICTS = ("PROVED", "REFUTED")
+TOP_LEVEL = ("format", "kind", "claim", "verdict", "problem", "method", "data", "provenance", "sha256")
+MAX_REASONS = 50
+_HEX64 = re.compile(r"[0-9a-f]{64}")
+
+
+# ============================================================== limits, errors, report
+
+@dataclasses.dataclass(frozen=True)
+class Limits:
+    """Size limits on untrusted input; anything over a limit is refused as unreadable."""
+
+    max_file_bytes: int = 64 * 1024 * 1024
+    max_depth: int = 64                  # JSON nesting depth (the top-level object is depth 1)
+    max_boxes: int = 2_000_000           # entries of any list of boxes: tree nodes, roots, pieces
+    max_terms: int = 10_000              # terms of one polynomial
+    max_degree: int = 64                 # total degree of a term
+    max_integer_digits: int = 10_000     # decimal digits of a numerator, denominator or JSON int
+    max_prec: int = 4096                 # bits of working precision
+    max_variables: int = 200             # variables + parameters of the problem
+
+
+DEFAULT_LIMITS = Limits()
+
+
+class CheckerError(Exception):
+    """Base class of the checker's errors (all of them mean: the input cannot be checked)."""
+
+
+class UnreadableCertificate(CheckerError):
+    """Not a readable certificate: not UTF-8 JSON, duplicate keys, floats, wrong format, ..."""
+
+
+class LimitExceeded(UnreadableCertificate):
+    """Input over one of the ``Limits``; ``limit`` names it, ``value`` is what was found."""
+
+    def __init__(self, where: str, limit: str, value, maximum):
+        self.where, self.limit, self.value, self.maximum = where, limit, value, maximum
+        super().__init__(f"{where}: {limit} is {value}, over the limit {maximum}")
+
+
+@dataclasses.dataclass
+class Report:
+    """Outcome of checking one certificate. ``valid`` is True only if every check passed."""
+
+    path: str | None
+    valid: bool
+    kind: str | None = None
+    claim: dict | None = None
+    verdict: str | None = None
+    reasons: list = dataclasses.field(default_factory=list)
+    unverified_assumptions: list = dataclasses.field(default_factory=list)
+    unreadable: bool = False
+    established: str | None = None   # what the checker verified, in words (None unless valid)
+
+    def as_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+
+class _Invalid(Exception):
+    """A structural defect that stops the check of this document (becomes one reason)."""
+
+    def __init__(self, path: str, message: str):
+        super().__init__(f"{path}: {message}")
+        self.path, self.message = path, message
+
+
+# ============================================================== reading JSON safely
+
+def _reject_float(text):
+    raise UnreadableCertificate(f"floats are not allowed (found {text[:40]})")
+
+
+def _reject_constant(text):
+    raise UnreadableCertificate(f"{text} is not allowed in a certificate")
+
+
+def _no_duplicates(pairs):
+    obj = {}
+    for key, value in pairs:
+        if key in obj:
+            raise UnreadableCertificate(f"duplicate JSON key {key[:60]!r}")
+        obj[key] = value
+    return obj
+
+
+def _check_depth(doc, max_depth: int) -> None:
+    stack = [(doc, 1)]
+    while stack:
+        value, depth = stack.pop()
+        if depth > max_depth:
+            raise LimitExceeded("$", "JSON nesting depth", f"more than {max_depth}", max_depth)
+        children = value.values() if isinstance(value, dict) else value
+        for child in children:
+            if isinstance(child, (dict, list)):
+                stack.append((child, depth + 1))
+
+
+def parse_certificate(data: bytes, limits: Limits = DEFAULT_LIMITS, where: str = "$") -> dict:
+    """Parse certificate bytes into a JSON object, refusing malformed or oversized input."""
+    if len(data) > limits.max_file_bytes:
+        raise LimitExceeded(where, "file size (bytes)", len(data), limits.max_file_bytes)
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise UnreadableCertificate(f"{where}: not UTF-8 ({exc.reason} at byte {exc.start})") from None
+
+    def parse_int(digits: str) -> int:
+        n = len(digits.lstrip("-"))
+        if n > limits.max_integer_digits:
+            raise LimitExceeded(where, "integer digits", n, limits.max_integer_digits)
+        value = canonical._digits_to_int(digits.lstrip("-"))
+        return -value if digits.startswith("-") else value
+
+    try:
+        doc = json.loads(text, object_pairs_hook=_no_duplicates, parse_float=_reject_float,
+                         parse_constant=_reject_constant, parse_int=parse_int)
+    except CheckerError as exc:
+        if isinstance(exc, LimitExceeded):
+            raise
+        raise UnreadableCertificate(f"{where}: {exc}") from None
+    except RecursionError:
+        raise LimitExceeded(where, "JSON nesting depth", "beyond the parser's recursion limit",
+                            limits.max_depth) from None
+    except ValueError as exc:  # json.JSONDecodeError is a ValueError
+        raise UnreadableCertificate(f"{where}: not JSON ({exc})") from None
+    _check_depth(doc, limits.max_depth)
+    if not isinstance(doc, dict):
+        raise UnreadableCertificate(f"{where}: a certificate is a JSON object, got {_type(doc)}")
+    return doc
+
+
+def load_certificate(path, limits: Limits = DEFAULT_LIMITS) -> dict:
+    """Read and parse one certificate file (raises UnreadableCertificate / LimitExceeded)."""
+    where = os.fspath(path)
+    try:
+        size = os.stat(where).st_size
+        if size > limits.max_file_bytes:
+            raise LimitExceeded(where, "file size (bytes)", size, limits.max_file_bytes)
+        with open(where, "rb") as handle:
+            data = handle.read(limits.max_file_bytes + 1)
+    except OSError as exc:
+        raise UnreadableCertificate(f"{where}: cannot read ({exc.strerror or exc})") from None
+    return parse_certificate(data, limits, where)
+
+
+# ============================================================== structural readers
+
+def _type(value) -> str:
+    if isinstance(value, bool):
+        return "a boolean"
+    return {dict: "an object", list: "a list", str: "a string", int: "an integer",
+            type(None): "null"}.get(type(value), type(value).__name__)
+
+
+def _object(value, path: str, required, optional=()) -> dict:
+    if not isinstance(value, dict):
+        raise _Invalid(path, f"expected an object, got {_type(value)}")
+    missing = [k for k in required if k not in value]
+    if missing:
+        raise _Invalid(path, "missing field(s) " + ", ".join(missing))
+    unknown = sorted(set(value) - set(required) - set(optional))
+    if unknown:
+        raise _Invalid(path, "unknown field(s) " + ", ".join(repr(k[:40]) for k in unknown[:5]))
+    return value
+
+
+def _list(value, path: str, length: int | None = None) -> list:
+    if not isinstance(value, list):
+        raise _Invalid(path, f"expected a list, got {_type(value)}")
+    if length is not None and len(value) != length:
+        raise _Invalid(path, f"expected {length} entries, got {len(value)}")
+    return value
+
+
+def _str(value, path: str) -> str:
+    if not isinstance(value, str):
+        raise _Invalid(path, f"expected a string, got {_type(value)}")
+    return value
+
+
+def _int(value, path: str, lo: int | None = None, hi: int | None = None) -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise _Invalid(path, f"expected an integer, got {_type(value)}")
+    if (lo is not None and value < lo) or (hi is not None and value > hi):
+        raise _Invalid(path, f"integer {value} out of range [{lo}, {hi}]")
+    return value
+
+
+class _Reader:
+    """Reads the numeric fields of one document under the limits."""
+
+    def __init__(self, limits: Limits):
+        self.limits = limits
+
+    def rational(self, value, path: str) -> Fraction:
+        if not isinstance(value, str):
+            raise _Invalid(path, f"expected a rational string 'p' or 'p/q', got {_type(value)}")
+        try:
+            return canonical.parse_rational(value, self.limits.max_integer_digits)
+        except canonical.TooLarge as exc:
+            raise LimitExceeded(path, exc.limit, exc.value, exc.maximum) from None
+        except ValueError as exc:
+            raise _Invalid(path, str(exc)) from None
+
+    def point(self, value, path: str, n: int) -> list:
+        return [self.rational(v, f"{path}[{i}]") for i, v in enumerate(_list(value, path, n))]
+
+    def box(self, value, path: str, n: int) -> list:
+        out = []
+        for i, pair in enumerate(_list(value, path, n)):
+            lo, hi = self.point(pair, f"{path}[{i}]", 2)
+            if lo > hi:
+                raise _Invalid(f"{path}[{i}]", f"lower end {lo} above upper end {hi}")
+            out.append((lo, hi))
+        return out
+
+    def matrix(self, value, path: str, n: int) -> list:
+        return [self.point(row, f"{path}[{i}]", n) for i, row in enumerate(_list(value, path, n))]
+
+    def prec(self, value, path: str) -> int:
+        prec = _int(value, path, lo=2)
+        if prec > self.limits.max_prec:
+            raise LimitExceeded(path, "precision (bits)", prec, self.limits.max_prec)
+        return prec
+
+    def count(self, value, path: str, what: str) -> list:
+        items = _list(value, path)
+        if len(items) > self.limits.max_boxes:
+            raise LimitExceeded(path, f"number of {what}", len(items), self.limits.max_boxes)
+        return items
+
+    def polynomial(self, value, path: str, names) -> dict:
+        text = _str(value, path)
+        try:
+            return canonical.parse_polynomial(
+                text, names, max_terms=self.limits.max_terms, max_degree=self.limits.max_degree,
+                max_digits=self.limits.max_integer_digits)
+        except canonical.TooLarge as exc:
+            raise LimitExceeded(path, exc.limit, exc.value, exc.maximum) from None
+        except ValueError as exc:
+            raise _Invalid(path, str(exc)) from None
+
+
+def _derivative(poly: dict, k: int) -> dict:
+    """Exact partial derivative of ``{exponents: Fraction}`` in the k-th name."""
+    out: dict = {}
+    for exps, coef in poly.items():
+        e = exps[k]
+        if e:
+            key = exps[:k] + (e - 1,) + exps[k + 1:]
+            out[key] = out.get(key, Fraction(0)) + coef * e
+    return {e: c for e, c in out.items() if c != 0}
+
+
+# ============================================================== interval arithmetic
+
+def _endpoint(mpf) -> Fraction | None:
+    """Exact value of an mpmath endpoint; None for an infinite or NaN endpoint."""
+    sign, man, exp, _ = mpf
+    if not man:
+        return Fraction(0) if mpf == libmp.fzero else None
+    value = Fraction(man << exp) if exp >= 0 else Fraction(man, 1 << -exp)
+    return -value if sign else value
+
+
+def _lower(x) -> Fraction | None:
+    return _endpoint(x._mpi_[0])
+
+
+def _upper(x) -> Fraction | None:
+    return _endpoint(x._mpi_[1])
+
+
+def _strictly_inside(x, lo: Fraction, hi: Fraction) -> bool:
+    a, b = _lower(x), _upper(x)
+    return a is not None and b is not None and lo < a and b < hi
+
+
+def _inside(x, lo: Fraction, hi: Fraction) -> bool:
+    a, b = _lower(x), _upper(x)
+    return a is not None and b is not None and lo <= a and b <= hi
+
+
+def _excludes_zero(x) -> bool:
+    a, b = _lower(x), _upper(x)
+    return (b is not None and b < 0) or (a is not None and a > 0)
+
+
+def _box_inside(inner, outer) -> bool:
+    return all(o[0] <= i[0] and i[1] <= o[1] for i, o in zip(inner, outer))
+
+
+def _box_separated(p, q) -> bool:
+    """Closed boxes p and q are disjoint: strictly separated in some component."""
+    return any(a[1] < b[0] or b[1] < a[0] for a, b in zip(p, q))
+
+
+def _point_in(point, box) -> int | None:
+    """Index of the first component of ``point`` outside ``box``, or None if inside."""
+    for i, (v, (lo, hi)) in enumerate(zip(point, box)):
+        if not lo <= v <= hi:
+            return i
+    return None
+
+
+class _Arith:
+    """Interval arithmetic at one precision, in a private mpmath interval context."""
+
+    def __init__(self, prec: int):
+        self.ctx = MPIntervalContext()
+        self.ctx.prec = prec
+        self.zero = self.ctx.mpf(0)
+        self.one = self.ctx.mpf(1)
+
+    def num(self, q: Fraction):
+        """Enclosure of an exact rational: mpf(p) / mpf(q), as intervals."""
+        p = self.ctx.mpf(q.numerator)
+        return p if q.denominator == 1 else p / self.ctx.mpf(q.denominator)
+
+    def span(self, lo: Fraction, hi: Fraction):
+        """Enclosure of the real interval [lo, hi]."""
+        a = self.num(lo)
+        b = a if hi == lo else self.num(hi)
+        return self.ctx.make_mpf((a._mpi_[0], b._mpi_[1]))
+
+    def intervals(self, box) -> list:
+        return [self.span(lo, hi) for lo, hi in box]
+
+    def points(self, point) -> list:
+        return [self.num(v) for v in point]
+
+    def fmt(self, x) -> str:
+        return self.ctx.nstr(x, 12)
+
+    def compile(self, poly: dict) -> list:
+        """Term list [(coefficient enclosure, ((name index, exponent), ...)), ...]."""
+        return [(self.num(c), tuple((i, e) for i, e in enumerate(exps) if e))
+                for exps, c in sorted(poly.items())]
+
+    def _power(self, x, e: int):
+        """Enclosure of {v**e : v in x}, from products of the endpoints (x**e is monotone in |v|)."""
+        lo, hi = x._mpi_
+        if e % 2 == 0:
+            a, b = _endpoint(lo), _endpoint(hi)
+            if a is not None and a >= 0:
+                pass
+            elif b is not None and b <= 0:
+                lo, hi = libmp.mpf_neg(hi), libmp.mpf_neg(lo)
+            else:
+                neg_lo = libmp.mpf_neg(lo)
+                na = _endpoint(neg_lo)
+                hi = neg_lo if (na is None or (b is not None and na > b)) else hi
+                lo = libmp.fzero
+        return self.ctx.make_mpf((self._point_power(lo, e)._mpi_[0],
+                                  self._point_power(hi, e)._mpi_[1]))
+
+    def _point_power(self, v, e: int):
+        base, result = self.ctx.make_mpf((v, v)), self.one
+        while e:
+            if e & 1:
+                result = result * base
+            e >>= 1
+            if e:
+                base = base * base
+        return result
+
+    def eval(self, terms: list, values: list, cache: dict):
+        """Natural interval extension of a compiled polynomial at interval ``values``."""
+        total = self.zero
+        for coef, monomial in terms:
+            t = coef
+            for i, e in monomial:
+                if e == 1:
+                    p = values[i]
+                else:
+                    p = cache.get((i, e))
+                    if p is None:
+                        p = cache[(i, e)] = self._power(values[i], e)
+                t = t * p
+            total = total + t
+        return total
+
+    def krawczyk(self, system, box, point, precond, params) -> list:
+        """K = y - Y F(y, P) + (I - Y J(X, P))(X - y), componentwise enclosures."""
+        n = len(box)
+        xs, ys = self.intervals(box), self.points(point)
+        ys_p, xs_p = ys + params, xs + params
+        cache_y, cache_x = {}, {}
+        fy = [self.eval(f, ys_p, cache_y) for f in system.F]
+        jx = [[self.eval(d, xs_p, cache_x) for d in row] for row in system.J]
+        ym = [[self.num(v) if v else None for v in row] for row in precond]
+        diff = [xs[j] - ys[j] for j in range(n)]
+        out = []
+        for i in range(n):
+            acc = ys[i]
+            for k in range(n):
+                if ym[i][k] is not None:
+                    acc = acc - ym[i][k] * fy[k]
+            for j in range(n):
+                m = self.one if i == j else self.zero
+                for k in range(n):
+                    if ym[i][k] is not None:
+                        m = m - ym[i][k] * jx[k][j]
+                acc = acc + m * diff[j]
+            out.append(acc)
+        return out
+
+
+class _System:
+    """The problem's equations as exact term dicts, and compiled F and J for one context."""
+
+    def __init__(self, polys: list, nvars: int, arith: _Arith):
+        self.polys = polys
+        self.F = [arith.compile(p) for p in polys]
+        self.J = [[arith.compile(_derivative(p, k)) for k in range(nvars)] for p in polys]
+
+
+# ============================================================== the document checker
+
+class _Check:
+    """Checks one parsed document; collects reasons, raises _Invalid / LimitExceeded."""
+
+    def __init__(self, doc: dict, limits: Limits):
+        self.doc = doc
+        self.read = _Reader(limits)
+        self.limits = limits
+        self.reasons: list = []
+        self.extra_failures = 0
+        self.established: str | None = None
+
+    def fail(self, path: str, message: str) -> None:
+        if len(self.reasons) < MAX_REASONS:
+            self.reasons.append(f"{path}: {message}")
+        else:
+            self.extra_failures += 1
+
+    # ---------------------------------------------------------------- common parts
+
+    def run(self) -> None:
+        doc = self.doc
+        _object(doc, "$", TOP_LEVEL)
+        sha = _str(doc["sha256"], "sha256")
+        if sha != canonical.seal_digest(doc):
+            self.fail("sha256", "seal mismatch: the document is not the one that was sealed "
+                                "(sha256 of its canonical bytes differs)")
+        kind = _str(doc["kind"], "kind")
+        if kind not in KINDS:
+            raise _Invalid("kind", f"unknown kind {kind[:40]!r} (known: {', '.join(KINDS)})")
+        verdict = _str(doc["verdict"], "verdict")
+        if verdict not in VERDICTS:
+            raise _Invalid("verdict", f"unknown verdict {verdict[:40]!r} (known: PROVED, REFUTED)")
+        self.claim = self._claim(doc["claim"])
+        method = doc["method"]
+        _object(method, "method", ("name",), tuple(method) if isinstance(method, dict) else ())
+        _str(method["name"], "method.name")
+        self._provenance(doc["provenance"])
+        self._problem(doc["problem"])
+        getattr(self, "_kind_" + kind.replace("-", "_"))(doc["data"])
+
+    def _claim(self, claim) -> dict:
+        claim = _object(claim, "claim", ("statement",), tuple(claim) if isinstance(claim, dict) else ())
+        _str(claim["statement"], "claim.statement")
+        for key, value in claim.items():
+            stack = [value]
+            while stack:
+                v = stack.pop()
+                if isinstance(v, list):
+                    stack.extend(v)
+                elif not (v is None or isinstance(v, (str, int))):
+                    raise _Invalid(f"claim.{key}", f"claim values are strings, integers, booleans, "
+                                                   f"null or lists of them, got {_type(v)}")
+        return claim
+
+    def _provenance(self, prov) -> None:
+        prov = _object(prov, "provenance", ("tool", "inputs", "unverified_assumptions"))
+        _str(prov["tool"], "provenance.tool")
+        inputs = prov["inputs"]
+        if not isinstance(inputs, dict):
+            raise _Invalid("provenance.inputs", f"expected an object, got {_type(inputs)}")
+        for name, digest in inputs.items():
+            if not isinstance(digest, str) or _HEX64.fullmatch(digest) is None:
+                raise _Invalid(f"provenance.inputs[{name[:60]!r}]", "expected a sha256 hex digest")
+        for i, text in enumerate(_list(prov["unverified_assumptions"], "provenance.unverified_assumptions")):
+            _str(text, f"provenance.unverified_assumptions[{i}]")
+
+    def _problem(self, problem) -> None:
+        problem = _object(problem, "problem", ("variables", "parameters", "equations"))
+        names = []
+        for field in ("variables", "parameters"):
+            for i, name in enumerate(_list(problem[field], f"problem.{field}")):
+                path = f"problem.{field}[{i}]"
+                if canonical.NAME_RE.fullmatch(_str(name, path)) is None:
+                    raise _Invalid(path, f"not a name: {name[:40]!r}")
+                if name in names:
+                    raise _Invalid(path, f"name {name!r} given twice")
+                names.append(name)
+        if len(names) > self.limits.max_variables:
+            raise LimitExceeded("problem", "number of variables and parameters", len(names),
+                                self.limits.max_variables)
+        self.variables = list(problem["variables"])
+        self.parameters = list(problem["parameters"])
+        self.names = names
+        self.n = len(self.variables)
+        equations = _list(problem["equations"], "problem.equations")
+        if len(equations) > self.limits.max_variables:
+            raise LimitExceeded("problem.equations", "number of equations", len(equations),
+                                self.limits.max_variables)
+        self.equations = [self.read.polynomial(text, f"problem.equations[{i}]", names)
+                          for i, text in enumerate(equations)]
+
+    def _square(self) -> None:
+        if self.n == 0 or len(self.equations) != self.n:
+            raise _Invalid("problem", f"this kind needs a square system: {len(self.equations)} "
+                                      f"equation(s) in {self.n} variable(s)")
+
+    def _start(self, data: dict, path: str = "data.prec") -> _Arith:
+        self.arith = _Arith(self.read.prec(data["prec"], path))
+        self.system = _System(self.equations, self.n, self.arith)
+        return self.arith
+
+    def _name(self, i: int) -> str:
+        return f"component {i} = {self.variables[i]}"
+
+    def _krawczyk_strict(self, path: str, box, point, precond, params) -> list | None:
+        """Check y in X and K strictly inside X; returns K (None if y is outside X)."""
+        outside = _point_in(point, box)
+        if outside is not None:
+            self.fail(f"{path}.point", f"point not inside the box ({self._name(outside)})")
+            return None
+        K = self.arith.krawczyk(self.system, box, point, precond, params)
+        for i, (k, (lo, hi)) in enumerate(zip(K, box)):
+            if not _strictly_inside(k, lo, hi):
+                self.fail(f"{path}.box", f"Krawczyk image not strictly inside the box "
+                                         f"({self._name(i)}): K = {self.arith.fmt(k)}")
+        return K
+
+    # ---------------------------------------------------------------- kinds
+
+    def _kind_krawczyk(self, data) -> None:
+        data = _object(data, "data", ("prec", "box", "point", "preconditioner", "parameters"))
+        self._square()
+        arith = self._start(data)
+        box = self.read.box(data["box"], "data.box", self.n)
+        point = self.read.point(data["point"], "data.point", self.n)
+        precond = self.read.matrix(data["preconditioner"], "data.preconditioner", self.n)
+        params = arith.intervals(self.read.box(data["parameters"], "data.parameters", len(self.parameters)))
+        self._krawczyk_strict("data", box, point, precond, params)
+        self.established = ("the system has exactly one root in data.box"
+                            + (" for every parameter value in data.parameters" if self.parameters else ""))
+
+    def _kind_exclusion(self, data) -> None:
+        data = _object(data, "data", ("prec", "box", "equation", "parameters"))
+        if not self.equations:
+            raise _Invalid("problem.equations", "exclusion needs at least one equation")
+        arith = self._start(data)
+        box = self.read.box(data["box"], "data.box", self.n)
+        i = _int(data["equation"], "data.equation", 0, len(self.equations) - 1)
+        params = arith.intervals(self.read.box(data["parameters"], "data.parameters", len(self.parameters)))
+        value = arith.eval(self.system.F[i], arith.intervals(box) + params, {})
+        if not _excludes_zero(value):
+            self.fail("data.equation", f"interval enclosure of equation {i} over the box does not "
+                                       f"exclude 0: {arith.fmt(value)}")
+        self.established = ("the system has no root in data.box"
+                            + (" for any parameter value in data.parameters" if self.parameters else ""))
+
+    def _kind_paving(self, data) -> None:
+        data = _object(data, "data", ("prec", "domain", "parameters", "roots", "tree"))
+        self._square()
+        arith = self._start(data)
+        n = self.n
+        domain = self.read.box(data["domain"], "data.domain", n)
+        params = arith.intervals(self.read.box(data["parameters"], "data.parameters", len(self.parameters)))
+        roots = []
+        for j, entry in enumerate(self.read.count(data["roots"], "data.roots", "roots")):
+            path = f"data.roots[{j}]"
+            entry = _object(entry, path, ("box", "point", "preconditioner", "enclosure", "in_domain"))
+            if not isinstance(entry["in_domain"], bool):
+                raise _Invalid(f"{path}.in_domain", f"expected a boolean, got {_type(entry['in_domain'])}")
+            roots.append((self.read.box(entry["box"], f"{path}.box", n),
+                          self.read.point(entry["point"], f"{path}.point", n),
+                          self.read.matrix(entry["preconditioner"], f"{path}.preconditioner", n),
+                          self.read.box(entry["enclosure"], f"{path}.enclosure", n),
+                          entry["in_domain"]))
+        count = self.claim.get("count")
+        if isinstance(count, bool) or not isinstance(count, int):
+            raise _Invalid("claim.count", "a paving's claim needs an integer count")
+        self._paving_tree(self.read.count(data["tree"], "data.tree", "tree nodes"), domain, roots, params)
+        for j, (box, point, precond, enclosure, in_domain) in enumerate(roots):
+            path = f"data.roots[{j}]"
+            K = self._krawczyk_strict(path, box, point, precond, params)
+            if not _box_inside(enclosure, box):
+                self.fail(f"{path}.enclosure", "enclosure not inside the root box")
+            if K is not None:
+                for i, (k, (lo, hi)) in enumerate(zip(K, enclosure)):
+                    if not _inside(k, lo, hi):
+                        self.fail(f"{path}.enclosure", f"Krawczyk image of the root box not inside "
+                                                       f"the enclosure ({self._name(i)}): K = {arith.fmt(k)}")
+            if in_domain and not _box_inside(enclosure, domain):
+                self.fail(f"{path}.enclosure", "in_domain is true but the enclosure is not inside the domain")
+            if not in_domain and not _box_separated(enclosure, domain):
+                self.fail(f"{path}.enclosure", "in_domain is false but the enclosure meets the domain")
+        inside = [(roots[j][3], j) for j in range(len(roots)) if roots[j][4]]
+        for j, k in _overlapping_pairs(inside):
+            self.fail(f"data.roots[{k}].enclosure", f"not disjoint from data.roots[{j}].enclosure "
+                                                    "(the two roots may coincide)")
+        if count != len(inside):
+            self.fail("claim.count", f"claims {count} roots, the certificate has {len(inside)} "
+                                     "root(s) with in_domain true")
+        self.established = (f"the system has exactly {len(inside)} root(s) in data.domain"
+                            + (" for every parameter value in data.parameters" if self.parameters else ""))
+
+    def _paving_tree(self, nodes: list, domain, roots, params) -> None:
+        n, arith = self.n, self.arith
+        stack = [(domain, False)]   # (box still to cover, emptied by the contract node above it)
+        pos = 0
+        while stack:
+            if pos == len(nodes):
+                self.fail("data.tree", f"ends after {len(nodes)} node(s) with {len(stack)} box(es) "
+                                       "not covered")
+                return
+            box, emptied = stack.pop()
+            path, node = f"data.tree[{pos}]", nodes[pos]
+            pos += 1
+            tag = _str(_list(node, path)[0] if node else None, f"{path}[0]")
+            if tag == "split":
+                _list(node, path, 3)
+                stack.extend(reversed(self._split(node, path, box)))
+            elif tag == "exclude":
+                i = _int(_list(node, path, 2)[1], f"{path}[1]", -1, len(self.equations) - 1)
+                if i == -1:
+                    if not emptied:
+                        self.fail(path, "exclude -1 is only allowed directly after a contract node "
+                                        "whose Krawczyk image misses the box")
+                    continue
+                value = arith.eval(self.system.F[i], arith.intervals(box) + params, {})
+                if not _excludes_zero(value):
+                    self.fail(path, f"interval enclosure of equation {i} over the box does not "
+                                    f"exclude 0: {arith.fmt(value)}")
+            elif tag == "root":
+                j = _int(_list(node, path, 2)[1], f"{path}[1]", 0, len(roots) - 1)
+                if not _box_inside(box, roots[j][0]):
+                    self.fail(path, f"box not inside data.roots[{j}].box")
+            elif tag == "contract":
+                _list(node, path, 4)
+                point = self.read.point(node[1], f"{path}[1]", n)
+                precond = self.read.matrix(node[2], f"{path}[2]", n)
+                target = self.read.box(node[3], f"{path}[3]", n)
+                outside = _point_in(point, box)
+                if outside is not None:
+                    self.fail(f"{path}[1]", f"point not inside the box ({self._name(outside)})")
+                    stack.append((target, False))
+                    continue
+                K = arith.krawczyk(self.system, box, point, precond, params)
+                empty = any((_upper(k) is not None and _upper(k) < lo)
+                            or (_lower(k) is not None and _lower(k) > hi)
+                            for k, (lo, hi) in zip(K, box))
+                if not empty:
+                    if not _box_inside(target, box):
+                        self.fail(f"{path}[3]", "contracted box not inside the box")
+                    for i, (k, (lo, hi), (tlo, thi)) in enumerate(zip(K, box, target)):
+                        a, b = _lower(k), _upper(k)
+                        a = lo if a is None else max(a, lo)
+                        b = hi if b is None else min(b, hi)
+                        if a < tlo or b > thi:
+                            self.fail(f"{path}[3]", f"Krawczyk image meets the box outside the "
+                                                    f"contracted box ({self._name(i)}): K = {arith.fmt(k)}")
+                stack.append((target, empty))
+            else:
+                raise _Invalid(f"{path}[0]", f"unknown node {tag[:40]!r} (split, exclude, root, contract)")
+        if pos != len(nodes):
+            self.fail("data.tree", f"{len(nodes) - pos} node(s) left over after the domain is covered")
+
+    def _split(self, node, path: str, box) -> tuple:
+        dim = _int(node[1], f"{path}[1]", 0, self.n - 1)
+        at = self.read.rational(node[2], f"{path}[2]")
+        lo, hi = box[dim]
+        if not lo < at < hi:
+            raise _Invalid(f"{path}[2]", f"split point {at} not strictly inside [{lo}, {hi}] "
+                                         f"({self._name(dim)})")
+        left, right = list(box), list(box)
+        left[dim], right[dim] = (lo, at), (at, hi)
+        return (left, False), (right, False)
+
+    def _kind_branch(self, data) -> None:
+        data = _object(data, "data", ("prec", "parameter", "parameter_values", "range", "start", "pieces"))
+        self._square()
+        arith = self._start(data)
+        n = self.n
+        t_name = _str(data["parameter"], "data.parameter")
+        if t_name not in self.parameters:
+            raise _Invalid("data.parameter", f"{t_name[:40]!r} is not one of problem.parameters")
+        values = data["parameter_values"]
+        others = [p for p in self.parameters if p != t_name]
+        _object(values, "data.parameter_values", others)
+        fixed = {p: arith.num(self.read.rational(values[p], f"data.parameter_values.{p}")) for p in others}
+        t0, t1 = self.read.point(data["range"], "data.range", 2)
+        if not t0 < t1:
+            raise _Invalid("data.range", f"needs t0 < t1, got [{t0}, {t1}]")
+        self.read.point(data["start"], "data.start", n)
+        pieces = []
+        for k, piece in enumerate(self.read.count(data["pieces"], "data.pieces", "pieces")):
+            path = f"data.pieces[{k}]"
+            piece = _object(piece, path, ("t", "box", "point", "preconditioner"))
+            ta, tb = self.read.point(piece["t"], f"{path}.t", 2)
+            if not ta < tb:
+                raise _Invalid(f"{path}.t", f"needs ta < tb, got [{ta}, {tb}]")
+            pieces.append(((ta, tb), self.read.box(piece["box"], f"{path}.box", n),
+                           self.read.point(piece["point"], f"{path}.point", n),
+                           self.read.matrix(piece["preconditioner"], f"{path}.preconditioner", n)))
+        if not pieces:
+            raise _Invalid("data.pieces", "a branch needs at least one piece")
+
+        def params(t_interval):
+            return [t_interval if p == t_name else fixed[p] for p in self.parameters]
+
+        if pieces[0][0][0] != t0:
+            self.fail("data.pieces[0].t", f"starts at {pieces[0][0][0]}, not at the range start {t0}")
+        if pieces[-1][0][1] != t1:
+            self.fail(f"data.pieces[{len(pieces) - 1}].t",
+                      f"ends at {pieces[-1][0][1]}, not at the range end {t1}")
+        for k, ((ta, tb), box, point, precond) in enumerate(pieces):
+            path = f"data.pieces[{k}]"
+            K = self._krawczyk_strict(path, box, point, precond, params(arith.span(ta, tb)))
+            if k + 1 == len(pieces):
+                continue
+            (next_ta, _), next_box = pieces[k + 1][0], pieces[k + 1][1]
+            if next_ta != tb:
+                self.fail(f"data.pieces[{k + 1}].t", f"starts at {next_ta}, not where piece {k} ends ({tb})")
+                continue
+            if K is None:
+                continue
+            K_end = arith.krawczyk(self.system, box, point, precond, params(arith.num(tb)))
+            for i, (kv, (lo, hi)) in enumerate(zip(K_end, next_box)):
+                if not _inside(kv, lo, hi):
+                    self.fail(f"data.pieces[{k + 1}].box",
+                              f"Krawczyk image of piece {k} at t = {tb} not inside this box "
+                              f"({self._name(i)}): K = {arith.fmt(kv)}")
+        self.established = (f"for every {t_name} in [{t0}, {t1}] the root in each piece's box is unique, "
+                            "and consecutive pieces share it at their junction: one continuous branch")
+
+    def _kind_range_bound(self, data) -> None:
+        data = _object(data, "data", ("prec", "polynomial", "box", "sense", "bound", "witness", "tree"))
+        arith = self._start(data)
+        n = self.n
+        poly = self.read.polynomial(data["polynomial"], "data.polynomial", self.variables)
+        terms = arith.compile(poly)
+        grad = [arith.compile(_derivative(poly, k)) for k in range(n)]
+        box = self.read.box(data["box"], "data.box", n)
+        sense = _str(data["sense"], "data.sense")
+        if sense not in ("max", "min"):
+            raise _Invalid("data.sense", f"expected 'max' or 'min', got {sense[:40]!r}")
+        lo, hi = self.read.point(data["bound"], "data.bound", 2)
+        if lo > hi:
+            raise _Invalid("data.bound", f"lower end {lo} above upper end {hi}")
+        witness = self.read.point(data["witness"], "data.witness", n)
+        outside = _point_in(witness, box)
+        if outside is not None:
+            self.fail("data.witness", f"witness not inside the box ({self._name(outside)})")
+        else:
+            w = arith.eval(terms, arith.points(witness), {})
+            a, b = _lower(w), _upper(w)
+            if sense == "max" and not (a is not None and a >= lo):
+                self.fail("data.witness", f"value at the witness {arith.fmt(w)} not certainly >= {lo}")
+            if sense == "min" and not (b is not None and b <= hi):
+                self.fail("data.witness", f"value at the witness {arith.fmt(w)} not certainly <= {hi}")
+        nodes = self.read.count(data["tree"], "data.tree", "tree nodes")
+        stack, pos = [box], 0
+        while stack:
+            if pos == len(nodes):
+                self.fail("data.tree", f"ends after {len(nodes)} node(s) with {len(stack)} box(es) not covered")
+                break
+            current = stack.pop()
+            path, node = f"data.tree[{pos}]", nodes[pos]
+            pos += 1
+            tag = _str(_list(node, path)[0] if node else None, f"{path}[0]")
+            if tag == "split":
+                _list(node, path, 3)
+                stack.extend(b for b, _ in reversed(self._split(node, path, current)))
+                continue
+            if tag != "leaf" or len(node) < 2 or node[1] not in ("natural", "centred"):
+                raise _Invalid(path, "expected ['split', dim, at], ['leaf', 'natural'] or "
+                                     "['leaf', 'centred', point]")
+            xs = arith.intervals(current)
+            if node[1] == "natural":
+                _list(node, path, 2)
+                value = arith.eval(terms, xs, {})
+            else:
+                _list(node, path, 3)
+                centre = self.read.point(node[2], f"{path}[2]", n)
+                outside = _point_in(centre, current)
+                if outside is not None:
+                    self.fail(f"{path}[2]", f"centre not inside the box ({self._name(outside)})")
+                    continue
+                cs, cache = arith.points(centre), {}
+                value = arith.eval(terms, cs, {})
+                for k in range(n):
+                    value = value + arith.eval(grad[k], xs, cache) * (xs[k] - cs[k])
+            a, b = _lower(value), _upper(value)
+            if sense == "max" and not (b is not None and b <= hi):
+                self.fail(path, f"enclosure {arith.fmt(value)} not certainly <= {hi}")
+            if sense == "min" and not (a is not None and a >= lo):
+                self.fail(path, f"enclosure {arith.fmt(value)} not certainly >= {lo}")
+        if pos < len(nodes):
+            self.fail("data.tree", f"{len(nodes) - pos} node(s) left over after the box is covered")
+        self.established = f"the {sense} of data.polynomial over data.box lies in [{lo}, {hi}]"
+
+
+def _overlapping_pairs(boxes: list) -> list:
+    """Pairs (j, k) of (box, j) entries whose closed boxes meet; sort-and-sweep on component 0."""
+    order = sorted(boxes, key=lambda item: item[0][0][0])
+    active: list = []   # heap of (upper end in component 0, index into order)
+    pairs = []
+    for pos, (box, k) in enumerate(order):
+        while active and active[0][0] < box[0][0]:
+            heapq.heappop(active)
+        for _, other in active:
+            other_box, j = order[other]
+            if not _box_separated(box, other_box):
+                pairs.append((min(j, k), max(j, k)))
+        heapq.heappush(active, (box[0][1], pos))
+    return sorted(pairs)
+
+
+# ============================================================== public entry points
+
+def _header(doc) -> dict:
+    """Best-effort kind, claim, verdict and assumptions of a (possibly invalid) document."""
+    out = {"kind": None, "claim": None, "verdict": None, "unverified_assumptions": []}
+    if not isinstance(doc, dict):
+        return out
+    for key in ("kind", "verdict"):
+        if isinstance(doc.get(key), str):
+            out[key] = doc[key]
+    if isinstance(doc.get("claim"), dict):
+        out["claim"] = doc["claim"]
+    prov = doc.get("provenance")
+    if isinstance(prov, dict) and isinstance(prov.get("unverified_assumptions"), list):
+        out["unverified_assumptions"] = [a for a in prov["unverified_assumptions"] if isinstance(a, str)]
+    return out
+
+
+def _unreadable(path, message: str, doc=None) -> Report:
+    return Report(path=path, valid=False, reasons=[message], unreadable=True, **_header(doc))
+
+
+def check_document(doc, limits: Limits = DEFAULT_LIMITS, path: str | None = None) -> Report:
+    """Check one parsed certificate; never raises for bad content (see Report.unreadable)."""
+    try:
+        if not isinstance(doc, dict):
+            raise UnreadableCertificate(f"a certificate is a JSON object, got {_type(doc)}")
+        _check_depth(doc, limits.max_depth)
+        try:
+            canonical.canonical_bytes(doc)   # refuses floats and non-JSON values
+        except ValueError as exc:
+            raise UnreadableCertificate(str(exc)) from None
+        if doc.get("format") != FORMAT:
+            shown = str(doc.get("format"))[:60]
+            raise UnreadableCertificate(f"format: not a {FORMAT} document (format is {shown!r})")
+        check = _Check(doc, limits)
+        try:
+            check.run()
+        except _Invalid as exc:
+            check.fail(exc.path, exc.message)
+    except CheckerError as exc:
+        return _unreadable(path, str(exc), doc)
+    reasons = list(check.reasons)
+    if check.extra_failures:
+        reasons.append(f"... and {check.extra_failures} more failure(s)")
+    valid = not reasons
+    return Report(path=path, valid=valid, reasons=reasons,
+                  established=check.established if valid else None, **_header(doc))
+
+
+def check_file(path, limits: Limits = DEFAULT_LIMITS) -> Report:
+    """Read and check one certificate file."""
+    where = os.fspath(path)
+    try:
+        doc = load_certificate(where, limits)
+    except CheckerError as exc:
+        return _unreadable(where, str(exc))
+    return check_document(doc, limits, where)
+
+
+def recheck_paths(paths, limits: Limits = DEFAULT_LIMITS) -> list:
+    """Check files and folders (every ``*.json`` below a folder, sorted), in the order given."""
+    reports = []
+    for item in paths:
+        p = Path(item)
+        if p.is_dir():
+            reports.extend(check_file(f, limits) for f in sorted(p.rglob("*.json")) if f.is_file())
+        elif p.exists():
+            reports.append(check_file(p, limits))
+        else:
+            reports.append(_unreadable(os.fspath(item), f"{os.fspath(item)}: no such file or folder"))
+    return reports

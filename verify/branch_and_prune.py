@@ -1,0 +1,416 @@
+"""Branch-and-prune: all roots of a square polynomial system in a box, and a proof that there are no others.
+
+Every box of a tree that starts at the domain ends in one of:
+- ``exclude``: some equation's natural interval enclosure over the box misses 0 (screened in batches by
+  the outward-rounded float engine, re-checkable with any interval arithmetic);
+- ``contract``: the Krawczyk image K(B) ∩ B (every root in B lies in it) replaces B, or is empty;
+- ``root``: the box lies inside the Krawczyk box X_j of a certified root r_j (the unique root of X_j);
+- ``split``: two halves cover the box;
+- ``undecided``: a budget ran out (boxes, seconds, minimum width).
+
+If no box is undecided, the roots of F in the domain are exactly the certified r_j whose enclosures lie
+in the domain, and they are distinct because their enclosures are pairwise disjoint; a root whose
+enclosure straddles the domain boundary, or two enclosures that overlap without one lying in the
+other's Krawczyk box, leave the count UNDECIDED. The search is deterministic (FIFO order, fixed cuts).
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import numpy as np
+from flint import fmpq
+
+from .box import Box
+from .errors import BoxError, InputError
+from .arbfun import float_to_fmpq
+from .interval_np import FloatIntervalEvaluator, outward_float_bounds
+from .krawczyk import RootResult, Status, certify_root, krawczyk_test
+from .hints import float_systems, floats_to_fmpq_matrix, midpoint_inverse, newton_float
+from .polynomial import PolySystem
+from .precision import check_prec
+
+
+@dataclass(frozen=True)
+class Budget:
+    """Limits of one search: boxes processed, wall-clock seconds, smallest width worth bisecting."""
+
+    max_boxes: int = 200_000
+    seconds: float = 120.0
+    min_width: fmpq = fmpq(1, 2 ** 40)
+
+    def __post_init__(self):
+        if not (isinstance(self.max_boxes, int) and self.max_boxes > 0):
+            raise InputError(f"max_boxes must be a positive integer, got {self.max_boxes!r}", field="max_boxes")
+        if not (self.seconds > 0 and np.isfinite(self.seconds)):
+            raise InputError(f"seconds must be positive and finite, got {self.seconds!r}", field="seconds")
+
+
+@dataclass(frozen=True)
+class CertifiedRoot:
+    """A root r certified by Krawczyk in ``box`` (unique there), enclosed by ``enclosure``.
+
+    ``alias_of`` is the index of an earlier root that is the same root (its enclosure lies in this
+    box); ``in_domain`` says whether the enclosure lies inside (True) or outside (False) the domain.
+    """
+
+    box: Box
+    enclosure: Box
+    point: tuple[fmpq, ...]
+    preconditioner: tuple[tuple[fmpq, ...], ...]
+    in_domain: bool
+    alias_of: int | None = None
+
+
+@dataclass
+class SolveResult:
+    """Outcome of :func:`solve_all`.
+
+    ``complete`` is True when every box was decided; then ``distinct_roots`` are ALL roots in the
+    domain. ``tree`` is the flat preorder paving (certificate grammar), ``undecided`` the boxes left.
+    """
+
+    domain: Box
+    parameters: Box | None
+    prec: int
+    roots: list[CertifiedRoot]
+    tree: list[tuple]
+    undecided: list[Box]
+    excluded_volume: fmpq
+    boxes: int
+    seconds: float
+    reason: str | None = None
+
+    @property
+    def complete(self) -> bool:
+        return not self.undecided and self.reason is None
+
+    @property
+    def distinct_roots(self) -> list[CertifiedRoot]:
+        return [r for r in self.roots if r.alias_of is None and r.in_domain]
+
+    @property
+    def count(self) -> int | None:
+        """The number of roots in the domain when it is proven, else None."""
+        return len(self.distinct_roots) if self.complete else None
+
+
+class _Solver:
+    def __init__(self, system: PolySystem, domain: Box, parameters: Box | None, prec: int, budget: Budget,
+                 batch: int):
+        self.system = system
+        self.domain = domain
+        self.parameters = parameters
+        self.prec = prec
+        self.budget = budget
+        self.batch = batch
+        n = system.nvars
+        names = len(system.names)
+        self.f_eval = FloatIntervalEvaluator([t.as_pair() for t in system.term_lists], names)
+        self.j_eval = FloatIntervalEvaluator([t.as_pair() for t in system.jacobian_term_lists], names)
+        if parameters is not None and parameters.dim:
+            plo, phi = parameters.to_floats()
+        else:
+            plo, phi = [], []
+        self.plo = np.array(plo, dtype=np.float64)
+        self.phi = np.array(phi, dtype=np.float64)
+        self.pmid = [float(v) for v in parameters.midpoint()] if parameters is not None and parameters.dim else []
+        self.n = n
+        self.nodes: dict[int, tuple] = {}
+        self.boxes: dict[int, Box] = {}
+        self.floats: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self.roots: list[CertifiedRoot] = []
+        self.undecided: list[int] = []
+        self.excluded_volume = fmpq(0)
+        self.count = 0
+        self.reason: str | None = None
+
+    # bookkeeping ----------------------------------------------------------------------------
+    def _new(self, box: Box, floats: tuple[np.ndarray, np.ndarray] | None = None) -> int:
+        """Register a box; ``floats`` are its outward float endpoints when already known exactly."""
+        ident = len(self.boxes)
+        self.boxes[ident] = box
+        if floats is None:
+            lo, hi = box.to_floats()
+            floats = (np.array(lo), np.array(hi))
+        self.floats[ident] = floats
+        return ident
+
+    def _split(self, ident: int, box: Box, dim: int, at: fmpq) -> tuple[int, int]:
+        """Bisect, deriving the children's float endpoints from the parent's (exact when ``at`` is a float)."""
+        left, right = box.split(dim, at)
+        lo, hi = self.floats[ident]
+        f = float(at)
+        exact = float_to_fmpq(f) == at
+        down, up = (f, f) if exact else outward_float_bounds(at, at)
+        lhi = hi.copy()
+        lhi[dim] = up
+        rlo = lo.copy()
+        rlo[dim] = down
+        return self._new(left, (lo, lhi)), self._new(right, (rlo, hi))
+
+    def run(self) -> SolveResult:
+        start = time.monotonic()
+        queue = deque([self._new(self.domain)])
+        while queue:
+            if self.count >= self.budget.max_boxes or time.monotonic() - start > self.budget.seconds:
+                self.reason = ("box budget exhausted" if self.count >= self.budget.max_boxes
+                               else "time budget exhausted")
+                self.undecided.extend(queue)
+                for ident in queue:
+                    self.nodes[ident] = ("undecided",)
+                break
+            ids = [queue.popleft() for _ in range(min(self.batch, len(queue)))]
+            self.count += len(ids)
+            for ident, children in zip(ids, self._process_batch(ids)):
+                queue.extend(children)
+                del self.floats[ident]
+        tree = self._preorder()
+        undecided = [self.boxes[i] for i in self.undecided]
+        if undecided and self.reason is None:
+            self.reason = f"{len(undecided)} boxes undecided at the minimum width"
+        if self.reason is None:
+            self.reason = self._count_reason()
+        return SolveResult(self.domain, self.parameters, self.prec, self.roots, tree, undecided,
+                           self.excluded_volume, self.count, time.monotonic() - start, self.reason)
+
+    def _count_reason(self) -> str | None:
+        """Pairwise disjointness of the distinct roots' enclosures (else the count is undecided)."""
+        distinct = [r for r in self.roots if r.alias_of is None and r.in_domain]
+        order = sorted(range(len(distinct)), key=lambda k: distinct[k].enclosure.lo[0])
+        for a_pos, a in enumerate(order):
+            ea = distinct[a].enclosure
+            for b in order[a_pos + 1:]:
+                eb = distinct[b].enclosure
+                if eb.lo[0] > ea.hi[0]:
+                    break
+                if ea.overlaps(eb):
+                    return "two certified roots could not be separated"
+        return None
+
+    # one batch ------------------------------------------------------------------------------
+    def _float_boxes(self, ids):
+        lo = np.empty((len(ids), self.n + len(self.plo)))
+        hi = np.empty_like(lo)
+        for k, ident in enumerate(ids):
+            lo[k, :self.n], hi[k, :self.n] = self.floats[ident]
+            lo[k, self.n:], hi[k, self.n:] = self.plo, self.phi
+        return lo, hi
+
+    def _process_batch(self, ids):
+        lo, hi = self._float_boxes(ids)
+        flo, fhi = self.f_eval.evaluate(lo, hi)
+        excluded = (flo > 0) | (fhi < 0)
+        jlo, jhi = self.j_eval.evaluate(lo, hi)
+        n = self.n
+        jlo = jlo.reshape(-1, n, n)
+        jhi = jhi.reshape(-1, n, n)
+        promising = _krawczyk_promising(jlo, jhi)
+        widths = hi[:, :n] - lo[:, :n]
+        with np.errstate(all="ignore"):
+            smear = np.nanmax(np.maximum(np.abs(jlo), np.abs(jhi)) * widths[:, None, :], axis=1)
+        smear = np.where(np.isfinite(smear), smear, np.inf)
+        out = []
+        for k, ident in enumerate(ids):
+            box = self.boxes[ident]
+            if excluded[k].any():
+                eq = int(np.argmax(excluded[k]))
+                self.nodes[ident] = ("exclude", eq)
+                self.excluded_volume += box.volume()
+                out.append(())
+                continue
+            out.append(self._process_box(ident, box, bool(promising[k]), smear[k]))
+        return out
+
+    def _process_box(self, ident: int, box: Box, promising: bool, smear: np.ndarray):
+        j = self._root_containing(box)
+        if j is not None:
+            self.nodes[ident] = ("root", j)
+            return ()
+        if promising:
+            decided = self._try_krawczyk(ident, box)
+            if decided is not None:
+                return decided
+        if box.width() <= self.budget.min_width:
+            self.nodes[ident] = ("undecided",)
+            self.undecided.append(ident)
+            return ()
+        dim = int(np.argmax(smear)) if np.all(np.isfinite(smear)) and smear.max() > 0 else box.widest()
+        if box.lo[dim] == box.hi[dim]:
+            dim = box.widest()
+        at = _dyadic_midpoint(box.lo[dim], box.hi[dim])
+        li, ri = self._split(ident, box, dim, at)
+        self.nodes[ident] = ("split", dim, at, li, ri)
+        return (li, ri)
+
+    def _root_containing(self, box: Box) -> int | None:
+        for j, root in enumerate(self.roots):
+            if root.box.contains(box):
+                return j
+        return None
+
+    def _try_krawczyk(self, ident: int, box: Box):
+        system = self.system
+        y = list(_dyadic_box_midpoint(box))
+        jmid = float_systems(system).jacobian(np.array([float(v) for v in y]), np.array(self.pmid))
+        inv = midpoint_inverse(jmid)
+        if inv is None:
+            return None
+        precond = floats_to_fmpq_matrix(inv)
+        outcome = krawczyk_test(system, box, y, precond, self.parameters, self.prec)
+        if outcome.status is Status.EXCLUDED:
+            self.nodes[ident] = ("contract", tuple(y), precond, box, None)
+            self.excluded_volume += box.volume()
+            return ()
+        if outcome.status is Status.CERTIFIED:
+            j = self._register(box, outcome.image, tuple(y), precond)
+            if j is not None:
+                self.nodes[ident] = ("root", j)
+                return ()
+            return None
+        if outcome.contracted is not None:
+            shrunk = outcome.contracted.round_out(self.prec + 8).intersection(box)
+            if shrunk is not None and shrunk != box and _shrinks(box, shrunk):
+                child = self._new(shrunk)
+                self.nodes[ident] = ("contract", tuple(y), precond, shrunk, child)
+                self.excluded_volume += box.volume() - shrunk.volume()
+                return (child,)
+        # a root near the box: certify it with a large Krawczyk box that covers this box
+        x, ok = newton_float(system, [float(v) for v in y], self.pmid)
+        if not ok:
+            return None
+        scale = float(box.width())
+        near = all(abs(float(x[i]) - float(y[i])) <= scale for i in range(self.n))
+        if not near:
+            return None
+        root = certify_root(system, list(x), self.parameters, self.prec, self.prec)
+        if not root.certified:
+            return None
+        cover = _centred_cover(box, root.point)
+        test = krawczyk_test(system, cover, root.point, root.preconditioner, self.parameters, self.prec) \
+            if cover.contains_point(root.point) else None
+        if test is not None and test.status is Status.CERTIFIED:
+            j = self._register(cover, test.image, root.point, root.preconditioner)
+        else:
+            j = self._register(root.box, root.enclosure, root.point, root.preconditioner)
+        if j is not None and self.roots[j].box.contains(box):
+            self.nodes[ident] = ("root", j)
+            return ()
+        return None
+
+    def _register(self, box: Box, image: Box, point, precond) -> int | None:
+        """Add a certified root (or an alias of a known one); return its index, None if ambiguous."""
+        enclosure = _margin(image, box, self.prec)
+        alias = None
+        for j, known in enumerate(self.roots):
+            if known.alias_of is None and (box.contains(known.enclosure) or known.box.contains(enclosure)):
+                alias = j
+                break
+            if known.alias_of is None and known.enclosure.overlaps(enclosure):
+                return None
+        if self.domain.contains(enclosure):
+            inside = True
+        elif self.domain.is_disjoint(enclosure):
+            inside = False
+        else:
+            self.reason = self.reason or "a certified root lies on the boundary of the domain"
+            inside = True
+        root = CertifiedRoot(box, enclosure, tuple(point), tuple(tuple(r) for r in precond), inside, alias)
+        self.roots.append(root)
+        return len(self.roots) - 1
+
+    # the certificate tree --------------------------------------------------------------------
+    def _preorder(self) -> list[tuple]:
+        out: list[tuple] = []
+        stack = [0]
+        while stack:
+            ident = stack.pop()
+            node = self.nodes[ident]
+            kind = node[0]
+            if kind == "split":
+                out.append(("split", node[1], node[2]))
+                stack.append(node[4])
+                stack.append(node[3])
+            elif kind == "contract":
+                out.append(("contract", node[1], node[2], node[3]))
+                if node[4] is None:
+                    out.append(("exclude", -1))
+                else:
+                    stack.append(node[4])
+            else:
+                out.append(node)
+        return out
+
+
+def _margin(image: Box, outer: Box, prec: int) -> Box:
+    from .krawczyk import _widen_within
+
+    return _widen_within(image, outer, prec)
+
+
+def _centred_cover(box: Box, centre: Sequence[fmpq]) -> Box:
+    """A box centred on ``centre`` that contains ``box`` with a quarter of margin (a root hint)."""
+    lo, hi = [], []
+    for a, b, c in zip(box.lo, box.hi, centre):
+        d = max(abs(a - c), abs(b - c)) * fmpq(5, 4) + fmpq(1, 2 ** 60) * (abs(c) + 1)
+        lo.append(c - d)
+        hi.append(c + d)
+    return Box(tuple(lo), tuple(hi)).round_out(62)
+
+
+def _shrinks(box: Box, shrunk: Box) -> bool:
+    """Worth a contraction node: some component lost at least a fifth of its width."""
+    return any(w2 <= w1 * fmpq(4, 5) for w1, w2 in zip(box.widths(), shrunk.widths()))
+
+
+def _dyadic_midpoint(a: fmpq, b: fmpq) -> fmpq:
+    """A dyadic rational near the midpoint of [a, b], strictly inside (keeps endpoints short)."""
+    from .box import _round_dyadic
+
+    mid = (a + b) / 2
+    for bits in (24, 53, 106):
+        cand = _round_dyadic(mid, bits, down=True)
+        if a < cand < b:
+            return cand
+    return mid
+
+
+def _dyadic_box_midpoint(box: Box) -> tuple[fmpq, ...]:
+    return tuple(_dyadic_midpoint(a, b) if a < b else a for a, b in zip(box.lo, box.hi))
+
+
+def _krawczyk_promising(jlo: np.ndarray, jhi: np.ndarray) -> np.ndarray:
+    """Float heuristic: ||I - Y J(B)||_inf < 1 with Y = inv(mid J(B)) (only decides whether to try)."""
+    with np.errstate(all="ignore"):
+        mid = (jlo + jhi) / 2
+        rad = (jhi - jlo) / 2
+        finite = np.all(np.isfinite(mid), axis=(1, 2)) & np.all(np.isfinite(rad), axis=(1, 2))
+        result = np.zeros(len(jlo), dtype=bool)
+        if not finite.any():
+            return result
+        m = mid[finite]
+        r = rad[finite]
+        cond = np.linalg.cond(m)
+        ok = np.isfinite(cond) & (cond < 1e12)
+        norms = np.full(len(m), np.inf)
+        if ok.any():
+            inv = np.linalg.inv(m[ok])
+            norms[ok] = np.max(np.sum(np.abs(inv) @ r[ok], axis=2), axis=1)
+        result[np.flatnonzero(finite)] = norms < 1.0
+    return result
+
+
+def solve_all(system: PolySystem, domain: Box, parameters: Box | None = None, prec: int = 53,
+              budget: Budget | None = None, batch: int = 1024) -> SolveResult:
+    """Find all roots of the square system in ``domain`` and prove there are no others (see module doc)."""
+    system.require_square("solve_all")
+    check_prec(prec)
+    if not isinstance(domain, Box) or domain.dim != system.nvars:
+        raise BoxError(f"the domain must be a Box of {system.nvars} components", field="domain")
+    for i, (a, b) in enumerate(domain.intervals()):
+        if a == b:
+            raise BoxError(f"component {i} of the domain is a single point [{a}, {b}]", field=f"domain[{i}]")
+    return _Solver(system, domain, parameters, prec, budget or Budget(), batch).run()

@@ -1,0 +1,283 @@
+"""Krawczyk existence-and-uniqueness test, epsilon-inflation from a Newton-polished hint, precision ladder.
+
+For a square system F and a box X, a point y in X and any real matrix Y (the preconditioner),
+
+    K(X) = y - Y F(y) + (I - Y F'(X)) (X - y)
+
+contains every root of F in X (mean-value theorem). If K(X) lies in the interior of X, then F has
+exactly one root in X (Krawczyk 1969; Moore 1977); if K(X) misses X in some component, X holds no
+root. With parameters p ranging over a box P, F(y, P) and F'(X, P) enclose all p at once and the same
+conclusions hold for every p in P (the parametric Krawczyk test). Floats only choose y, Y and X; the
+test itself is done in Arb ball arithmetic, so a CERTIFIED result is rigorous. A singular root can
+never pass (I - Y F'(X) cannot be contracting around it): it comes back UNDECIDED.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+from flint import arb, arb_mat, fmpq
+
+from .arbfun import arb_endpoints, float_to_fmpq, to_fmpq
+from .box import Box
+from .errors import BoxError, InputError
+from .hints import (arb_midpoint_inverse, floats_to_fmpq_matrix, midpoint_inverse, newton_float,
+                    newton_midpoint)
+from .polynomial import PolySystem
+from .precision import DEFAULT_MAX_PREC, check_prec, precision_ladder, workprec
+
+
+class Status(str, enum.Enum):
+    """Outcome of a test on a box: a unique root, provably no root, or undecided."""
+
+    CERTIFIED = "CERTIFIED"
+    EXCLUDED = "EXCLUDED"
+    UNDECIDED = "UNDECIDED"
+
+
+@dataclass(frozen=True)
+class KrawczykOutcome:
+    """One Krawczyk test: its status, the image K(X) as exact boxes, and K(X) ∩ X when it is not empty."""
+
+    status: Status
+    image: Box | None          # exact box containing the Krawczyk image (None if not finite)
+    contracted: Box | None     # image ∩ X (None if empty or not finite)
+
+
+@dataclass(frozen=True)
+class RootResult:
+    """A certified root: F has exactly one root in ``box``, and it lies in ``enclosure``.
+
+    ``point``, ``preconditioner``, ``prec`` and ``parameters`` are the data that re-check the test.
+    For UNDECIDED, ``reason`` says why (and box/enclosure are None).
+    """
+
+    status: Status
+    box: Box | None
+    enclosure: Box | None
+    point: tuple[fmpq, ...] | None
+    preconditioner: tuple[tuple[fmpq, ...], ...] | None
+    prec: int
+    parameters: Box | None = None
+    reason: str | None = None
+
+    @property
+    def certified(self) -> bool:
+        return self.status is Status.CERTIFIED
+
+
+# the operator ------------------------------------------------------------------------------------
+def _parameter_balls(system: PolySystem, parameters: Box | None) -> list[arb]:
+    if system.nparams == 0:
+        if parameters is not None and parameters.dim:
+            raise InputError("the system has no parameters, but a parameter box was given", field="parameters")
+        return []
+    if parameters is None or parameters.dim != system.nparams:
+        raise InputError(
+            f"the system has parameters {system.parameters}; give a box of {system.nparams} intervals",
+            field="parameters",
+        )
+    return parameters.to_arbs()
+
+
+def krawczyk_image(system: PolySystem, box: Box, point: Sequence[fmpq],
+                   preconditioner: Sequence[Sequence[fmpq]], parameters: Box | None, prec: int) -> list[arb]:
+    """Balls enclosing the Krawczyk image K(X) (for all parameters in ``parameters``) at ``prec`` bits."""
+    system.require_square("the Krawczyk test")
+    n = system.nvars
+    y = [to_fmpq(v) for v in point]
+    with workprec(prec):
+        pballs = _parameter_balls(system, parameters)
+        if parameters is None or all(a == b for a, b in zip(parameters.lo, parameters.hi)):
+            fy = [arb(v) for v in system.evaluate_exact(y, list(parameters.lo) if parameters else [])]
+        else:
+            fy = system.evaluate_arb([arb(v) for v in y] + pballs)
+        xb = box.to_arbs()
+        jac = system.jacobian_arb(xb + pballs)
+        ymat = arb_mat(n, n, [arb(to_fmpq(v)) for row in preconditioner for v in row])
+        ycol = arb_mat(n, 1, [arb(v) for v in y])
+        shift = arb_mat(n, 1, [xb[i] - arb(y[i]) for i in range(n)])
+        image = ycol - ymat * arb_mat(n, 1, fy) + (_identity(n) - ymat * jac) * shift
+        return [image[i, 0] for i in range(n)]
+
+
+def _identity(n: int) -> arb_mat:
+    return arb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
+
+
+def krawczyk_test(system: PolySystem, box: Box, point: Sequence[fmpq],
+                  preconditioner: Sequence[Sequence[fmpq]], parameters: Box | None = None,
+                  prec: int = 53) -> KrawczykOutcome:
+    """CERTIFIED if K(X) ⊂ interior(X) (exactly one root), EXCLUDED if K(X) ∩ X = ∅ (no root), else UNDECIDED."""
+    if not box.contains_point(point):
+        raise InputError("the Krawczyk point must lie in the box", field="point")
+    balls = krawczyk_image(system, box, point, preconditioner, parameters, prec)
+    if not all(b.is_finite() for b in balls):
+        return KrawczykOutcome(Status.UNDECIDED, None, None)
+    image = Box.from_arbs(balls)
+    if box.contains_interior(image):
+        return KrawczykOutcome(Status.CERTIFIED, image, image)
+    contracted = image.intersection(box)
+    if contracted is None:
+        return KrawczykOutcome(Status.EXCLUDED, image, None)
+    return KrawczykOutcome(Status.UNDECIDED, image, contracted)
+
+
+# preconditioners -------------------------------------------------------------------------------
+def float_preconditioner(system: PolySystem, box: Box, parameters: Box | None = None):
+    """The float inverse of the Jacobian at the box midpoint, as exact dyadics (None if singular)."""
+    mid = [float(v) for v in box.midpoint()]
+    pmid = [float(v) for v in parameters.midpoint()] if parameters is not None and parameters.dim else []
+    from .hints import float_systems
+
+    jac = float_systems(system).jacobian(np.array(mid), np.array(pmid))
+    inv = midpoint_inverse(jac)
+    return None if inv is None else floats_to_fmpq_matrix(inv)
+
+
+def _preconditioner_at(system, point, pmid, prec):
+    """Approximate inverse of F'(point): float for 53 bits, Arb midpoints above."""
+    if prec <= 53:
+        from .hints import float_systems
+
+        jac = float_systems(system).jacobian(np.array([float(v) for v in point]),
+                                             np.array([float(v) for v in pmid]))
+        inv = midpoint_inverse(jac)
+        return None if inv is None else floats_to_fmpq_matrix(inv)
+    with workprec(prec):
+        jac = system.jacobian_arb([arb(v) for v in point] + [arb(v) for v in pmid])
+    return arb_midpoint_inverse(jac, prec)
+
+
+# certification from an approximate root ---------------------------------------------------------
+def _validate_point(values: Sequence, n: int, field: str) -> list:
+    if len(values) != n:
+        raise InputError(f"expected {n} coordinates, got {len(values)}", field=field)
+    out = []
+    for i, v in enumerate(values):
+        if isinstance(v, float) or isinstance(v, np.floating):
+            if not np.isfinite(v):
+                raise InputError(f"coordinate {i} is not finite: {v!r}", field=field)
+            out.append(float_to_fmpq(float(v)))
+        else:
+            try:
+                out.append(to_fmpq(v))
+            except TypeError:
+                raise InputError(f"coordinate {i} is not a number: {v!r}", field=field) from None
+    return out
+
+
+def certify_root(system: PolySystem, approx: Sequence, parameters: Box | None = None, prec: int = 53,
+                 max_prec: int = DEFAULT_MAX_PREC, inflations: int = 10) -> RootResult:
+    """Certify a unique root near ``approx`` (floats or rationals), climbing the precision ladder.
+
+    Newton-polishes the hint (floats at 53 bits, Arb midpoints above), builds a small box around it by
+    epsilon-inflation and runs the Krawczyk test; on failure retries at twice the precision up to
+    ``max_prec``. CERTIFIED means: exactly one root in ``box`` (for every parameter value in
+    ``parameters``), and it lies in ``enclosure``. A singular or ill-conditioned root beyond the cap
+    comes back UNDECIDED with the reason.
+    """
+    system.require_square("certify_root")
+    check_prec(prec)
+    check_prec(max_prec, "max_prec")
+    start = _validate_point(approx, system.nvars, "approx")
+    pmid = list(parameters.midpoint()) if parameters is not None and parameters.dim else []
+    last_reason = "no precision tried"
+    hint = start
+    for p in precision_ladder(prec, max(prec, max_prec)):
+        if p <= 53:
+            x, ok = newton_float(system, [float(v) for v in hint], [float(v) for v in pmid])
+            y = [float_to_fmpq(float(v)) for v in x] if np.all(np.isfinite(x)) else hint
+        else:
+            y = newton_midpoint(system, hint, pmid, p)
+        hint = y
+        precond = _preconditioner_at(system, y, pmid, p)
+        if precond is None:
+            last_reason = f"singular Jacobian at the approximate root ({p} bits)"
+            continue
+        result = _inflate_and_test(system, y, precond, parameters, p, inflations)
+        if result is not None:
+            return result
+        last_reason = f"Krawczyk test failed at {p} bits (singular or ill-conditioned root?)"
+    return RootResult(Status.UNDECIDED, None, None, None, None, max_prec, parameters, last_reason)
+
+
+def _inflate_and_test(system, y, precond, parameters, prec, inflations) -> RootResult | None:
+    n = system.nvars
+    # the first radius: a few times the Newton correction |Y F(y)|, with a floor relative to |y|
+    with workprec(prec):
+        fy = system.evaluate_arb([arb(v) for v in y] + _parameter_balls(system, parameters))
+        ymat = arb_mat(n, n, [arb(v) for row in precond for v in row])
+        corr = ymat * arb_mat(n, 1, fy)
+    floor_scale = fmpq(1, 2 ** max(prec - 12, 1))
+    rad = []
+    for i in range(n):
+        c = corr[i, 0]
+        mag = arb_endpoints(c)[1] if c.is_finite() else fmpq(1)
+        mag = max(abs(mag), abs(arb_endpoints(c)[0])) if c.is_finite() else mag
+        rad.append(max(4 * mag, floor_scale * (abs(y[i]) + 1)))
+    for _ in range(inflations):
+        box = Box(tuple(y[i] - rad[i] for i in range(n)), tuple(y[i] + rad[i] for i in range(n))).round_out(prec + 8)
+        outcome = krawczyk_test(system, box, y, precond, parameters, prec)
+        if outcome.status is Status.CERTIFIED:
+            return _finish(system, box, outcome, y, precond, parameters, prec)
+        if outcome.image is None:
+            rad = [r * 16 for r in rad]
+            continue
+        # next radius: the image's distance from y, grown by half, plus the floor
+        for i in range(n):
+            dist = max(abs(outcome.image.lo[i] - y[i]), abs(outcome.image.hi[i] - y[i]))
+            rad[i] = max(rad[i] * 2, dist * fmpq(3, 2) + floor_scale * (abs(y[i]) + 1))
+    return None
+
+
+def _finish(system, box, outcome, y, precond, parameters, prec) -> RootResult:
+    """Tighten by iterating X <- K(X) ∩ X, then choose a certificate box with a margin for the checker."""
+    tight = outcome.image
+    current = box
+    for _ in range(6):
+        candidate = tight.intersection(current)
+        if candidate is None or not candidate.contains_point(y):
+            break
+        candidate = candidate.round_out(prec + 8)
+        again = krawczyk_test(system, candidate, y, precond, parameters, prec)
+        if again.status is not Status.CERTIFIED:
+            break
+        shrink = again.image.width() / max(tight.width(), fmpq(1, 2 ** 1000))
+        current, tight = candidate, again.image
+        if shrink > fmpq(1, 2):
+            break
+    # certificate box: the tight image widened by its own width (a margin far above rounding noise)
+    margin_abs = fmpq(1, 2 ** max(prec - 16, 1))
+    cert_box = Box(tuple(a - (b - a) - margin_abs * (abs(a) + 1) for a, b in zip(tight.lo, tight.hi)),
+                   tuple(b + (b - a) + margin_abs * (abs(b) + 1) for a, b in zip(tight.lo, tight.hi))
+                   ).round_out(prec + 8)
+    final = krawczyk_test(system, cert_box, y, precond, parameters, prec) if cert_box.contains_point(y) else None
+    if final is None or final.status is not Status.CERTIFIED:
+        cert_box, final = current, krawczyk_test(system, current, y, precond, parameters, prec)
+    enclosure = _widen_within(final.image, cert_box, prec)
+    return RootResult(Status.CERTIFIED, cert_box, enclosure, tuple(y), tuple(tuple(r) for r in precond),
+                      prec, parameters)
+
+
+def _widen_within(image: Box, outer: Box, prec: int) -> Box:
+    """``image`` widened by 1/16 of its width plus a few ulps, clipped to ``outer`` (still contains the root)."""
+    ulps = fmpq(1, 2 ** max(prec - 4, 1))
+    lo = tuple(max(a - (b - a) / 16 - ulps * (abs(a) + 1), o) for a, b, o in zip(image.lo, image.hi, outer.lo))
+    hi = tuple(min(b + (b - a) / 16 + ulps * (abs(b) + 1), o) for a, b, o in zip(image.lo, image.hi, outer.hi))
+    return Box(lo, hi).round_out(prec + 8).intersection(outer)
+
+
+def certify_box(system: PolySystem, box: Box, parameters: Box | None = None, prec: int = 53,
+                point: Sequence[fmpq] | None = None) -> KrawczykOutcome:
+    """One Krawczyk test on ``box`` with y = its midpoint (or ``point``) and the float midpoint inverse."""
+    if box.dim != system.nvars:
+        raise BoxError(f"box has {box.dim} components, the system {system.nvars} unknowns", field="box")
+    y = list(point) if point is not None else [v for v in box.round_out(prec + 8).midpoint()]
+    precond = float_preconditioner(system, box, parameters)
+    if precond is None:
+        return KrawczykOutcome(Status.UNDECIDED, None, None)
+    return krawczyk_test(system, box, y, precond, parameters, prec)
