@@ -431,7 +431,7 @@ class _Arith:
                 base = base * base
         return result
 
-    def eval(self, terms: list, values: list, cache: dict):
+    def enclose(self, terms: list, values: list, cache: dict):
         """Natural interval extension of a compiled polynomial at interval ``values``."""
         total = self.zero
         for coef, monomial in terms:
@@ -453,8 +453,8 @@ class _Arith:
         xs, ys = self.intervals(box), self.points(point)
         ys_p, xs_p = ys + params, xs + params
         cache_y, cache_x = {}, {}
-        fy = [self.eval(f, ys_p, cache_y) for f in system.F]
-        jx = [[self.eval(d, xs_p, cache_x) for d in row] for row in system.J]
+        fy = [self.enclose(f, ys_p, cache_y) for f in system.F]
+        jx = [[self.enclose(d, xs_p, cache_x) for d in row] for row in system.J]
         ym = [[self.num(v) if v else None for v in row] for row in precond]
         diff = [xs[j] - ys[j] for j in range(n)]
         out = []
@@ -623,7 +623,7 @@ class _Check:
         box = self.read.box(data["box"], "data.box", self.n)
         i = _int(data["equation"], "data.equation", 0, len(self.equations) - 1)
         params = arith.intervals(self.read.box(data["parameters"], "data.parameters", len(self.parameters)))
-        value = arith.eval(self.system.F[i], arith.intervals(box) + params, {})
+        value = arith.enclose(self.system.F[i], arith.intervals(box) + params, {})
         if not _excludes_zero(value):
             self.fail("data.equation", f"interval enclosure of equation {i} over the box does not "
                                        f"exclude 0: {arith.fmt(value)}")
@@ -699,7 +699,7 @@ class _Check:
                         self.fail(path, "exclude -1 is only allowed directly after a contract node "
                                         "whose Krawczyk image misses the box")
                     continue
-                value = arith.eval(self.system.F[i], arith.intervals(box) + params, {})
+                value = arith.enclose(self.system.F[i], arith.intervals(box) + params, {})
                 if not _excludes_zero(value):
                     self.fail(path, f"interval enclosure of equation {i} over the box does not "
                                     f"exclude 0: {arith.fmt(value)}")
@@ -824,7 +824,7 @@ class _Check:
         if outside is not None:
             self.fail("data.witness", f"witness not inside the box ({self._name(outside)})")
         else:
-            w = arith.eval(terms, arith.points(witness), {})
+            w = arith.enclose(terms, arith.points(witness), {})
             a, b = _lower(w), _upper(w)
             if sense == "max" and not (a is not None and a >= lo):
                 self.fail("data.witness", f"value at the witness {arith.fmt(w)} not certainly >= {lo}")
@@ -850,7 +850,7 @@ class _Check:
             xs = arith.intervals(current)
             if node[1] == "natural":
                 _list(node, path, 2)
-                value = arith.eval(terms, xs, {})
+                value = arith.enclose(terms, xs, {})
             else:
                 _list(node, path, 3)
                 centre = self.read.point(node[2], f"{path}[2]", n)
@@ -859,9 +859,9 @@ class _Check:
                     self.fail(f"{path}[2]", f"centre not inside the box ({self._name(outside)})")
                     continue
                 cs, cache = arith.points(centre), {}
-                value = arith.eval(terms, cs, {})
+                value = arith.enclose(terms, cs, {})
                 for k in range(n):
-                    value = value + arith.eval(grad[k], xs, cache) * (xs[k] - cs[k])
+                    value = value + arith.enclose(grad[k], xs, cache) * (xs[k] - cs[k])
             a, b = _lower(value), _upper(value)
             if sense == "max" and not (b is not None and b <= hi):
                 self.fail(path, f"enclosure {arith.fmt(value)} not certainly <= {hi}")

@@ -266,7 +266,7 @@ class _Solver:
             self.excluded_volume += box.volume()
             return ()
         if outcome.status is Status.CERTIFIED:
-            j = self._register(box, outcome.image, tuple(y), precond)
+            j = self._register_certified_box(box, y, precond)
             if j is not None:
                 self.nodes[ident] = ("root", j)
                 return ()
@@ -293,7 +293,7 @@ class _Solver:
         test = krawczyk_test(system, cover, root.point, root.preconditioner, self.parameters, self.prec) \
             if cover.contains_point(root.point) else None
         if test is not None and test.status is Status.CERTIFIED:
-            j = self._register(cover, test.image, root.point, root.preconditioner)
+            j = self._register(cover, root.enclosure, root.point, root.preconditioner)
         else:
             j = self._register(root.box, root.enclosure, root.point, root.preconditioner)
         if j is not None and self.roots[j].box.contains(box):
@@ -301,9 +301,23 @@ class _Solver:
             return ()
         return None
 
-    def _register(self, box: Box, image: Box, point, precond) -> int | None:
-        """Add a certified root (or an alias of a known one); return its index, None if ambiguous."""
-        enclosure = _margin(image, box, self.prec)
+    def _register_certified_box(self, box: Box, y, precond) -> int | None:
+        """A box that passed Krawczyk: register it with a tight enclosure when one can be certified."""
+        root = certify_root(self.system, [float(v) for v in y], self.parameters, self.prec, self.prec)
+        if root.certified and box.contains(root.enclosure):
+            test = krawczyk_test(self.system, box, root.point, root.preconditioner, self.parameters, self.prec) \
+                if box.contains_point(root.point) else None
+            if test is not None and test.status is Status.CERTIFIED:
+                return self._register(box, root.enclosure, root.point, root.preconditioner)
+        # fallback: the box is its own enclosure (it passes the test with the midpoint data)
+        return self._register(box, box, tuple(y), precond)
+
+    def _register(self, box: Box, enclosure: Box, point, precond) -> int | None:
+        """Add a certified root (or an alias of a known one); return its index, None if ambiguous.
+
+        ``enclosure`` must contain ``point`` and pass the Krawczyk test with the same data, and lie in
+        ``box``; a root is an alias of an earlier one when either box holds the other's enclosure.
+        """
         alias = None
         for j, known in enumerate(self.roots):
             if known.alias_of is None and (box.contains(known.enclosure) or known.box.contains(enclosure)):
@@ -343,12 +357,6 @@ class _Solver:
             else:
                 out.append(node)
         return out
-
-
-def _margin(image: Box, outer: Box, prec: int) -> Box:
-    from .krawczyk import _widen_within
-
-    return _widen_within(image, outer, prec)
 
 
 def _centred_cover(box: Box, centre: Sequence[fmpq]) -> Box:

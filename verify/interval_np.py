@@ -18,9 +18,12 @@ within half an ulp of the exact one, so one step outward encloses it. Limits:
   a finite wrong bound. arb (python-flint) stays the reference engine; this one screens boxes.
 """
 
+import math
+import threading
 from decimal import Decimal
 from fractions import Fraction
 from numbers import Rational
+
 
 import numpy as np
 
@@ -73,76 +76,125 @@ def outward_float_bounds(q_lo, q_hi):
     return _bracket(_as_fraction(q_lo))[0], _bracket(_as_fraction(q_hi))[1]
 
 
-def _next_up(x):
-    """In place: x <- nextafter(x, +inf), bit for bit, by stepping the IEEE bit pattern (fast)."""
+class _Arena:
+    """Scratch float64 buffers reused across chunks and calls (fresh large arrays page-fault)."""
+
+    def __init__(self):
+        self._block = np.empty(0)
+        self._used = 0
+        self._high = 0
+
+    def reset(self):
+        if self._high > self._block.size:
+            self._block = np.empty(self._high)
+        self._used = 0
+
+    def take(self, shape):
+        """An uninitialised contiguous float64 array of ``shape``."""
+        size = math.prod(shape)
+        start = self._used
+        self._used += -(-size // 8) * 8  # keep 64-byte alignment
+        self._high = max(self._high, self._used)
+        if self._used > self._block.size:
+            return np.empty(shape)  # the block grows to the high-water mark at the next reset
+        return self._block[start:start + size].reshape(shape)
+
+
+_THREAD = threading.local()
+
+
+def _arena():
+    arena = getattr(_THREAD, "arena", None)
+    if arena is None:
+        arena = _THREAD.arena = _Arena()
+    return arena
+
+
+def _next_up(x, scratch):
+    """In place: x <- nextafter(x, +inf), bit for bit, by stepping the IEEE bit pattern.
+
+    scratch: a float64 array of x's shape, clobbered. (numpy.nextafter itself is ~10x slower.)
+    A NaN stays a NaN (it may come out signalling, so callers test NaN with isnan only).
+    """
     np.add(x, 0.0, out=x)  # -0 -> +0 (round-to-nearest), so the step below never wraps
     np.minimum(x, _DBL_MAX, out=x)  # +inf -> DBL_MAX, which steps back to +inf; NaN stays NaN
     bits = x.view(np.int64)
-    step = bits >> 63  # 0 for x >= 0, -1 for x < 0
-    step |= 1  # +1 (magnitude up) or -1 (magnitude down)
-    bits += step
+    step = scratch.view(np.int64)
+    np.right_shift(bits, 63, out=step)  # 0 for x >= 0, -1 for x < 0
+    np.bitwise_or(step, 1, out=step)  # +1 (magnitude up) or -1 (magnitude down)
+    np.add(bits, step, out=bits)
     return x
 
 
 # Internal form: an interval [lo, hi] is stored stacked on axis 0 as (-lo, hi), so both ends round
-# the same way (up) in one call. Invariants: both stored ends are > -inf, or both are NaN (the
+# the same way (up) in one pass. Invariants: both stored ends are > -inf, or both are NaN (the
 # whole line); NaN arises only from products whose endpoint products are all 0 * inf.
 
 
-def _mul(a, b):
-    """Outward-rounded interval product of stacked (-lo, hi) arrays a and b (same shape).
+def _mul(a, b, out, ws):
+    """out <- outward-rounded interval product of stacked (-lo, hi) arrays a, b (out may be a).
 
-    Endpoint products p = (lo or hi) * (lo or hi): from x = a * b = (p_ll, p_hh) and
-    y = a * b[::-1] = (-p_lh, -p_hl), hi = max p and -lo = max -p. fmax/fmin skip a NaN
+    Endpoint products p = (lo or hi) * (lo or hi): x = a * b = (p_ll, p_hh) and
+    y = a * b[::-1] = (-p_lh, -p_hl); then hi = max p and -lo = max -p. fmax/fmin skip a NaN
     (0 * inf) endpoint product, which is sound: the other endpoint products are still taken.
     """
-    x = a * b
-    y = a * b[::-1]
-    out = np.empty_like(x)
-    lo = np.fmin(x[0], x[1])
-    np.negative(lo, out=lo)
-    np.fmax(np.fmax(y[0], y[1], out=out[0]), lo, out=out[0])
-    hi = np.fmin(y[0], y[1], out=y[0])
-    np.negative(hi, out=hi)
-    np.fmax(np.fmax(x[0], x[1], out=out[1]), hi, out=out[1])
-    return _next_up(out)
+    x = np.multiply(a, b, out=ws.take(a.shape))
+    y = np.multiply(a, b[::-1], out=ws.take(a.shape))
+    t = np.fmin(x[0], x[1], out=ws.take(a.shape[1:]))
+    np.negative(t, out=t)
+    np.fmax(np.fmax(y[0], y[1], out=out[0]), t, out=out[0])
+    np.fmin(y[0], y[1], out=t)
+    np.negative(t, out=t)
+    np.fmax(np.fmax(x[0], x[1], out=out[1]), t, out=out[1])
+    return _next_up(out, y)
 
 
-def _power_table(lo, hi, degree):
-    """Stacked (-lo, hi) enclosures of [lo, hi]**k, shape (2, degree, m, n), for k = 1..degree.
+def _power_table(lo, hi, degree, ws):
+    """Stacked (-lo, hi) enclosures of [lo, hi]**k, shape (2, m, degree, n), for k = 1..degree.
 
-    lo, hi: shape (m, n). Powers of the end magnitudes are computed by repeated outward-rounded
-    multiplication; even powers of an interval containing 0 have lower end 0.
+    lo, hi: shape (m, n). Each end e gets an enclosure of e**k by repeated outward-rounded
+    multiplication by the point e (branch-free); odd powers are increasing, even powers are
+    convex with minimum 0 at 0, so [lo, hi]**k follows from the ends' enclosures.
     """
-    table = np.empty((2, degree) + lo.shape)
-    table[0, 0] = -lo
-    table[1, 0] = hi
+    m, n = lo.shape
+    table = ws.take((2, m, degree, n))
+    np.negative(lo, out=table[0, :, 0])
+    table[1, :, 0] = hi
     if degree < 2:
         return table
-    mag = np.stack([np.abs(lo), np.abs(hi)])  # (2 ends, m, n)
-    # chain[0] = -(lower bound of |end|**k), chain[1] = upper bound; both round up
-    chain = np.stack([-mag, mag])
-    lo_neg = lo < 0
-    hi_neg = hi < 0
-    straddles = lo_neg & ~hi_neg
+    ends = ws.take((2, m, n))
+    ends[0] = lo
+    ends[1] = hi
+    power = ws.take((2, 2, m, n))  # (side, end, m, n): stacked enclosures of end**k
+    np.negative(ends, out=power[0])
+    power[1] = ends
+    x = ws.take(power.shape)
+    neg = ws.take(power.shape)
+    # floor: 0 where [lo, hi] contains 0 (the minimum of an even power), else -DBL_MAX
+    floor = ws.take((m, n))
+    np.subtract((lo < 0) & (hi >= 0), 1.0, out=floor)
+    np.multiply(floor, _DBL_MAX, out=floor)
     for k in range(2, degree + 1):
-        chain = _next_up(chain * mag)
-        np.minimum(chain[0], 0.0, out=chain[0])  # |end|**k >= 0
-        (ndn_lo, ndn_hi), (up_lo, up_hi) = chain
+        np.multiply(power, ends, out=x)  # (-d * e, u * e) for the enclosure [d, u] of e**(k-1)
+        np.negative(x, out=neg)
+        np.fmax(x[0], neg[1], out=power[0])  # -min(d * e, u * e)
+        np.fmax(neg[0], x[1], out=power[1])  # max(d * e, u * e)
+        _next_up(power, x)
         if k % 2:  # odd power: increasing
-            table[0, k - 1] = np.where(lo_neg, up_lo, ndn_lo)
-            table[1, k - 1] = np.where(hi_neg, ndn_hi, up_hi)
-        else:  # even power: |x|**k
-            table[0, k - 1] = np.where(straddles, 0.0, np.where(hi_neg, ndn_hi, ndn_lo))
-            table[1, k - 1] = np.where(straddles, np.fmax(up_lo, up_hi),
-                                       np.where(hi_neg, up_lo, up_hi))
+            table[0, :, k - 1] = power[0, 0]
+            table[1, :, k - 1] = power[1, 1]
+        else:  # even power: |x|**k >= 0
+            np.minimum(power[0], 0.0, out=power[0])
+            np.maximum(power[0, 0], power[0, 1], out=table[0, :, k - 1])
+            np.maximum(table[0, :, k - 1], floor, out=table[0, :, k - 1])
+            np.maximum(power[1, 0], power[1, 1], out=table[1, :, k - 1])
     return table
 
 
 class FloatIntervalEvaluator:
     """Encloses the ranges of polynomials over many boxes at once (float64, outward rounding)."""
 
-    chunk = 2048  # boxes per pass over the terms: keeps the working arrays in cache
+    chunk = 2048  # boxes per pass: keeps the working arrays in cache
 
     def __init__(self, polynomials, nvars):
         """Compile ``polynomials``, a sequence of (exponents, coefficients) pairs in ``nvars`` variables.
@@ -208,57 +260,52 @@ class FloatIntervalEvaluator:
 
         Pool rows: monomials, then terms with a float coefficient (not +-1), then terms with a
         bracketed coefficient, then constants. A term c * m with c = +-1 is monomial m itself,
-        its ends swapped when c < 0 (-[lo, hi] = [-hi, -lo] is (hi, -lo) in stacked form).
+        its ends swapped when c < 0 (-[lo, hi] = [-hi, -lo] is (hi, -lo) in stacked form); so
+        is |c| * m for the other terms.
         """
-        nm = self._nmonomials
         point, bracket, constants = [], [], []
         summands = [[] for _ in range(self.npolys)]  # per poly: (pool row, swapped)
         for poly, u, c in terms:
-            c_lo, c_hi = _bracket(abs(c))
-            swap = c < 0
             if u < 0:
                 constants.append((poly, _bracket(c)))
                 continue
             r = self._monomial_rank[u]
-            if abs(c) == 1:
-                summands[poly].append((r, swap))
+            c_lo, c_hi = _bracket(abs(c))
+            if c_lo == c_hi == 1:
+                summands[poly].append((r, c < 0))
             elif c_lo == c_hi:
-                point.append((poly, r, swap, c_lo))
+                point.append((poly, r, c < 0, c_lo, c_hi))
             else:
-                bracket.append((poly, r, swap, c_lo, c_hi))
-        pool = nm
+                bracket.append((poly, r, c < 0, c_lo, c_hi))
+        size = self._nmonomials + len(point) + len(bracket) + len(constants)
+        self._pool_size = size
 
-        def sources(group):
-            # stacked (2, k) rows of the stacked (2 * nm) monomial array, ends swapped for c < 0
-            r = np.array([t[1] for t in group], dtype=np.intp)
-            s = np.array([t[2] for t in group], dtype=bool)
-            return np.stack([np.where(s, nm + r, r), np.where(s, r, nm + r)])
+        def rows(picks):
+            """(2, k) rows of the flattened (2 * size) pool: ends swapped where flagged."""
+            r = np.array([p[0] for p in picks], dtype=np.intp).reshape(-1)
+            s = np.array([p[1] for p in picks], dtype=bool).reshape(-1)
+            return np.stack([np.where(s, size + r, r), np.where(s, r, size + r)])
 
-        self._point_terms = (pool, sources(point), np.array([t[3] for t in point])[:, None])
-        summands_rows = [(t[0], pool + n) for n, t in enumerate(point)]
-        pool += len(point)
-        self._bracket_terms = (pool, sources(bracket), np.array([t[3] for t in bracket])[:, None],
-                         np.array([t[4] for t in bracket])[:, None])
-        summands_rows += [(t[0], pool + n) for n, t in enumerate(bracket)]
-        pool += len(bracket)
-        self._const_start = pool
+        self._groups = []  # (first pool row, source rows, |c| lower, |c| upper)
+        start = self._nmonomials
+        for group in (point, bracket):
+            self._groups.append((start, rows([(t[1], t[2]) for t in group]),
+                                 np.array([t[3] for t in group]).reshape(-1, 1),
+                                 np.array([t[4] for t in group]).reshape(-1, 1)))
+            for n, t in enumerate(group):
+                summands[t[0]].append((start + n, False))
+            start += len(group)
+        self._const_start = start
         self._constants = np.array([[-b[0] for _, b in constants],
                                     [b[1] for _, b in constants]]).reshape(2, -1, 1)
         for n, (poly, _) in enumerate(constants):
-            summands[poly].insert(0, (pool + n, False))  # each sum starts from its constant
-        pool += len(constants)
-        for poly, row in summands_rows:
-            summands[poly].append((row, False))
-        self._pool_size = pool
+            summands[poly].insert(0, (start + n, False))  # each sum starts from its constant
         order = sorted(range(self.npolys), key=lambda p: -len(summands[p]))
         self._poly_order = np.array(order, dtype=np.intp)
         nslots = max((len(s) for s in summands), default=0)
-        self._sum_steps = []  # per step j: (2, k) rows of the stacked pool, for a prefix of polys
+        self._sum_steps = []  # per step j: (2, k) pool rows of summand j, for a prefix of polys
         for j in range(nslots):
-            picks = [summands[p][j] for p in order if len(summands[p]) > j]
-            self._sum_steps.append(np.array([[pool + r if s else r for r, s in picks],
-                                             [r if s else pool + r for r, s in picks]],
-                                            dtype=np.intp))
+            self._sum_steps.append(rows([summands[p][j] for p in order if len(summands[p]) > j]))
 
     def evaluate(self, lo, hi):
         """Enclosures (out_lo, out_hi), shape (nboxes, npolys), of every polynomial over every box.
@@ -266,69 +313,70 @@ class FloatIntervalEvaluator:
         lo, hi: float64 arrays of shape (nboxes, nvars) with lo <= hi. NaN endpoints are read as
         unbounded; an enclosure may have infinite ends (overflow, infinite boxes), never NaN.
         """
-        lo = np.array(lo, dtype=np.float64, ndmin=2)
-        hi = np.array(hi, dtype=np.float64, ndmin=2)
+        lo = np.asarray(lo, dtype=np.float64)
+        hi = np.asarray(hi, dtype=np.float64)
         if lo.shape != hi.shape or lo.ndim != 2 or lo.shape[1] != self.nvars:
             raise ValueError(f"lo and hi must both have shape (nboxes, {self.nvars}), "
                              f"got {lo.shape} and {hi.shape}")
         nboxes = lo.shape[0]
         sums = np.empty((2, self.npolys, nboxes))
+        ws = _arena()
         with np.errstate(all="ignore"):
-            # boxes along the last axis; NaN -> unbounded; a lower end +inf (upper end -inf) holds
-            # no real point: clamp it to the largest float so the stored ends stay > -inf
-            lo = np.ascontiguousarray(lo.T)
-            hi = np.ascontiguousarray(hi.T)
-            lo[np.isnan(lo)] = _NEG_INF
-            hi[np.isnan(hi)] = _POS_INF
-            np.minimum(lo, _DBL_MAX, out=lo)
-            np.maximum(hi, -_DBL_MAX, out=hi)
-            table = _power_table(lo, hi, self._stride)  # (2, stride, nvars, nboxes)
-            table = np.ascontiguousarray(table.transpose(0, 2, 1, 3)).reshape(2, -1, nboxes)
             for a in range(0, nboxes, self.chunk):
                 b = min(a + self.chunk, nboxes)
-                sums[:, :, a:b] = self._evaluate_chunk(table[:, :, a:b])
+                ws.reset()
+                sums[:, :, a:b] = self._evaluate_chunk(lo[a:b].T, hi[a:b].T, ws)
         out_lo = np.empty((nboxes, self.npolys))
         out_hi = np.empty((nboxes, self.npolys))
-        out_lo[:, self._poly_order] = np.subtract(0.0, sums[0]).T  # 0 - 0 is +0
+        with np.errstate(invalid="ignore"):
+            out_lo[:, self._poly_order] = np.subtract(0.0, sums[0]).T  # 0 - 0 is +0
         out_hi[:, self._poly_order] = sums[1].T
         out_lo[np.isnan(out_lo)] = _NEG_INF  # NaN intervals mean the whole line
         out_hi[np.isnan(out_hi)] = _POS_INF
         return out_lo, out_hi
 
-    def _evaluate_chunk(self, table):
-        """Stacked sums, shape (2, npolys, n) in ``_poly_order``, from a power table chunk."""
-        n = table.shape[2]
-        nm = self._nmonomials
-        pool = np.empty((2, self._pool_size, n))
+    def _evaluate_chunk(self, lo, hi, ws):
+        """Stacked (-lo, hi) enclosures (2, npolys, n), rows in ``_poly_order``; lo, hi: (nvars, n)."""
+        n = lo.shape[1]
+        # NaN -> unbounded; a lower end +inf (upper end -inf) holds no real point: clamp it to
+        # the largest float so that the stored ends stay > -inf
+        box_lo = np.minimum(lo, _DBL_MAX, out=ws.take(lo.shape))
+        np.copyto(box_lo, _NEG_INF, where=np.isnan(box_lo))
+        box_hi = np.maximum(hi, -_DBL_MAX, out=ws.take(hi.shape))
+        np.copyto(box_hi, _POS_INF, where=np.isnan(box_hi))
+        table = _power_table(box_lo, box_hi, self._stride, ws).reshape(2, -1, n)
         # monomials: one product step per factor, on a prefix of the monomials
+        pool = ws.take((2, self._pool_size, n))
+        nm = self._nmonomials
         if nm:
-            pool[:, :nm] = table[:, self._factor_steps[0]]
+            np.take(table, self._factor_steps[0], axis=1, out=pool[:, :nm])
             for rows in self._factor_steps[1:]:
                 k = len(rows)
-                pool[:, :k] = _mul(pool[:, :k], table[:, rows])
-        mono = pool[:, :nm].reshape(2 * nm, n)
-        # terms with a float coefficient |c| (c < 0 swaps the ends)
-        start, src, c = self._point_terms
-        if len(c):
-            stop = start + len(c)
-            pool[:, start:stop] = _next_up(mono[src] * c)
-        # terms with a bracketed coefficient |c| in [c_lo, c_hi], 0 <= c_lo
-        start, src, c_lo, c_hi = self._bracket_terms
-        if len(c_lo):
-            stop = start + len(c_lo)
-            x = mono[src]
-            pool[:, start:stop] = _next_up(np.fmax(x * c_lo, x * c_hi))
+                factor = np.take(table, rows, axis=1, out=ws.take((2, k, n)))
+                _mul(pool[:, :k], factor, pool[:, :k], ws)
+        flat = pool.reshape(2 * self._pool_size, n)
+        # |c| * monomial for float coefficients, then bracketed ones: [c_lo, c_hi] with 0 <= c_lo
+        for start, rows, c_lo, c_hi in self._groups:
+            k = len(c_lo)
+            if not k:
+                continue
+            x = np.take(flat, rows, axis=0, out=ws.take((2, k, n)))
+            dest = pool[:, start:start + k]
+            np.multiply(x, c_lo, out=dest)
+            if c_lo is not c_hi and np.any(c_lo != c_hi):
+                np.fmax(dest, np.multiply(x, c_hi, out=x), out=dest)
+            _next_up(dest, x)
         pool[:, self._const_start:] = self._constants
         # sums: polynomials ordered by term count, so each step adds to a prefix
-        flat = pool.reshape(2 * self._pool_size, n)
-        sums = np.zeros((2, self.npolys, n))
+        sums = ws.take((2, self.npolys, n))
+        sums[...] = 0.0
         if self._sum_steps:
             first = self._sum_steps[0]
-            sums[:, :first.shape[1]] = flat[first]
+            sums[:, :first.shape[1]] = np.take(flat, first, axis=0, out=ws.take(first.shape + (n,)))
             for rows in self._sum_steps[1:]:
                 part = sums[:, :rows.shape[1]]
-                np.add(part, flat[rows], out=part)
-                _next_up(part)
+                np.add(part, np.take(flat, rows, axis=0, out=ws.take(rows.shape + (n,))), out=part)
+                _next_up(part, ws.take(part.shape))
         return sums
 
 

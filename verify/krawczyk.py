@@ -258,7 +258,12 @@ def _finish(system, box, outcome, y, precond, parameters, prec) -> RootResult:
     final = krawczyk_test(system, cert_box, y, precond, parameters, prec) if cert_box.contains_point(y) else None
     if final is None or final.status is not Status.CERTIFIED:
         cert_box, final = current, krawczyk_test(system, current, y, precond, parameters, prec)
+    # the enclosure passes the Krawczyk test itself (same point and preconditioner), so a checker can
+    # confirm that it holds the root without trusting the tightening
     enclosure = _widen_within(final.image, cert_box, prec)
+    if not (enclosure.contains_point(y)
+            and krawczyk_test(system, enclosure, y, precond, parameters, prec).status is Status.CERTIFIED):
+        enclosure = cert_box
     return RootResult(Status.CERTIFIED, cert_box, enclosure, tuple(y), tuple(tuple(r) for r in precond),
                       prec, parameters)
 

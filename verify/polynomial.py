@@ -263,7 +263,7 @@ def _constant(poly: fmpq_mpoly) -> fmpq:
 
 
 # a small safe parser (no eval) ----------------------------------------------------------------
-_TOKEN = re.compile(r"\s*(?:(\d+(?:\.\d+)?(?:/\d+)?)|([A-Za-z_][A-Za-z0-9_]*)|(\*\*|[-+*^()/]))")
+_TOKEN = re.compile(r"\s*(?:(\d+(?:\.\d+)?)|([A-Za-z_][A-Za-z0-9_]*)|(\*\*|[-+*^()/]))")
 
 
 def parse_polynomial(text: str, ctx: fmpq_mpoly_ctx, field: str = "polynomial") -> fmpq_mpoly:
@@ -337,7 +337,7 @@ def parse_polynomial(text: str, ctx: fmpq_mpoly_ctx, field: str = "polynomial") 
             fail("unexpected end")
         kind, val = take()
         if kind == "num":
-            return ctx.constant(to_fmpq(Fraction(val)) if "." in val else fmpq(*map(int, val.split("/"))) if "/" in val else fmpq(int(val)))
+            return ctx.constant(to_fmpq(Fraction(val)))
         if kind == "name":
             if val not in gens:
                 fail(f"unknown name {val!r} (known: {', '.join(names)})")

@@ -1,0 +1,475 @@
+"""The independent checker on hand-made certificates: each kind, the seal, limits, reports, imports."""
+
+from __future__ import annotations
+
+import copy
+import importlib.util
+import json
+import subprocess
+import sys
+from fractions import Fraction
+from pathlib import Path
+
+import mpmath
+import pytest
+
+from kinecert.certificates import check
+from kinecert.certificates.canonical import canonical_bytes, seal, write_certificate
+from kinecert.certificates.check import (DEFAULT_LIMITS, LimitExceeded, Limits, Report,
+                                         UnreadableCertificate, check_document, check_file,
+                                         load_certificate, parse_certificate, recheck_paths)
+
+GOLDEN = Path(__file__).resolve().parents[1] / "golden"
+
+
+def _builders():
+    spec = importlib.util.spec_from_file_location("kinecert_golden_builders", GOLDEN / "make_golden.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+B = _builders()
+
+
+def checked(doc) -> Report:
+    return check_document(seal(doc))
+
+
+def rejected_for(doc, fragment: str) -> Report:
+    report = checked(doc)
+    assert not report.valid and not report.unreadable, report
+    assert any(fragment in reason for reason in report.reasons), report.reasons
+    return report
+
+
+# ---------------------------------------------------------------- each kind, valid
+
+@pytest.mark.parametrize("name", sorted(B.VALID))
+def test_hand_made_certificates_check(name):
+    doc = B.VALID[name]()
+    report = checked(doc)
+    assert report.valid, report.reasons
+    assert report.reasons == [] and not report.unreadable
+    assert report.kind == doc["kind"] and report.verdict == doc["verdict"]
+    assert report.claim == doc["claim"]
+    assert report.established
+    assert report.unverified_assumptions == doc["provenance"]["unverified_assumptions"]
+
+
+def test_report_names_the_unverified_assumptions_and_serialises():
+    report = checked(B.branch_sqrt_t())
+    assert report.unverified_assumptions == [
+        "the branch is identified by its first box, which contains the start"]
+    as_json = json.dumps(report.as_dict())
+    assert '"valid": true' in as_json
+
+
+def test_refuted_verdict_uses_the_same_checks():
+    doc = B.krawczyk_circle_line()
+    assert doc["verdict"] == "REFUTED"
+    assert checked(doc).valid
+    doc["data"]["box"][0] = ["0", "1"]
+    rejected_for(doc, "Krawczyk image not strictly inside the box")
+
+
+# ---------------------------------------------------------------- krawczyk
+
+def test_krawczyk_reason_names_field_and_component():
+    doc = B.krawczyk_circle_line()
+    doc["data"]["box"][1] = ["0", "1"]
+    report = rejected_for(doc, "data.box: Krawczyk image not strictly inside the box (component ")
+    assert any("= y)" in reason or "= x)" in reason for reason in report.reasons)
+
+
+def test_krawczyk_needs_strict_containment():
+    # x - 1 = 0 on [0, 2] with y = 1, Y = 1: K = [1, 1] exactly; a box [1, 2] touches K: refused
+    doc = B.krawczyk_sqrt2()
+    doc["problem"]["equations"] = ["x - 1"]
+    doc["data"].update(box=[["1", "2"]], point=["1"], preconditioner=[["1"]])
+    rejected_for(doc, "Krawczyk image not strictly inside")
+    doc["data"]["box"] = [["0", "2"]]
+    assert checked(doc).valid
+
+
+def test_krawczyk_with_a_singular_preconditioner_fails():
+    doc = B.krawczyk_sqrt2()
+    doc["data"]["preconditioner"] = [["0"]]      # K = y + (X - y) = X: not strictly inside
+    rejected_for(doc, "Krawczyk image not strictly inside")
+
+
+def test_krawczyk_parameter_box_length_must_match():
+    doc = B.krawczyk_parametric()
+    doc["data"]["parameters"] = []
+    rejected_for(doc, "data.parameters: expected 1 entries")
+
+
+def test_krawczyk_low_precision_is_honest():
+    doc = B.krawczyk_sqrt2()
+    doc["data"]["prec"] = 4          # too coarse: the image cannot be shown inside; never accepted wrongly
+    report = checked(doc)
+    assert not report.valid
+
+
+def test_multivariate_jacobian_is_computed_exactly():
+    # x*y - 1 = 0, x - 2*y = 0: root (sqrt 2, 1/sqrt 2); J = [[y, x], [1, -2]]
+    s = Fraction(1414, 1000)
+    y = s / 2
+    det = -2 * y - s
+    inv = [[-2 / det, -s / det], [-1 / det, y / det]]
+    h = Fraction(1, 50)
+    doc = B.document("krawczyk", "x*y = 1 and x = 2y meet once near (sqrt 2, 1/sqrt 2)",
+                     B.problem(["x", "y"], [], [[((1, 1), 1), ((0, 0), -1)], [((1, 0), 1), ((0, 1), -2)]]),
+                     {"name": "krawczyk"},
+                     {"prec": 53, "box": B.box((s - h, s + h), (y - h, y + h)), "point": B.point(s, y),
+                      "preconditioner": [B.point(*row) for row in inv], "parameters": []})
+    assert checked(doc).valid, checked(doc).reasons
+
+
+# ---------------------------------------------------------------- exclusion
+
+def test_exclusion_of_a_positive_and_a_negative_enclosure():
+    doc = B.exclusion_sqrt2()
+    assert checked(doc).valid
+    doc["data"]["box"] = [["3/2", "5"]]          # x^2 - 2 in [1/4, 23] > 0
+    assert checked(doc).valid
+    doc["data"]["box"] = [["-2", "0"]]           # x^2 - 2 in [-2, 2] contains 0
+    rejected_for(doc, "data.equation: interval enclosure of equation 0")
+
+
+def test_exclusion_equation_index_in_range():
+    doc = B.exclusion_sqrt2()
+    doc["data"]["equation"] = 1
+    rejected_for(doc, "data.equation: integer 1 out of range")
+
+
+def test_even_powers_are_tight_around_zero():
+    # natural enclosure of x^2 + 1/100 over [-1, 1] is [1/100, 101/100] (x*x would give [-0.99, ..])
+    doc = B.exclusion_sqrt2()
+    doc["problem"]["equations"] = ["x^2 + 1/100"]
+    doc["data"]["box"] = [["-1", "1"]]
+    assert checked(doc).valid
+
+
+# ---------------------------------------------------------------- paving
+
+def test_paving_count_and_established_statement():
+    report = checked(B.paving_sqrt2())
+    assert report.valid
+    assert "exactly 2 root(s)" in report.established
+
+
+def test_paving_root_leaf_must_be_inside_the_root_box():
+    doc = B.paving_sqrt2()
+    doc["data"]["tree"][4] = ["root", 1]         # the left root leaf points at the right root
+    rejected_for(doc, "data.tree[4]: box not inside data.roots[1].box")
+
+
+def test_paving_contract_point_must_be_in_the_box():
+    doc = B.paving_sqrt2()
+    doc["data"]["tree"][9][1] = ["3"]
+    rejected_for(doc, "data.tree[9][1]: point not inside the box")
+
+
+def test_paving_out_of_domain_root_is_not_counted():
+    # domain [-7/5, 2]: the left root's enclosure [-71/50, -141/100] lies just outside it
+    doc = B.paving_sqrt2()
+    doc["data"]["domain"] = [["-7/5", "2"]]
+    doc["data"]["tree"][1:6] = [["exclude", 0]]       # the left half [-7/5, 0] is excluded
+    doc["data"]["roots"][0]["in_domain"] = False
+    doc["claim"]["count"] = 1
+    assert checked(doc).valid, checked(doc).reasons
+    doc["data"]["roots"][0]["in_domain"] = True
+    rejected_for(doc, "in_domain is true but the enclosure is not inside the domain")
+
+
+def test_paving_enclosure_must_lie_in_its_root_box():
+    doc = B.paving_sqrt2()
+    doc["data"]["roots"][1]["enclosure"] = [["1", "71/50"]]
+    rejected_for(doc, "enclosure not inside the root box")
+
+
+def test_paving_tree_node_errors_are_named():
+    doc = B.paving_sqrt2()
+    doc["data"]["tree"][0] = ["merge", 0]
+    rejected_for(doc, "data.tree[0][0]: unknown node 'merge'")
+    doc = B.paving_sqrt2()
+    doc["data"]["tree"][0] = []
+    rejected_for(doc, "data.tree[0][0]: expected a string")
+    doc = B.paving_sqrt2()
+    doc["data"]["tree"][0] = ["split", 1, "0"]
+    rejected_for(doc, "data.tree[0][1]: integer 1 out of range")
+
+
+def test_overlapping_pairs_sweep_matches_brute_force_on_many_boxes():
+    import random
+
+    rng = random.Random(7)
+    boxes = []
+    for j in range(400):
+        lo = [Fraction(rng.randrange(0, 2000), 10) for _ in range(2)]
+        boxes.append(([(a, a + Fraction(rng.randrange(1, 30), 10)) for a in lo], j))
+    brute = sorted((j, k) for a, j in boxes for b, k in boxes
+                   if j < k and not check._box_separated(a, b))
+    assert check._overlapping_pairs(boxes) == brute
+
+
+def test_paving_with_many_roots_is_fast():
+    # 300 copies of the same root: every pair overlaps; the sweep finds them and reasons are capped
+    doc = B.paving_sqrt2()
+    roots = doc["data"]["roots"]
+    doc["data"]["roots"] = roots + [copy.deepcopy(roots[1]) for _ in range(300)]
+    doc["claim"]["count"] = 302
+    report = checked(doc)
+    assert not report.valid
+    assert any("more failure" in r for r in report.reasons)    # reasons are capped
+    assert len(report.reasons) <= check.MAX_REASONS + 1
+
+
+# ---------------------------------------------------------------- branch
+
+def test_branch_parameter_values_fix_the_other_parameters():
+    # x^2 - c*t with c = 1 fixed by parameter_values
+    doc = B.branch_sqrt_t()
+    doc["problem"] = B.problem(["x"], ["c", "t"], [[((2, 0, 0), 1), ((0, 1, 1), -1)]])
+    doc["data"]["parameter_values"] = {"c": "1"}
+    assert checked(doc).valid, checked(doc).reasons
+    doc["data"]["parameter_values"] = {"c": "2"}      # roots sqrt(2t) leave the boxes
+    rejected_for(doc, "Krawczyk image not strictly inside")
+    doc["data"]["parameter_values"] = {}
+    rejected_for(doc, "data.parameter_values: missing field(s) c")
+    doc["data"]["parameter_values"] = {"c": "1", "t": "1"}
+    rejected_for(doc, "data.parameter_values: unknown field(s) 't'")
+
+
+def test_branch_piece_order_and_degenerate_t():
+    doc = B.branch_sqrt_t()
+    doc["data"]["pieces"][0]["t"] = ["1", "1"]
+    rejected_for(doc, "data.pieces[0].t: needs ta < tb")
+    doc = B.branch_sqrt_t()
+    doc["data"]["pieces"] = []
+    rejected_for(doc, "data.pieces: a branch needs at least one piece")
+
+
+def test_branch_single_piece_over_the_whole_range_can_fail_honestly():
+    doc = B.branch_sqrt_t()
+    doc["data"]["pieces"] = [doc["data"]["pieces"][0]]
+    doc["data"]["pieces"][0]["t"] = ["1", "2"]
+    rejected_for(doc, "Krawczyk image not strictly inside")
+
+
+# ---------------------------------------------------------------- range-bound
+
+def test_range_bound_centred_leaf_centre_must_be_in_its_box():
+    doc = B.range_bound_max()
+    tree = doc["data"]["tree"]
+    k = next(i for i, node in enumerate(tree) if node[:2] == ["leaf", "centred"])
+    tree[k] = ["leaf", "centred", ["2"]]
+    rejected_for(doc, f"data.tree[{k}][2]: centre not inside the box")
+
+
+def test_range_bound_needs_only_variables_in_the_polynomial():
+    doc = B.range_bound_max()
+    doc["data"]["polynomial"] = "x - t"
+    rejected_for(doc, "data.polynomial: unknown name 't'")
+
+
+def test_range_bound_natural_leaf_alone_is_too_coarse():
+    doc = B.range_bound_max()
+    doc["data"]["tree"] = [["leaf", "natural"]]        # [0 - 1, 1 - 0] = [-1, 1]
+    rejected_for(doc, "data.tree[0]: enclosure")
+    doc["data"]["tree"] = [["leaf", "centred", ["1/2"]]]   # 1/4 + [-1, 1]*[-1/2, 1/2]
+    rejected_for(doc, "data.tree[0]: enclosure")
+    doc["data"]["tree"] = [["leaf", "bogus"]]
+    rejected_for(doc, "data.tree[0]: expected ['split', dim, at]")
+
+
+def test_range_bound_bound_order():
+    doc = B.range_bound_max()
+    doc["data"]["bound"] = ["1", "0"]
+    rejected_for(doc, "data.bound: lower end 1 above upper end 0")
+
+
+# ---------------------------------------------------------------- seal and structure
+
+def test_tampered_seal_is_rejected_and_named():
+    doc = seal(B.krawczyk_sqrt2())
+    doc["claim"]["statement"] = "something else"
+    report = check_document(doc)
+    assert not report.valid
+    assert report.reasons[0].startswith("sha256: seal mismatch")
+    doc = seal(B.krawczyk_sqrt2())
+    doc["sha256"] = "0" * 64
+    assert not check_document(doc).valid
+    del doc["sha256"]
+    assert "$: missing field(s) sha256" in check_document(doc).reasons
+
+
+@pytest.mark.parametrize("field, value, fragment", [
+    ("claim", {"statement": 3}, "claim.statement: expected a string"),
+    ("claim", {"statement": "s", "x": {"a": 1}}, "claim.x: claim values are strings"),
+    ("claim", {}, "claim: missing field(s) statement"),
+    ("method", {"nom": "k"}, "method: missing field(s) name"),
+    ("provenance", {"tool": "t", "inputs": {"a": "xyz"}, "unverified_assumptions": []},
+     "provenance.inputs['a']: expected a sha256"),
+    ("provenance", {"tool": "t", "inputs": {}, "unverified_assumptions": [], "date": "today"},
+     "provenance: unknown field(s) 'date'"),
+    ("problem", {"variables": ["x", "x"], "parameters": [], "equations": []}, "given twice"),
+    ("problem", {"variables": ["1x"], "parameters": [], "equations": []}, "not a name"),
+    ("data", [], "data: expected an object"),
+])
+def test_structural_defects_name_the_field(field, value, fragment):
+    doc = B.exclusion_sqrt2()
+    doc[field] = value
+    rejected_for(doc, fragment)
+
+
+def test_bools_are_not_integers():
+    doc = B.exclusion_sqrt2()
+    doc["data"]["prec"] = True
+    rejected_for(doc, "data.prec: expected an integer, got a boolean")
+
+
+# ---------------------------------------------------------------- unreadable input and limits
+
+def test_check_document_refuses_floats_and_other_formats():
+    doc = seal(B.exclusion_sqrt2())
+    doc["data"]["prec"] = 53.0
+    report = check_document(doc)
+    assert report.unreadable and "floats are not allowed" in report.reasons[0]
+    assert "$.data.prec" in report.reasons[0]
+    report = check_document([1, 2])
+    assert report.unreadable
+    doc = B.exclusion_sqrt2()
+    doc["format"] = "kinecert.certificate/2"
+    assert checked(doc).unreadable
+
+
+@pytest.mark.parametrize("limits, change, limit", [
+    (Limits(max_prec=40), lambda d: None, "precision (bits) is 53, over the limit 40"),
+    (Limits(max_variables=0), lambda d: None, "number of variables and parameters"),
+    (Limits(max_terms=1), lambda d: None, "polynomial terms"),
+    (Limits(max_degree=1), lambda d: None, "total degree is 2"),
+    (Limits(max_integer_digits=1), lambda d: d["data"]["box"][0].__setitem__(1, "10"), "integer digits"),
+    (Limits(max_depth=3), lambda d: None, "JSON nesting depth"),
+    (Limits(max_boxes=3), lambda d: None, "number of tree nodes is 15"),
+])
+def test_limits_are_named(limits, change, limit):
+    doc = B.paving_sqrt2() if "tree" in limit else B.exclusion_sqrt2()
+    change(doc)
+    report = check_document(seal(doc), limits)
+    assert report.unreadable and not report.valid
+    assert limit in report.reasons[0], report.reasons
+
+
+def test_limit_exceeded_carries_the_limit():
+    with pytest.raises(LimitExceeded) as info:
+        parse_certificate(b'{"a": 1}', Limits(max_file_bytes=3))
+    assert info.value.limit == "file size (bytes)" and info.value.value == 8
+    assert isinstance(info.value, UnreadableCertificate)
+    assert isinstance(info.value, check.CheckerError)
+
+
+@pytest.mark.parametrize("data, fragment", [
+    (b'{"a": {"b": 1, "b": 2}}', "duplicate JSON key 'b'"),
+    (b'{"a": 1e5}', "floats are not allowed"),
+    (b'{"a": Infinity}', "Infinity is not allowed"),
+    (b"\xef\xbb\xbf{}", "not JSON"),
+    (b"[" * 100000 + b"]" * 100000, "JSON nesting depth"),
+    (b'{"a": ' + b"1" * 10001 + b"}", "integer digits"),
+    (b'"text"', "a certificate is a JSON object"),
+])
+def test_parse_certificate_refuses_malformed_bytes(data, fragment):
+    with pytest.raises(UnreadableCertificate, match=__import__("re").escape(fragment)):
+        parse_certificate(data)
+
+
+def test_check_file_and_file_size_limit(tmp_path):
+    path = tmp_path / "k.json"
+    write_certificate(B.krawczyk_sqrt2(), path)
+    report = check_file(path)
+    assert report.valid and report.path == str(path)
+    small = check_file(path, Limits(max_file_bytes=100))
+    assert small.unreadable and "file size" in small.reasons[0]
+    assert load_certificate(path)["kind"] == "krawczyk"
+    missing = check_file(tmp_path / "none.json")
+    assert missing.unreadable and "cannot read" in missing.reasons[0]
+
+
+def test_recheck_paths_walks_folders_in_sorted_order(tmp_path):
+    (tmp_path / "b").mkdir()
+    write_certificate(B.exclusion_sqrt2(), tmp_path / "b" / "2.json")
+    write_certificate(B.krawczyk_sqrt2(), tmp_path / "b" / "1.json")
+    write_certificate(B.paving_sqrt2(), tmp_path / "a.json")
+    (tmp_path / "notes.txt").write_text("not a certificate")
+    reports = recheck_paths([tmp_path, tmp_path / "a.json", tmp_path / "nope"])
+    names = [Path(r.path).name for r in reports]
+    assert names == ["a.json", "1.json", "2.json", "a.json", "nope"]
+    assert [r.valid for r in reports] == [True, True, True, True, False]
+    assert reports[-1].unreadable and "no such file or folder" in reports[-1].reasons[0]
+
+
+def test_checking_leaves_mpmath_global_precision_alone():
+    before = (mpmath.iv.prec, mpmath.mp.prec)
+    doc = B.krawczyk_sqrt2()
+    doc["data"]["prec"] = 200
+    assert checked(doc).valid
+    assert (mpmath.iv.prec, mpmath.mp.prec) == before
+
+
+def test_endpoints_are_read_exactly():
+    arith = check._Arith(10)
+    third = arith.num(Fraction(1, 3))
+    lo, hi = check._lower(third), check._upper(third)
+    assert lo < Fraction(1, 3) < hi
+    assert hi - lo <= Fraction(1, 2**10)
+    assert check._lower(arith.num(Fraction(-3, 4))) == Fraction(-3, 4)   # dyadic: exact
+    big = arith.num(Fraction(3**40))
+    assert check._lower(big) <= 3**40 <= check._upper(big)
+    assert check._endpoint(mpmath.libmp.finf) is None
+    assert check._endpoint(mpmath.libmp.fnan) is None
+
+
+def test_the_checker_imports_neither_verify_nor_search_nor_flint_nor_numpy():
+    code = ("import sys, kinecert.certificates.check as c\n"
+            "bad = sorted(m for m in sys.modules if m.split('.')[0] in ('flint', 'numpy', 'scipy')\n"
+            "             or m.startswith(('kinecert.verify', 'kinecert.search', 'kinecert.cli')))\n"
+            "print(bad)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]", out.stdout
+
+
+def test_the_checker_source_imports_only_stdlib_mpmath_and_canonical():
+    import ast
+
+    tree = ast.parse(Path(check.__file__).read_text(encoding="utf-8"))
+    imported = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            imported.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            imported.add(node.module or "")
+    outside = {m for m in imported if m.split(".")[0] not in sys.stdlib_module_names}
+    assert outside <= {"mpmath", "mpmath.ctx_iv", "kinecert.certificates"}, outside
+    calls = {node.func.id for node in ast.walk(tree)
+             if isinstance(node, ast.Call) and isinstance(node.func, ast.Name)}
+    assert not calls & {"eval", "exec", "compile", "__import__", "getattr"} - {"getattr"}
+    assert not {"pickle", "marshal", "importlib"} & {m.split(".")[0] for m in imported}
+    assert len(Path(check.__file__).read_text().splitlines()) < 1500
+
+
+def test_round_trip_is_byte_identical(tmp_path):
+    for name, builder in B.VALID.items():
+        one, two = tmp_path / f"{name}.1.json", tmp_path / f"{name}.2.json"
+        write_certificate(builder(), one)
+        write_certificate(builder(), two)
+        assert one.read_bytes() == two.read_bytes()
+        assert canonical_bytes(load_certificate(one)) == one.read_bytes()
+        assert check_file(one).valid
+
+
+def test_default_limits_match_the_format():
+    assert DEFAULT_LIMITS.max_file_bytes == 64 * 2**20
+    assert (DEFAULT_LIMITS.max_depth, DEFAULT_LIMITS.max_boxes, DEFAULT_LIMITS.max_terms) == (64, 2_000_000, 10_000)
+    assert (DEFAULT_LIMITS.max_degree, DEFAULT_LIMITS.max_integer_digits) == (64, 10_000)
+    assert (DEFAULT_LIMITS.max_prec, DEFAULT_LIMITS.max_variables) == (4096, 200)

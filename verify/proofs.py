@@ -1,0 +1,130 @@
+"""Certificate documents for verify/'s results, in the format of kinecert.certificates (unsealed).
+
+Each builder embeds the problem exactly (equations as text with exact coefficients), the claim, the
+verdict, the method and every number the independent checker needs to re-verify the result, plus
+provenance and the assumptions that are not verified. Sealing and writing are done by
+``kinecert.certificates.canonical`` (the one serialiser).
+"""
+
+from __future__ import annotations
+
+from typing import Iterable, Sequence
+
+from kinecert import __version__
+from kinecert.certificates.canonical import polynomial_text, rational_text
+
+from .box import Box
+from .branch_and_prune import SolveResult
+from .krawczyk import RootResult
+from .parametric import BranchResult
+from .polynomial import PolySystem
+from .range_bound import RangeResult
+
+FORMAT = "kinecert.certificate/1"
+
+
+def _q(value) -> str:
+    return rational_text(value)
+
+
+def _box(box: Box | None) -> list:
+    return [] if box is None else [[_q(a), _q(b)] for a, b in zip(box.lo, box.hi)]
+
+
+def _point(values: Iterable) -> list[str]:
+    return [_q(v) for v in values]
+
+
+def _matrix(rows: Sequence[Sequence]) -> list[list[str]]:
+    return [[_q(v) for v in row] for row in rows]
+
+
+def _problem(system: PolySystem) -> dict:
+    return {"variables": list(system.variables), "parameters": list(system.parameters),
+            "equations": system.equation_texts()}
+
+
+def provenance(inputs: dict[str, str] | None = None, assumptions: Sequence[str] = ()) -> dict:
+    """Tool version, the inputs' SHA-256 by relative path, and the assumptions NOT verified."""
+    return {"tool": f"kinecert {__version__}", "inputs": dict(inputs or {}),
+            "unverified_assumptions": list(assumptions)}
+
+
+def _document(kind: str, claim: dict, verdict: str, system: PolySystem, method: dict, data: dict,
+              prov: dict) -> dict:
+    return {"format": FORMAT, "kind": kind, "claim": claim, "verdict": verdict,
+            "problem": _problem(system), "method": method, "data": data, "provenance": prov}
+
+
+def krawczyk_certificate(system: PolySystem, root: RootResult, claim: dict, verdict: str, prov: dict) -> dict:
+    """One root: F has exactly one root in root.box (for every parameter in root.parameters)."""
+    if not root.certified:
+        raise ValueError("only a CERTIFIED root has a certificate")
+    data = {"prec": root.prec, "box": _box(root.box), "point": _point(root.point),
+            "preconditioner": _matrix(root.preconditioner), "parameters": _box(root.parameters)}
+    method = {"name": "krawczyk", "reference": "Krawczyk (1969); Moore (1977): K(X) in int(X)"}
+    return _document("krawczyk", claim, verdict, system, method, data, prov)
+
+
+def paving_certificate(system: PolySystem, result: SolveResult, claim: dict, verdict: str, prov: dict) -> dict:
+    """All roots in the domain: the preorder paving, the certified roots and their enclosures."""
+    if not result.complete:
+        raise ValueError("only a complete search has a certificate")
+    roots = []
+    for r in result.roots:
+        entry = {"box": _box(r.box), "point": _point(r.point), "preconditioner": _matrix(r.preconditioner),
+                 "enclosure": _box(r.enclosure), "in_domain": bool(r.in_domain)}
+        if r.alias_of is not None:
+            entry["alias_of"] = r.alias_of
+        roots.append(entry)
+    tree = []
+    for node in result.tree:
+        kind = node[0]
+        if kind == "split":
+            tree.append(["split", node[1], _q(node[2])])
+        elif kind == "exclude":
+            tree.append(["exclude", node[1]])
+        elif kind == "root":
+            tree.append(["root", node[1]])
+        elif kind == "contract":
+            tree.append(["contract", _point(node[1]), _matrix(node[2]), _box(node[3])])
+        else:
+            raise ValueError(f"a complete paving has no {kind!r} node")
+    data = {"prec": result.prec, "domain": _box(result.domain), "parameters": _box(result.parameters),
+            "roots": roots, "tree": tree}
+    method = {"name": "branch-and-prune",
+              "steps": "natural-form exclusion, Krawczyk contraction, Krawczyk certification, bisection"}
+    return _document("paving", claim, verdict, system, method, data, prov)
+
+
+def branch_certificate(result: BranchResult, claim: dict, verdict: str, prov: dict,
+                       parameter_values: dict | None = None) -> dict:
+    """A certified branch over [t0, reached] as chained parametric Krawczyk pieces."""
+    pieces = [{"t": [_q(p.t_lo), _q(p.t_hi)], "box": _box(p.box), "point": _point(p.point),
+               "preconditioner": _matrix(p.preconditioner)} for p in result.pieces]
+    data = {"prec": result.prec, "parameter": result.parameter,
+            "parameter_values": {k: _q(v) for k, v in (parameter_values or {}).items()},
+            "range": [_q(result.t0), _q(result.reached)],
+            "start": _point(result.start.enclosure.midpoint()), "pieces": pieces}
+    method = {"name": "parametric-krawczyk-chain"}
+    return _document("branch", claim, verdict, result.system, method, data, prov)
+
+
+def range_certificate(system: PolySystem, result: RangeResult, box: Box, claim: dict, verdict: str,
+                      prov: dict) -> dict:
+    """max (or min) of the system's first equation over ``box`` lies in [lo, hi]."""
+    tree = []
+    for node in result.tree:
+        if node[0] == "split":
+            tree.append(["split", node[1], _q(node[2])])
+        elif node[1] == "natural":
+            tree.append(["leaf", "natural"])
+        else:
+            tree.append(["leaf", "centred", _point(node[2])])
+    data = {"prec": result.prec, "polynomial": system.equation_texts()[0], "box": _box(box),
+            "sense": result.sense, "bound": [_q(result.lo), _q(result.hi)],
+            "witness": _point(result.witness), "tree": tree}
+    problem_system = system
+    doc = _document("range-bound", claim, verdict, problem_system, {"name": "branch-and-bound"}, data, prov)
+    doc["problem"]["equations"] = []
+    return doc

@@ -1,0 +1,42 @@
+"""Verdicts of claims (PROVED, REFUTED, UNDECIDED) and the result object every claim checker returns."""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+from typing import Any
+
+
+class Verdict(str, enum.Enum):
+    """The three outcomes of a claim. PROVED and REFUTED always carry a certificate."""
+
+    PROVED = "PROVED"
+    REFUTED = "REFUTED"
+    UNDECIDED = "UNDECIDED"
+
+
+@dataclass
+class ClaimResult:
+    """What a claim checker decided, why (``reason`` when UNDECIDED), its figures and its certificate.
+
+    ``figures`` hold JSON-ready values: exact numbers or outward-rounded decimal strings, enclosures as
+    ``{"lo", "hi"}``. ``certificate`` is the unsealed certificate document (None when UNDECIDED).
+    """
+
+    index: int
+    kind: str
+    verdict: Verdict
+    expect: Verdict
+    reason: str | None = None
+    figures: dict[str, Any] = field(default_factory=dict)
+    certificate: dict | None = None
+
+    def __post_init__(self):
+        if self.verdict is not Verdict.UNDECIDED and self.certificate is None:
+            raise ValueError(f"claim {self.index}: a {self.verdict.value} verdict needs a certificate")
+        if self.verdict is Verdict.UNDECIDED and not self.reason:
+            raise ValueError(f"claim {self.index}: an UNDECIDED verdict needs a reason")
+
+    @property
+    def as_expected(self) -> bool:
+        return self.verdict is self.expect
