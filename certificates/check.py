@@ -522,7 +522,10 @@ class _Check:
         _str(method["name"], "method.name")
         self._provenance(doc["provenance"])
         self._problem(doc["problem"])
-        getattr(self, "_kind_" + kind.replace("-", "_"))(doc["data"])
+        dispatch = {"krawczyk": self._kind_krawczyk, "exclusion": self._kind_exclusion,
+                    "paving": self._kind_paving, "branch": self._kind_branch,
+                    "range-bound": self._kind_range_bound}
+        dispatch[kind](doc["data"])
 
     def _claim(self, claim) -> dict:
         claim = _object(claim, "claim", ("statement",), tuple(claim) if isinstance(claim, dict) else ())

@@ -28,7 +28,7 @@ from .box import Box
 from .errors import BoxError, InputError
 from .arbfun import float_to_fmpq
 from .interval_np import FloatIntervalEvaluator, outward_float_bounds
-from .krawczyk import RootResult, Status, certify_root, krawczyk_test
+from .krawczyk import RootResult, Status, widen_within, certify_root, krawczyk_test
 from .hints import float_systems, floats_to_fmpq_matrix, midpoint_inverse, newton_float
 from .polynomial import PolySystem
 from .precision import check_prec
@@ -272,7 +272,8 @@ class _Solver:
                 return ()
             return None
         if outcome.contracted is not None:
-            shrunk = outcome.contracted.round_out(self.prec + 8).intersection(box)
+            # widened a little, so that a checker with other rounding still finds K ∩ B inside it
+            shrunk = widen_within(outcome.contracted, box, self.prec)
             if shrunk is not None and shrunk != box and _shrinks(box, shrunk):
                 child = self._new(shrunk)
                 self.nodes[ident] = ("contract", tuple(y), precond, shrunk, child)

@@ -194,7 +194,7 @@ def _power_table(lo, hi, degree, ws):
 class FloatIntervalEvaluator:
     """Encloses the ranges of polynomials over many boxes at once (float64, outward rounding)."""
 
-    chunk = 2048  # boxes per pass: keeps the working arrays in cache
+    chunk = 4096  # boxes per pass: bounds the scratch memory, amortises per-call overhead
 
     def __init__(self, polynomials, nvars):
         """Compile ``polynomials``, a sequence of (exponents, coefficients) pairs in ``nvars`` variables.

@@ -260,7 +260,7 @@ def _finish(system, box, outcome, y, precond, parameters, prec) -> RootResult:
         cert_box, final = current, krawczyk_test(system, current, y, precond, parameters, prec)
     # the enclosure passes the Krawczyk test itself (same point and preconditioner), so a checker can
     # confirm that it holds the root without trusting the tightening
-    enclosure = _widen_within(final.image, cert_box, prec)
+    enclosure = widen_within(final.image, cert_box, prec)
     if not (enclosure.contains_point(y)
             and krawczyk_test(system, enclosure, y, precond, parameters, prec).status is Status.CERTIFIED):
         enclosure = cert_box
@@ -268,7 +268,7 @@ def _finish(system, box, outcome, y, precond, parameters, prec) -> RootResult:
                       prec, parameters)
 
 
-def _widen_within(image: Box, outer: Box, prec: int) -> Box:
+def widen_within(image: Box, outer: Box, prec: int) -> Box:
     """``image`` widened by 1/16 of its width plus a few ulps, clipped to ``outer`` (still contains the root)."""
     ulps = fmpq(1, 2 ** max(prec - 4, 1))
     lo = tuple(max(a - (b - a) / 16 - ulps * (abs(a) + 1), o) for a, b, o in zip(image.lo, image.hi, outer.lo))

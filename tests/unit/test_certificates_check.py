@@ -453,7 +453,7 @@ def test_the_checker_source_imports_only_stdlib_mpmath_and_canonical():
     assert outside <= {"mpmath", "mpmath.ctx_iv", "kinecert.certificates"}, outside
     calls = {node.func.id for node in ast.walk(tree)
              if isinstance(node, ast.Call) and isinstance(node.func, ast.Name)}
-    assert not calls & {"eval", "exec", "compile", "__import__", "getattr"} - {"getattr"}
+    assert not calls & {"eval", "exec", "compile", "__import__", "getattr"}
     assert not {"pickle", "marshal", "importlib"} & {m.split(".")[0] for m in imported}
     assert len(Path(check.__file__).read_text().splitlines()) < 1500
 

@@ -1,0 +1,1 @@
+"""Peers for the side-by-side benchmarks (not part of kinecert)."""

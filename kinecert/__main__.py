@@ -1,0 +1,7 @@
+"""``python -m kinecert``: the command line."""
+
+import sys
+
+from kinecert.cli import main
+
+sys.exit(main())

@@ -1,0 +1,160 @@
+"""The ``kinecert`` command line: check, validate, recheck, plot, search (DESIGN.md, "The command line").
+
+This is the one place that wires the packages together: design files are parsed and decided by
+verify/, certificates are written by certificates/canonical and re-checked by certificates/check.
+Exit status: 2 for bad input or usage, else 1 if some verdict differs from its claim's ``expect``
+(or, for recheck, some certificate is invalid), else 0.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+from typing import Sequence
+
+from kinecert import __version__
+
+EXIT_OK, EXIT_MISMATCH, EXIT_BAD = 0, 1, 2
+
+
+class UsageError(Exception):
+    """Wrong usage of the command line (exit 2)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # argparse exits with 2 already; keep its message on stderr
+        self.print_usage(sys.stderr)
+        raise UsageError(message)
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    if not (value > 0 and value != float("inf")):
+        raise argparse.ArgumentTypeError(f"expected a positive finite number of seconds, got {text!r}")
+    return value
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="kinecert", description="Prove or refute claims about mechanism designs "
+                     "with certified interval arithmetic.")
+    parser.add_argument("--version", action="version", version=f"kinecert {__version__}")
+    verbs = parser.add_subparsers(dest="verb", metavar="VERB", parser_class=_Parser)
+
+    check = verbs.add_parser("check", help="decide every claim of design files and write certificates")
+    check.add_argument("paths", nargs="+", metavar="PATH", help="design files or folders (every *.toml below)")
+    check.add_argument("--json", action="store_true", help="JSON lines on stdout, one object per file")
+    check.add_argument("--out", default="kinecert-out", metavar="DIR", help="certificate folder (default ./kinecert-out)")
+    check.add_argument("--quiet", action="store_true", help="no progress bar")
+    check.add_argument("--seconds", type=_positive_float, default=None, help="time budget per claim")
+    check.add_argument("--max-boxes", type=_positive_int, default=None, help="box budget per claim")
+    check.add_argument("--max-prec", type=_positive_int, default=None, help="precision cap in bits per claim")
+
+    validate = verbs.add_parser("validate", help="parse and check design files only (no proofs)")
+    validate.add_argument("paths", nargs="+", metavar="PATH")
+    validate.add_argument("--json", action="store_true")
+
+    recheck = verbs.add_parser("recheck", help="re-verify certificates with the independent checker")
+    recheck.add_argument("paths", nargs="+", metavar="CERT_OR_FOLDER")
+    recheck.add_argument("--json", action="store_true")
+
+    plot = verbs.add_parser("plot", help="draw a design and its certified solutions to a PNG")
+    plot.add_argument("path", metavar="FILE")
+    plot.add_argument("-o", "--output", default=None, metavar="PNG")
+
+    search = verbs.add_parser("search", help="untrusted float search for candidates (then run check)")
+    search.add_argument("what", choices=["fk"], help="fk: forward-kinematics poses of a robot file")
+    search.add_argument("path", metavar="FILE")
+    search.add_argument("--starts", type=_positive_int, default=2000)
+    search.add_argument("--seed", type=int, default=0)
+    search.add_argument("--json", action="store_true")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except UsageError as exc:
+        print(f"kinecert: error: {exc}", file=sys.stderr)
+        return EXIT_BAD
+    except SystemExit as exc:  # --help / --version
+        return int(exc.code or 0)
+    if args.verb is None:
+        parser.print_help(sys.stderr)
+        return EXIT_BAD
+    try:
+        if args.verb == "check":
+            from .run_check import run_check
+
+            return run_check(args)
+        if args.verb == "validate":
+            from .run_check import run_validate
+
+            return run_validate(args)
+        if args.verb == "recheck":
+            from .run_recheck import run_recheck
+
+            return run_recheck(args)
+        if args.verb == "plot":
+            from .run_plot import run_plot
+
+            return run_plot(args)
+        if args.verb == "search":
+            from .run_search import run_search
+
+            return run_search(args)
+    except UsageError as exc:
+        print(f"kinecert: error: {exc}", file=sys.stderr)
+        return EXIT_BAD
+    except KeyboardInterrupt:
+        print("kinecert: interrupted", file=sys.stderr)
+        return 130
+    return EXIT_BAD
+
+
+def design_files(paths: Sequence[str]) -> list[Path]:
+    """Expand files and folders (every ``*.toml`` below, sorted); a missing path is a usage error."""
+    files: list[Path] = []
+    for item in paths:
+        p = Path(item)
+        if p.is_dir():
+            files.extend(sorted(f for f in p.rglob("*.toml") if f.is_file()))
+        elif p.is_file():
+            files.append(p)
+        else:
+            raise UsageError(f"{item}: no such file or folder")
+    return files
+
+
+def relative(path: str | os.PathLike) -> str:
+    """A path relative to the working directory when it lies below it."""
+    p = Path(path).resolve()
+    try:
+        return str(p.relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(p)
+
+
+def emit_json(obj) -> None:
+    sys.stdout.write(json.dumps(obj, ensure_ascii=False, sort_keys=False) + "\n")
+    sys.stdout.flush()
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,30 @@
+"""``kinecert recheck``: the independent checker (kinecert.certificates.check) over files and folders."""
+
+from __future__ import annotations
+
+from kinecert.certificates.check import recheck_paths
+
+from .cli import EXIT_BAD, EXIT_MISMATCH, EXIT_OK, emit_json
+
+
+def run_recheck(args) -> int:
+    reports = recheck_paths(args.paths)
+    unreadable = any(r.unreadable for r in reports)
+    invalid = any(not r.valid for r in reports)
+    for r in reports:
+        if args.json:
+            emit_json({"file": r.path, "valid": r.valid, "unreadable": r.unreadable, "kind": r.kind,
+                       "verdict": r.verdict, "claim": r.claim, "reasons": r.reasons,
+                       "unverified_assumptions": r.unverified_assumptions})
+        else:
+            status = "VALID" if r.valid else "UNREADABLE" if r.unreadable else "INVALID"
+            statement = (r.claim or {}).get("statement", "") if isinstance(r.claim, dict) else ""
+            print(f"{status:10} {r.path}  {r.kind or '-'} {r.verdict or '-'}  {statement}")
+            for reason in r.reasons:
+                print(f"    reason: {reason}")
+            for assumption in r.unverified_assumptions:
+                print(f"    not verified: {assumption}")
+    if not reports:
+        print("kinecert: no certificates found")
+        return EXIT_BAD
+    return EXIT_BAD if unreadable else EXIT_MISMATCH if invalid else EXIT_OK
