@@ -8,6 +8,8 @@ hits all tools alike.
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
 import datetime as _dt
 import json
 import os
@@ -19,9 +21,46 @@ from importlib import metadata
 from pathlib import Path
 from typing import Callable
 
+import numpy as np
+
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "results"
 PACKAGES = ("kinecert", "python-flint", "mpmath", "numpy", "scipy", "codac")
+
+
+# the floating-point rounding mode ----------------------------------------------------------------
+# codac sets the process-wide mode to upward rounding when it is imported and relies on it staying
+# so (see peers/codac_fk.py); kinecert's float code assumes round-to-nearest. Every benchmark records
+# the mode it ran under, and the codac peer switches the mode only around its own calls.
+try:
+    _LIBM = ctypes.CDLL(ctypes.util.find_library("m") or None)
+    _LIBM.fegetround.restype = ctypes.c_int
+    _LIBM.fesetround.argtypes = [ctypes.c_int]
+except (OSError, AttributeError):  # pragma: no cover - no C99 fenv available
+    _LIBM = None
+
+
+def fegetround() -> int | None:
+    return int(_LIBM.fegetround()) if _LIBM is not None else None
+
+
+def fesetround(mode: int | None) -> None:
+    if _LIBM is not None and mode is not None and _LIBM.fesetround(mode) != 0:
+        raise RuntimeError(f"fesetround({mode}) failed")
+
+
+def rounding_mode_name() -> str:
+    """The mode numpy float64 arithmetic rounds in right now, found by three exact probes."""
+    from fractions import Fraction
+
+    one, three = np.float64(1.0), np.float64(3.0)
+    probes = (
+        Fraction(float(one / three)) > Fraction(1, 3),
+        Fraction(float(one + np.float64(3 * 2.0 ** -54))) > 1 + Fraction(3, 2 ** 54),
+        Fraction(float(-one / three)) > Fraction(-1, 3),
+    )
+    return {(False, True, True): "nearest", (True, True, True): "upward",
+            (False, False, False): "downward", (False, False, True): "toward zero"}.get(probes, "unknown")
 
 
 def machine_info() -> dict:
@@ -44,6 +83,7 @@ def machine_info() -> dict:
         "python_implementation": platform.python_implementation(),
         "packages": versions,
         "loadavg_at_start": load,
+        "fp_rounding_mode_at_start": rounding_mode_name(),
     }
 
 
@@ -118,6 +158,7 @@ def write_json(name: str, payload: dict, outdir: Path = RESULTS) -> Path:
         payload["machine"]["loadavg_at_end"] = list(os.getloadavg())
     except (OSError, KeyError):  # pragma: no cover
         pass
+    payload.setdefault("machine", {})["fp_rounding_mode_at_end"] = rounding_mode_name()
     path = outdir / f"{name}.json"
     path.write_text(json.dumps(payload, indent=1, default=str) + "\n")
     return path

@@ -31,7 +31,7 @@ import hashlib
 import json
 import os
 import re
-import tempfile
+import secrets
 from fractions import Fraction
 
 __all__ = [
@@ -140,8 +140,11 @@ def write_certificate(doc: dict, path) -> dict:
     sealed = seal(doc)
     data = canonical_bytes(sealed)
     path = os.fspath(path)
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".json", dir=folder)
+    folder, name = os.path.split(os.path.abspath(path))
+    # a temporary name in the same folder (so os.replace is atomic), created with mode 0o666
+    # filtered by the umask like any other file (tempfile.mkstemp would force 0o600)
+    tmp = os.path.join(folder, f".{name}.{os.getpid()}.{secrets.token_hex(6)}.tmp")
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
     try:
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)

@@ -72,6 +72,14 @@ _HEX64 = re.compile(r"[0-9a-f]{64}")
 
 # ============================================================== limits, errors, report
 
+def _show(value) -> str:
+    """Short text of a number for a message (Python refuses str() of very long integers)."""
+    if isinstance(value, (int, Fraction)) and not isinstance(value, bool):
+        text = canonical.rational_text(value)
+        return text if len(text) <= 60 else f"{text[:24]}...({len(text)} characters)"
+    return str(value)
+
+
 @dataclasses.dataclass(frozen=True)
 class Limits:
     """Size limits on untrusted input; anything over a limit is refused as unreadable."""
@@ -102,7 +110,7 @@ class LimitExceeded(UnreadableCertificate):
 
     def __init__(self, where: str, limit: str, value, maximum):
         self.where, self.limit, self.value, self.maximum = where, limit, value, maximum
-        super().__init__(f"{where}: {limit} is {value}, over the limit {maximum}")
+        super().__init__(f"{where}: {limit} is {_show(value)}, over the limit {_show(maximum)}")
 
 
 @dataclasses.dataclass
@@ -249,7 +257,7 @@ def _int(value, path: str, lo: int | None = None, hi: int | None = None) -> int:
     if isinstance(value, bool) or not isinstance(value, int):
         raise _Invalid(path, f"expected an integer, got {_type(value)}")
     if (lo is not None and value < lo) or (hi is not None and value > hi):
-        raise _Invalid(path, f"integer {value} out of range [{lo}, {hi}]")
+        raise _Invalid(path, f"integer {_show(value)} out of range [{_show(lo)}, {_show(hi)}]")
     return value
 
 
@@ -277,7 +285,7 @@ class _Reader:
         for i, pair in enumerate(_list(value, path, n)):
             lo, hi = self.point(pair, f"{path}[{i}]", 2)
             if lo > hi:
-                raise _Invalid(f"{path}[{i}]", f"lower end {lo} above upper end {hi}")
+                raise _Invalid(f"{path}[{i}]", f"lower end {_show(lo)} above upper end {_show(hi)}")
             out.append((lo, hi))
         return out
 
@@ -674,7 +682,7 @@ class _Check:
             self.fail(f"data.roots[{k}].enclosure", f"not disjoint from data.roots[{j}].enclosure "
                                                     "(the two roots may coincide)")
         if count != len(inside):
-            self.fail("claim.count", f"claims {count} roots, the certificate has {len(inside)} "
+            self.fail("claim.count", f"claims {_show(count)} roots, the certificate has {len(inside)} "
                                      "root(s) with in_domain true")
         self.established = (f"the system has exactly {len(inside)} root(s) in data.domain"
                             + (" for every parameter value in data.parameters" if self.parameters else ""))
@@ -745,7 +753,7 @@ class _Check:
         at = self.read.rational(node[2], f"{path}[2]")
         lo, hi = box[dim]
         if not lo < at < hi:
-            raise _Invalid(f"{path}[2]", f"split point {at} not strictly inside [{lo}, {hi}] "
+            raise _Invalid(f"{path}[2]", f"split point {_show(at)} not strictly inside [{_show(lo)}, {_show(hi)}] "
                                          f"({self._name(dim)})")
         left, right = list(box), list(box)
         left[dim], right[dim] = (lo, at), (at, hi)
@@ -765,7 +773,7 @@ class _Check:
         fixed = {p: arith.num(self.read.rational(values[p], f"data.parameter_values.{p}")) for p in others}
         t0, t1 = self.read.point(data["range"], "data.range", 2)
         if not t0 < t1:
-            raise _Invalid("data.range", f"needs t0 < t1, got [{t0}, {t1}]")
+            raise _Invalid("data.range", f"needs t0 < t1, got [{_show(t0)}, {_show(t1)}]")
         self.read.point(data["start"], "data.start", n)
         pieces = []
         for k, piece in enumerate(self.read.count(data["pieces"], "data.pieces", "pieces")):
@@ -773,7 +781,7 @@ class _Check:
             piece = _object(piece, path, ("t", "box", "point", "preconditioner"))
             ta, tb = self.read.point(piece["t"], f"{path}.t", 2)
             if not ta < tb:
-                raise _Invalid(f"{path}.t", f"needs ta < tb, got [{ta}, {tb}]")
+                raise _Invalid(f"{path}.t", f"needs ta < tb, got [{_show(ta)}, {_show(tb)}]")
             pieces.append(((ta, tb), self.read.box(piece["box"], f"{path}.box", n),
                            self.read.point(piece["point"], f"{path}.point", n),
                            self.read.matrix(piece["preconditioner"], f"{path}.preconditioner", n)))
@@ -784,10 +792,10 @@ class _Check:
             return [t_interval if p == t_name else fixed[p] for p in self.parameters]
 
         if pieces[0][0][0] != t0:
-            self.fail("data.pieces[0].t", f"starts at {pieces[0][0][0]}, not at the range start {t0}")
+            self.fail("data.pieces[0].t", f"starts at {_show(pieces[0][0][0])}, not at the range start {_show(t0)}")
         if pieces[-1][0][1] != t1:
             self.fail(f"data.pieces[{len(pieces) - 1}].t",
-                      f"ends at {pieces[-1][0][1]}, not at the range end {t1}")
+                      f"ends at {_show(pieces[-1][0][1])}, not at the range end {_show(t1)}")
         for k, ((ta, tb), box, point, precond) in enumerate(pieces):
             path = f"data.pieces[{k}]"
             K = self._krawczyk_strict(path, box, point, precond, params(arith.span(ta, tb)))
@@ -795,7 +803,7 @@ class _Check:
                 continue
             (next_ta, _), next_box = pieces[k + 1][0], pieces[k + 1][1]
             if next_ta != tb:
-                self.fail(f"data.pieces[{k + 1}].t", f"starts at {next_ta}, not where piece {k} ends ({tb})")
+                self.fail(f"data.pieces[{k + 1}].t", f"starts at {_show(next_ta)}, not where piece {k} ends ({_show(tb)})")
                 continue
             if K is None:
                 continue
@@ -803,9 +811,9 @@ class _Check:
             for i, (kv, (lo, hi)) in enumerate(zip(K_end, next_box)):
                 if not _inside(kv, lo, hi):
                     self.fail(f"data.pieces[{k + 1}].box",
-                              f"Krawczyk image of piece {k} at t = {tb} not inside this box "
+                              f"Krawczyk image of piece {k} at t = {_show(tb)} not inside this box "
                               f"({self._name(i)}): K = {arith.fmt(kv)}")
-        self.established = (f"for every {t_name} in [{t0}, {t1}] the root in each piece's box is unique, "
+        self.established = (f"for every {t_name} in [{_show(t0)}, {_show(t1)}] the root in each piece's box is unique, "
                             "and consecutive pieces share it at their junction: one continuous branch")
 
     def _kind_range_bound(self, data) -> None:
@@ -821,7 +829,7 @@ class _Check:
             raise _Invalid("data.sense", f"expected 'max' or 'min', got {sense[:40]!r}")
         lo, hi = self.read.point(data["bound"], "data.bound", 2)
         if lo > hi:
-            raise _Invalid("data.bound", f"lower end {lo} above upper end {hi}")
+            raise _Invalid("data.bound", f"lower end {_show(lo)} above upper end {_show(hi)}")
         witness = self.read.point(data["witness"], "data.witness", n)
         outside = _point_in(witness, box)
         if outside is not None:
@@ -830,9 +838,9 @@ class _Check:
             w = arith.enclose(terms, arith.points(witness), {})
             a, b = _lower(w), _upper(w)
             if sense == "max" and not (a is not None and a >= lo):
-                self.fail("data.witness", f"value at the witness {arith.fmt(w)} not certainly >= {lo}")
+                self.fail("data.witness", f"value at the witness {arith.fmt(w)} not certainly >= {_show(lo)}")
             if sense == "min" and not (b is not None and b <= hi):
-                self.fail("data.witness", f"value at the witness {arith.fmt(w)} not certainly <= {hi}")
+                self.fail("data.witness", f"value at the witness {arith.fmt(w)} not certainly <= {_show(hi)}")
         nodes = self.read.count(data["tree"], "data.tree", "tree nodes")
         stack, pos = [box], 0
         while stack:
@@ -867,12 +875,12 @@ class _Check:
                     value = value + arith.enclose(grad[k], xs, cache) * (xs[k] - cs[k])
             a, b = _lower(value), _upper(value)
             if sense == "max" and not (b is not None and b <= hi):
-                self.fail(path, f"enclosure {arith.fmt(value)} not certainly <= {hi}")
+                self.fail(path, f"enclosure {arith.fmt(value)} not certainly <= {_show(hi)}")
             if sense == "min" and not (a is not None and a >= lo):
-                self.fail(path, f"enclosure {arith.fmt(value)} not certainly >= {lo}")
+                self.fail(path, f"enclosure {arith.fmt(value)} not certainly >= {_show(lo)}")
         if pos < len(nodes):
             self.fail("data.tree", f"{len(nodes) - pos} node(s) left over after the box is covered")
-        self.established = f"the {sense} of data.polynomial over data.box lies in [{lo}, {hi}]"
+        self.established = f"the {sense} of data.polynomial over data.box lies in [{_show(lo)}, {_show(hi)}]"
 
 
 def _overlapping_pairs(boxes: list) -> list:

@@ -143,12 +143,8 @@ def design_files(paths: Sequence[str]) -> list[Path]:
 
 
 def relative(path: str | os.PathLike) -> str:
-    """A path relative to the working directory when it lies below it."""
-    p = Path(path).resolve()
-    try:
-        return str(p.relative_to(Path.cwd().resolve()))
-    except ValueError:
-        return str(p)
+    """The path relative to the working directory (DESIGN.md: certificate paths in reports)."""
+    return os.path.relpath(os.path.abspath(path), os.getcwd())
 
 
 def emit_json(obj) -> None:

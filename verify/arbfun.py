@@ -24,6 +24,8 @@ def arb_pow(x: arb, k: int) -> arb:
     (``arb.__pow__`` with an integer goes through the real power and returns NaN for balls
     containing 0, which is sound but useless.)
     """
+    if isinstance(k, bool) or not isinstance(k, int) or k < 0:
+        raise ValueError(f"arb_pow needs an integer exponent k >= 0, got {k!r}")  # k < 0 never ended
     if k == 0:
         return arb(1)
     if k == 1:

@@ -107,17 +107,34 @@ class Box:
         return max(range(len(widths)), key=lambda i: (widths[i], -i))
 
     def contains_point(self, point: Sequence) -> bool:
-        return all(a <= to_fmpq(x) <= b for a, b, x in zip(self.lo, self.hi, point))
+        """Closed containment of an exact point (int, Fraction or fmpq coordinates, one per component)."""
+        if len(point) != len(self.lo):
+            raise BoxError(f"a point of {len(point)} coordinates for a box of {len(self.lo)} components",
+                           field="point")
+        coords = []
+        for i, x in enumerate(point):
+            try:
+                coords.append(to_fmpq(x))
+            except TypeError:
+                raise BoxError(f"coordinate {i} must be an exact rational, got {x!r}", field="point") from None
+        return all(a <= x <= b for a, b, x in zip(self.lo, self.hi, coords))
+
+    def _same_dim(self, other: "Box") -> None:
+        if len(other.lo) != len(self.lo):
+            raise BoxError(f"boxes of {len(self.lo)} and {len(other.lo)} components", field="box")
 
     def contains(self, other: "Box") -> bool:
         """Closed containment: other is a subset of self."""
+        self._same_dim(other)
         return all(a <= c and d <= b for a, b, c, d in zip(self.lo, self.hi, other.lo, other.hi))
 
     def contains_interior(self, other: "Box") -> bool:
         """Strict containment: other lies in the interior of self."""
+        self._same_dim(other)
         return all(a < c and d < b for a, b, c, d in zip(self.lo, self.hi, other.lo, other.hi))
 
     def overlaps(self, other: "Box") -> bool:
+        self._same_dim(other)
         return all(c <= b and a <= d for a, b, c, d in zip(self.lo, self.hi, other.lo, other.hi))
 
     def is_disjoint(self, other: "Box") -> bool:
@@ -133,6 +150,7 @@ class Box:
         return Box(lo, hi)
 
     def hull(self, other: "Box") -> "Box":
+        self._same_dim(other)
         lo = tuple(min(a, c) for a, c in zip(self.lo, other.lo))
         hi = tuple(max(b, d) for b, d in zip(self.hi, other.hi))
         return Box(lo, hi)

@@ -18,23 +18,35 @@ from .precision import workprec
 
 
 class FloatProgram:
-    """Float64 evaluation of term lists at a point (round-to-nearest: a hint, not an enclosure)."""
+    """Float64 evaluation of term lists at a point (round-to-nearest: a hint, not an enclosure).
+
+    All distinct monomials are evaluated once as one array product; the polynomials are then one
+    (dense) coefficient-matrix product, so a Jacobian of n² entries costs about as much as F.
+    """
 
     def __init__(self, polys: Sequence[TermList], nnames: int):
         self.nnames = nnames
-        self._terms = []
-        for poly in polys:
-            exps = np.array(poly.exponents, dtype=np.int64).reshape(-1, nnames)
-            coeffs = np.array([float(c) for c in poly.coefficients], dtype=np.float64)
-            self._terms.append((exps, coeffs))
+        index: dict[tuple[int, ...], int] = {}
+        rows, cols, vals = [], [], []
+        for i, poly in enumerate(polys):
+            for exps, coeff in zip(poly.exponents, poly.coefficients):
+                k = index.setdefault(tuple(exps), len(index))
+                rows.append(i)
+                cols.append(k)
+                vals.append(float(coeff))
+        self._exps = np.array(list(index), dtype=np.int64).reshape(-1, nnames)
+        self._used = [np.flatnonzero(self._exps[:, v]) for v in range(nnames)]
+        self._coeffs = np.zeros((len(polys), len(index)))
+        np.add.at(self._coeffs, (np.array(rows, dtype=np.int64), np.array(cols, dtype=np.int64)), vals)
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
         x = np.asarray(x, dtype=np.float64)
-        out = np.empty(len(self._terms))
         with np.errstate(all="ignore"):
-            for i, (exps, coeffs) in enumerate(self._terms):
-                out[i] = coeffs @ np.prod(x[None, :] ** exps, axis=1) if len(coeffs) else 0.0
-        return out
+            monomials = np.ones(len(self._exps))
+            for v, rows in enumerate(self._used):
+                if len(rows):
+                    monomials[rows] *= x[v] ** self._exps[rows, v]
+            return self._coeffs @ monomials
 
 
 @dataclass

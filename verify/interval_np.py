@@ -1,31 +1,35 @@
 """Encloses the ranges of polynomials over many boxes at once, in float64 with outward rounding.
 
-Guarantee: for every box [lo, hi] (lo <= hi componentwise) and every real point x in it,
-each polynomial's exact value p(x) lies in the returned [out_lo, out_hi]. The enclosure is the
-natural interval extension of the term sum (interval integer powers, products, sums), so it is
-valid but may be wide: it does not guarantee tightness, and it never claims that a bound is
-attained.
+Guarantee: for every box [lo, hi] (lo <= hi componentwise) and every real point x in it, each
+polynomial's exact value p(x) lies in the returned [out_lo, out_hi]. The enclosure is the natural
+interval extension of the term sum (interval integer powers, products, sums): valid, but it does
+not guarantee tightness (dependency effect) and never claims that a bound is attained.
 
-How: every float operation is followed by one step of ``numpy.nextafter`` outward (lower end
-towards -inf, upper end towards +inf). Under IEEE 754 round-to-nearest the rounded result is
-within half an ulp of the exact one, so one step outward encloses it. Limits:
+How: after every float operation the lower end steps one float down and the upper end one float
+up (numpy.nextafter, computed bit for bit on the IEEE pattern for speed). Under round-to-nearest
+a result is within half an ulp of the exact value, so the step encloses it. Limits:
 
-- assumes the FPU is in round-to-nearest mode (the IEEE default; nothing here changes it);
-- assumes no fused multiply-add contraction (numpy's ufuncs perform one rounding per operation);
-- floats are only rounding-outward enclosures here; coefficients are exact rationals bracketed by
-  two floats checked by exact comparison;
-- non-finite input or overflow gives infinite bounds (NaN input is read as the whole line), never
-  a finite wrong bound. arb (python-flint) stays the reference engine; this one screens boxes.
+- assumes IEEE round-to-nearest mode (the default; nothing here changes it);
+- assumes no fused multiply-add (numpy's ufuncs round once per operation);
+- floats are only outward-rounded enclosures here: coefficients are exact rationals bracketed by
+  two floats checked by exact comparison, boxes are floats given by the caller
+  (``outward_float_bounds`` converts exact endpoints);
+- non-finite input or overflow gives infinite bounds (a NaN endpoint reads as unbounded), never a
+  finite wrong bound.
+
+arb (python-flint) stays the reference engine; this one screens many boxes cheaply.
 """
 
 import math
+import operator
 import threading
 from decimal import Decimal
 from fractions import Fraction
 from numbers import Rational
 
-
 import numpy as np
+
+from .errors import BoxError, NumberError, SystemError_
 
 __all__ = ["FloatIntervalEvaluator", "exclude_mask", "outward_float_bounds"]
 
@@ -34,7 +38,7 @@ _POS_INF = np.inf
 _DBL_MAX = np.finfo(np.float64).max
 
 
-def _as_fraction(q):
+def _as_fraction(q, field=None):
     """An exact Fraction for an fmpq, fmpz, int, Fraction, Decimal or finite float."""
     if isinstance(q, Fraction):
         return q
@@ -44,7 +48,7 @@ def _as_fraction(q):
         return Fraction(int(q.p), int(q.q))
     if isinstance(q, (float, Decimal)):
         if not (q.is_finite() if isinstance(q, Decimal) else np.isfinite(q)):
-            raise ValueError(f"expected a finite exact number, got {q!r}")
+            raise NumberError(f"expected a finite exact number, got {q!r}", field=field)
         return Fraction(q)
     try:
         n = int(q)  # flint.fmpz and other integer types
@@ -52,7 +56,7 @@ def _as_fraction(q):
             return Fraction(n)
     except (TypeError, ValueError):
         pass
-    raise ValueError(f"expected an exact rational (fmpq, Fraction or int), got {q!r}")
+    raise NumberError(f"expected an exact rational (fmpq, Fraction or int), got {q!r}", field=field)
 
 
 def _bracket(q):
@@ -73,7 +77,7 @@ def _bracket(q):
 
 def outward_float_bounds(q_lo, q_hi):
     """Floats (a, b) with a <= q_lo and b >= q_hi exactly (fmpq, Fraction or int inputs)."""
-    return _bracket(_as_fraction(q_lo))[0], _bracket(_as_fraction(q_hi))[1]
+    return _bracket(_as_fraction(q_lo, "q_lo"))[0], _bracket(_as_fraction(q_hi, "q_hi"))[1]
 
 
 class _Arena:
@@ -93,9 +97,9 @@ class _Arena:
         """An uninitialised contiguous float64 array of ``shape``."""
         size = math.prod(shape)
         start = self._used
-        self._used += -(-size // 8) * 8  # keep 64-byte alignment
+        self._used += -(-size // 8) * 8  # views start on 64-byte boundaries of the block
         self._high = max(self._high, self._used)
-        if self._used > self._block.size:
+        if start + size > self._block.size:
             return np.empty(shape)  # the block grows to the high-water mark at the next reset
         return self._block[start:start + size].reshape(shape)
 
@@ -104,6 +108,7 @@ _THREAD = threading.local()
 
 
 def _arena():
+    """This thread's scratch arena (a few MB at most for typical systems; kept between calls)."""
     arena = getattr(_THREAD, "arena", None)
     if arena is None:
         arena = _THREAD.arena = _Arena()
@@ -158,6 +163,8 @@ def _power_table(lo, hi, degree, ws):
     """
     m, n = lo.shape
     table = ws.take((2, m, degree, n))
+    if degree < 1:
+        return table
     np.negative(lo, out=table[0, :, 0])
     table[1, :, 0] = hi
     if degree < 2:
@@ -194,17 +201,17 @@ def _power_table(lo, hi, degree, ws):
 class FloatIntervalEvaluator:
     """Encloses the ranges of polynomials over many boxes at once (float64, outward rounding)."""
 
-    chunk = 4096  # boxes per pass: bounds the scratch memory, amortises per-call overhead
+    chunk = None  # boxes per pass; None: about 2**17 pool entries (cache-sized scratch)
 
     def __init__(self, polynomials, nvars):
-        """Compile ``polynomials``, a sequence of (exponents, coefficients) pairs in ``nvars`` variables.
+        """Compile ``polynomials``: (exponents, coefficients) pairs in ``nvars`` variables.
 
         exponents: int tuples of length nvars (>= 0); coefficients: exact rationals (flint.fmpq,
         Fraction or int), one per term. Repeated exponents are summed exactly; zero terms dropped.
         """
         nvars = int(nvars)
         if nvars < 0:
-            raise ValueError(f"nvars must be >= 0, got {nvars}")
+            raise SystemError_(f"must be >= 0, got {nvars}", field="nvars")
         self.nvars = nvars
         self.npolys = len(polynomials)
         monomial_index = {}
@@ -214,20 +221,24 @@ class FloatIntervalEvaluator:
             try:
                 exponents, coefficients = pair
             except (TypeError, ValueError):
-                raise ValueError(f"polynomial {i}: expected an (exponents, coefficients) pair, "
-                                 f"got {pair!r}") from None
+                raise SystemError_(f"expected an (exponents, coefficients) pair, got {pair!r}",
+                                   field=f"polynomials[{i}]") from None
             exponents = list(exponents)
             coefficients = list(coefficients)
             if len(exponents) != len(coefficients):
-                raise ValueError(f"polynomial {i}: {len(exponents)} exponent tuples but "
-                                 f"{len(coefficients)} coefficients")
+                raise SystemError_(f"{len(exponents)} exponent tuples but {len(coefficients)} "
+                                   f"coefficients", field=f"polynomials[{i}]")
             combined = {}
             for j, (e, c) in enumerate(zip(exponents, coefficients)):
-                e = tuple(int(k) for k in e)
-                if len(e) != nvars or min(e, default=0) < 0:
-                    raise ValueError(f"polynomial {i}, term {j}: exponents must be {nvars} "
-                                     f"integers >= 0, got {e!r}")
-                combined[e] = combined.get(e, Fraction(0)) + _as_fraction(c)
+                try:
+                    e = tuple(operator.index(k) for k in e)
+                except TypeError:
+                    e = None
+                if e is None or len(e) != nvars or min(e, default=0) < 0:
+                    raise SystemError_(f"expected {nvars} integers >= 0, got {exponents[j]!r}",
+                                       field=f"polynomials[{i}].exponents[{j}]")
+                c = _as_fraction(c, f"polynomials[{i}].coefficients[{j}]")
+                combined[e] = combined.get(e, Fraction(0)) + c
             for e, c in combined.items():
                 if c == 0:
                     continue
@@ -242,6 +253,9 @@ class FloatIntervalEvaluator:
         self._stride = max(max_deg, default=0)  # power table row of x_v**k: v * stride + k - 1
         self._compile_monomials(list(monomial_index))
         self._compile_terms(terms)
+        if self.chunk is None:
+            fit = (1 << 17) // max(self._pool_size, 1)
+            self.chunk = min(8192, max(512, 1 << (fit.bit_length() - 1)))  # a power of 2
 
     def _compile_monomials(self, monomials):
         """Order monomials by factor count (descending) so each product step works on a prefix."""
@@ -259,9 +273,9 @@ class FloatIntervalEvaluator:
         """Lay out the pool of summands and the sums.
 
         Pool rows: monomials, then terms with a float coefficient (not +-1), then terms with a
-        bracketed coefficient, then constants. A term c * m with c = +-1 is monomial m itself,
-        its ends swapped when c < 0 (-[lo, hi] = [-hi, -lo] is (hi, -lo) in stacked form); so
-        is |c| * m for the other terms.
+        bracketed coefficient, then constants. A term c * m is |c| * m with its ends swapped when
+        c < 0 (-[lo, hi] = [-hi, -lo] is (hi, -lo) in stacked form); with c = +-1 it is monomial
+        m itself, read with swapped ends or not.
         """
         point, bracket, constants = [], [], []
         summands = [[] for _ in range(self.npolys)]  # per poly: (pool row, swapped)
@@ -286,10 +300,12 @@ class FloatIntervalEvaluator:
             s = np.array([p[1] for p in picks], dtype=bool).reshape(-1)
             return np.stack([np.where(s, size + r, r), np.where(s, r, size + r)])
 
-        self._groups = []  # (first pool row, source rows, |c| lower, |c| upper)
+        self._groups = []  # (bracketed?, first pool row, source rows, |c| lower, |c| upper)
         start = self._nmonomials
-        for group in (point, bracket):
-            self._groups.append((start, rows([(t[1], t[2]) for t in group]),
+        for is_bracket, group in ((False, point), (True, bracket)):
+            if not group:
+                continue
+            self._groups.append((is_bracket, start, rows([(t[1], t[2]) for t in group]),
                                  np.array([t[3] for t in group]).reshape(-1, 1),
                                  np.array([t[4] for t in group]).reshape(-1, 1)))
             for n, t in enumerate(group):
@@ -316,8 +332,13 @@ class FloatIntervalEvaluator:
         lo = np.asarray(lo, dtype=np.float64)
         hi = np.asarray(hi, dtype=np.float64)
         if lo.shape != hi.shape or lo.ndim != 2 or lo.shape[1] != self.nvars:
-            raise ValueError(f"lo and hi must both have shape (nboxes, {self.nvars}), "
-                             f"got {lo.shape} and {hi.shape}")
+            raise BoxError(f"lo and hi must both have shape (nboxes, {self.nvars}), "
+                           f"got {lo.shape} and {hi.shape}", field="lo, hi")
+        bad = np.argwhere(lo > hi)
+        if len(bad):
+            i, v = bad[0]
+            raise BoxError(f"inverted: lo = {lo[i, v]!r} > hi = {hi[i, v]!r}",
+                           field=f"box {i}, variable {v}")
         nboxes = lo.shape[0]
         sums = np.empty((2, self.npolys, nboxes))
         ws = _arena()
@@ -336,7 +357,7 @@ class FloatIntervalEvaluator:
         return out_lo, out_hi
 
     def _evaluate_chunk(self, lo, hi, ws):
-        """Stacked (-lo, hi) enclosures (2, npolys, n), rows in ``_poly_order``; lo, hi: (nvars, n)."""
+        """Stacked (-lo, hi) sums (2, npolys, n) in ``_poly_order`` rows, from lo, hi (nvars, n)."""
         n = lo.shape[1]
         # NaN -> unbounded; a lower end +inf (upper end -inf) holds no real point: clamp it to
         # the largest float so that the stored ends stay > -inf
@@ -349,21 +370,19 @@ class FloatIntervalEvaluator:
         pool = ws.take((2, self._pool_size, n))
         nm = self._nmonomials
         if nm:
-            np.take(table, self._factor_steps[0], axis=1, out=pool[:, :nm])
+            np.take(table, self._factor_steps[0], axis=1, out=pool[:, :nm], mode="clip")
             for rows in self._factor_steps[1:]:
                 k = len(rows)
-                factor = np.take(table, rows, axis=1, out=ws.take((2, k, n)))
+                factor = np.take(table, rows, axis=1, out=ws.take((2, k, n)), mode="clip")
                 _mul(pool[:, :k], factor, pool[:, :k], ws)
         flat = pool.reshape(2 * self._pool_size, n)
         # |c| * monomial for float coefficients, then bracketed ones: [c_lo, c_hi] with 0 <= c_lo
-        for start, rows, c_lo, c_hi in self._groups:
+        for is_bracket, start, rows, c_lo, c_hi in self._groups:
             k = len(c_lo)
-            if not k:
-                continue
-            x = np.take(flat, rows, axis=0, out=ws.take((2, k, n)))
+            x = np.take(flat, rows, axis=0, out=ws.take((2, k, n)), mode="clip")
             dest = pool[:, start:start + k]
             np.multiply(x, c_lo, out=dest)
-            if c_lo is not c_hi and np.any(c_lo != c_hi):
+            if is_bracket:  # 0 * inf (c_lo = 0) is a NaN that fmax skips: c_hi * x covers it
                 np.fmax(dest, np.multiply(x, c_hi, out=x), out=dest)
             _next_up(dest, x)
         pool[:, self._const_start:] = self._constants
@@ -372,10 +391,11 @@ class FloatIntervalEvaluator:
         sums[...] = 0.0
         if self._sum_steps:
             first = self._sum_steps[0]
-            sums[:, :first.shape[1]] = np.take(flat, first, axis=0, out=ws.take(first.shape + (n,)))
+            np.take(flat, first, axis=0, out=sums[:, :first.shape[1]], mode="clip")
             for rows in self._sum_steps[1:]:
                 part = sums[:, :rows.shape[1]]
-                np.add(part, np.take(flat, rows, axis=0, out=ws.take(rows.shape + (n,))), out=part)
+                summand = np.take(flat, rows, axis=0, out=ws.take(rows.shape + (n,)), mode="clip")
+                np.add(part, summand, out=part)
                 _next_up(part, ws.take(part.shape))
         return sums
 

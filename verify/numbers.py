@@ -23,9 +23,10 @@ from .precision import workprec
 
 _DECIMAL = r"(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?"
 _RATIONAL = rf"{_DECIMAL}(?:/\d+)?"
-_TERM_PLAIN = re.compile(rf"^({_RATIONAL})$")
-_TERM_SQRT = re.compile(rf"^(?:({_RATIONAL})\*)?sqrt\(\s*({_RATIONAL})\s*\)(?:/(\d+))?$")
+_TERM_PLAIN = re.compile(rf"^({_RATIONAL})$", re.ASCII)  # ASCII: "\d" must not match other scripts' digits
+_TERM_SQRT = re.compile(rf"^(?:({_RATIONAL})\*)?sqrt\(\s*({_RATIONAL})\s*\)(?:/(\d+))?$", re.ASCII)
 _SPLIT = re.compile(r"(?<![eE])([+-])")
+_INNER_SPACE = re.compile(r"[0-9A-Za-z_.]\s+[0-9A-Za-z_.]")  # "1 2" or "3 .5" is not the number 12 or 3.5
 _MAX_DIGITS = 4000  # refuse absurdly long numbers before doing arithmetic with them
 _MAX_EXPONENT = 1000  # |decimal exponent|: "1e999999" would build a million-digit integer
 
@@ -174,6 +175,8 @@ class Surd:
             return NotImplemented
 
     def __hash__(self) -> int:
+        if self.is_rational():  # equal to an int or Fraction, so it must hash like one
+            return hash(self._terms.get(1, Fraction(0)))
         return hash(tuple(sorted(self._terms.items())))
 
     def __lt__(self, other: Any) -> bool:
@@ -252,7 +255,7 @@ def parse_rational(value: Any, field: str) -> Fraction:
 
 def _parse_string(text: str, field: str) -> Surd:
     s = text.strip()
-    if not s or len(s) > _MAX_DIGITS:
+    if not s or len(s) > _MAX_DIGITS or _INNER_SPACE.search(s):
         raise NumberError(f"expected a number, got {text!r}", field=field)
     pieces = _SPLIT.split(s.replace(" ", ""))
     # pieces alternate: [first, sign, term, sign, term, ...]; first may be "" for a leading sign

@@ -17,7 +17,7 @@ from typing import Iterable, Sequence
 
 from flint import arb, arb_mat, fmpq, fmpq_mpoly, fmpq_mpoly_ctx
 
-from .arbfun import arb_pow, to_fmpq
+from .arbfun import arb_endpoints, arb_pow, to_fmpq
 from .errors import SystemError_
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
@@ -215,6 +215,15 @@ class PolySystem:
         """
         self._check_len(values)
         n = self.nvars
+        if len(centre) != n:
+            raise SystemError_(f"expected a centre of {n} coordinates, got {len(centre)}", field="centre")
+        for j, c in enumerate(centre):
+            # the mean-value theorem needs c in X: a centre outside gives a wrong "enclosure"
+            if values[j].is_finite():
+                lo, hi = arb_endpoints(values[j])
+                if not lo <= to_fmpq(c) <= hi:
+                    raise SystemError_(f"centre coordinate {j} = {c} lies outside the ball {values[j]}",
+                                       field="centre")
         cvals = [arb(to_fmpq(c)) for c in centre] + list(values[n:])
         fc = self._f_program(cvals)
         jac = self._j_program(values)

@@ -21,6 +21,15 @@ from .polynomial import PolySystem
 from .range_bound import RangeResult
 
 FORMAT = "kinecert.certificate/1"
+# The checker re-runs every test at the producer's precision plus this margin: an interval evaluation
+# of the same formula at a higher precision is (up to rounding far below the producer's) contained in
+# the producer's, so a decision that Arb made with a margin of a few ulps still holds for the checker.
+CHECK_PREC_MARGIN = 64
+
+
+def check_prec(prec: int) -> int:
+    """The precision written into a certificate for the checker (producer's precision + margin)."""
+    return prec + CHECK_PREC_MARGIN
 
 
 def _q(value) -> str:
@@ -60,7 +69,7 @@ def krawczyk_certificate(system: PolySystem, root: RootResult, claim: dict, verd
     """One root: F has exactly one root in root.box (for every parameter in root.parameters)."""
     if not root.certified:
         raise ValueError("only a CERTIFIED root has a certificate")
-    data = {"prec": root.prec, "box": _box(root.box), "point": _point(root.point),
+    data = {"prec": check_prec(root.prec), "box": _box(root.box), "point": _point(root.point),
             "preconditioner": _matrix(root.preconditioner), "parameters": _box(root.parameters)}
     method = {"name": "krawczyk", "reference": "Krawczyk (1969); Moore (1977): K(X) in int(X)"}
     return _document("krawczyk", claim, verdict, system, method, data, prov)
@@ -90,7 +99,7 @@ def paving_certificate(system: PolySystem, result: SolveResult, claim: dict, ver
             tree.append(["contract", _point(node[1]), _matrix(node[2]), _box(node[3])])
         else:
             raise ValueError(f"a complete paving has no {kind!r} node")
-    data = {"prec": result.prec, "domain": _box(result.domain), "parameters": _box(result.parameters),
+    data = {"prec": check_prec(result.prec), "domain": _box(result.domain), "parameters": _box(result.parameters),
             "roots": roots, "tree": tree}
     method = {"name": "branch-and-prune",
               "steps": "natural-form exclusion, Krawczyk contraction, Krawczyk certification, bisection"}
@@ -102,7 +111,7 @@ def branch_certificate(result: BranchResult, claim: dict, verdict: str, prov: di
     """A certified branch over [t0, reached] as chained parametric Krawczyk pieces."""
     pieces = [{"t": [_q(p.t_lo), _q(p.t_hi)], "box": _box(p.box), "point": _point(p.point),
                "preconditioner": _matrix(p.preconditioner)} for p in result.pieces]
-    data = {"prec": result.prec, "parameter": result.parameter,
+    data = {"prec": check_prec(result.prec), "parameter": result.parameter,
             "parameter_values": {k: _q(v) for k, v in (parameter_values or {}).items()},
             "range": [_q(result.t0), _q(result.reached)],
             "start": _point(result.start.enclosure.midpoint()), "pieces": pieces}
@@ -121,7 +130,7 @@ def range_certificate(system: PolySystem, result: RangeResult, box: Box, claim: 
             tree.append(["leaf", "natural"])
         else:
             tree.append(["leaf", "centred", _point(node[2])])
-    data = {"prec": result.prec, "polynomial": system.equation_texts()[0], "box": _box(box),
+    data = {"prec": check_prec(result.prec), "polynomial": system.equation_texts()[0], "box": _box(box),
             "sense": result.sense, "bound": [_q(result.lo), _q(result.hi)],
             "witness": _point(result.witness), "tree": tree}
     problem_system = system

@@ -7,6 +7,14 @@ and by default also a centred form); ``pave(x0, ctc, eps)`` bisects until boxes 
 boxes, but a box is not proven to contain a solution, nor a single one (no existence, no
 uniqueness). Counting poses therefore needs an extra step; we report the number of boxes and of
 connected subsets, the latter being codac's natural candidate count.
+
+Rounding mode: ``import codac`` (2.1.2) sets the process-wide floating-point rounding mode to
+upward and leaves it so, and codac's intervals rely on it (under round-to-nearest,
+``Interval(1) / Interval(3)`` comes back as a single float, not an enclosure). kinecert's float code
+assumes round-to-nearest. So this module imports codac lazily, restores the caller's mode right
+after the import, and runs every codac call inside :func:`codac_rounding`, which switches to the
+mode codac set and back. Without this, every benchmark in the same process would run under upward
+rounding (it changes kinecert's results: see benchmarks/README.md).
 """
 
 from __future__ import annotations
@@ -14,27 +22,48 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from fractions import Fraction
+from contextlib import contextmanager
 from typing import Sequence
 
-try:
-    import codac
-except ImportError:  # pragma: no cover - depends on the bench extra
-    codac = None
+import harness
+
+codac = None
+CODAC_MODE: int | None = None    # the fegetround() value codac set on import
+IMPORT_CHANGED_MODE: bool | None = None
+
+
+def _load() -> bool:
+    """Import codac once, keeping the caller's rounding mode; False if codac is not installed."""
+    global codac, CODAC_MODE, IMPORT_CHANGED_MODE
+    if codac is not None:
+        return True
+    saved = harness.fegetround()
+    try:
+        import codac as module
+    except ImportError:  # pragma: no cover - depends on the bench extra
+        return False
+    finally:
+        CODAC_MODE = harness.fegetround()
+        harness.fesetround(saved)
+    IMPORT_CHANGED_MODE = CODAC_MODE != saved
+    codac = module
+    return True
+
+
+@contextmanager
+def codac_rounding():
+    """Run the block in the rounding mode codac set for itself; restore the caller's mode after."""
+    _load()
+    saved = harness.fegetround()
+    harness.fesetround(CODAC_MODE)
+    try:
+        yield
+    finally:
+        harness.fesetround(saved)
 
 
 def available() -> bool:
-    return codac is not None
-
-
-def version() -> str | None:
-    if codac is None:
-        return None
-    try:
-        from importlib.metadata import version as _v
-
-        return _v("codac")
-    except Exception:  # pragma: no cover
-        return getattr(codac, "__version__", "unknown")
+    return _load()
 
 
 @dataclass
@@ -52,21 +81,23 @@ class PaveResult:
 
 def rpr_function():
     """The 3-RPR equations as a codac AnalyticFunction of v = (x, y, c, s), written as given."""
-    v = codac.VectorVar(4)
-    x, y, c, s = v[0], v[1], v[2], v[3]
-    sqr = codac.sqr
-    return codac.AnalyticFunction([v], codac.vec(
-        sqr(x) + sqr(y) - 50,
-        sqr(x + 4 * c - 10) + sqr(y + 4 * s) - 26,
-        sqr(x + 2 * c - 2 * s - 3) + sqr(y + 2 * s + 2 * c - 10) - 25,
-        sqr(c) + sqr(s) - 1,
-    ))
+    with codac_rounding():
+        v = codac.VectorVar(4)
+        x, y, c, s = v[0], v[1], v[2], v[3]
+        sqr = codac.sqr
+        return codac.AnalyticFunction([v], codac.vec(
+            sqr(x) + sqr(y) - 50,
+            sqr(x + 4 * c - 10) + sqr(y + 4 * s) - 26,
+            sqr(x + 2 * c - 2 * s - 3) + sqr(y + 2 * s + 2 * c - 10) - 25,
+            sqr(c) + sqr(s) - 1,
+        ))
 
 
 def evaluate(function, point: Sequence[float]) -> list[tuple[float, float]]:
     """Interval value of ``function`` at a point (for the consistency check against numpy)."""
-    iv = function.eval(codac.IntervalVector([[float(p), float(p)] for p in point]))
-    return [(iv[i].lb(), iv[i].ub()) for i in range(iv.size())]
+    with codac_rounding():
+        iv = function.eval(codac.IntervalVector([[float(p), float(p)] for p in point]))
+        return [(iv[i].lb(), iv[i].ub()) for i in range(iv.size())]
 
 
 def _pairs(box) -> list[tuple[float, float]]:
@@ -76,16 +107,21 @@ def _pairs(box) -> list[tuple[float, float]]:
 def pave(function, domain: Sequence[tuple], eps: float, centred_form: bool = True) -> PaveResult:
     """Time codac's ``pave`` of {f = 0} over ``domain`` down to width ``eps``; return its boxes."""
     n = len(domain)
-    start = time.perf_counter()  # the contractor's construction is timed too (kinecert compiles too)
-    ctc = codac.CtcInverse(function, codac.IntervalVector([[0.0, 0.0]] * n), centred_form)
-    x0 = codac.IntervalVector([[float(a), float(b)] for a, b in domain])
-    paving = codac.pave(x0, ctc, eps)
-    seconds = time.perf_counter() - start
-    boxes = [_pairs(b) for b in paving.boxes(codac.PavingOut.outer)]
-    subsets = [_pairs(s.box()) for s in paving.connected_subsets()]
+    with codac_rounding():
+        start = time.perf_counter()  # the contractor's construction is timed too (kinecert compiles too)
+        ctc = codac.CtcInverse(function, codac.IntervalVector([[0.0, 0.0]] * n), centred_form)
+        x0 = codac.IntervalVector([[float(a), float(b)] for a, b in domain])
+        paving = codac.pave(x0, ctc, eps)
+        seconds = time.perf_counter() - start
+        boxes = [_pairs(b) for b in paving.boxes(codac.PavingOut.outer)]
+        subsets = [_pairs(s.box()) for s in paving.connected_subsets()]
     return PaveResult(seconds, boxes, subsets, eps, centred_form)
 
 
-def box_meets(box: Sequence[tuple[float, float]], lo: Sequence[Fraction], hi: Sequence[Fraction]) -> bool:
-    """Exact test: the float box and the rational box [lo, hi] intersect."""
-    return all(Fraction(a) <= h and l <= Fraction(b) for (a, b), l, h in zip(box, lo, hi))
+def box_meets(box: Sequence[tuple[float, float]], lo: Sequence, hi: Sequence) -> bool:
+    """Exact test: the float box and the rational box [lo, hi] (Fractions or fmpq) intersect."""
+    return all(Fraction(a) <= _exact(h) and _exact(l) <= Fraction(b) for (a, b), l, h in zip(box, lo, hi))
+
+
+def _exact(q) -> Fraction:
+    return q if isinstance(q, Fraction) else Fraction(int(q.p), int(q.q))

@@ -237,3 +237,12 @@ def test_canonical_imports_only_the_standard_library():
         elif isinstance(node, ast.ImportFrom):
             imported.add((node.module or "").split(".")[0])
     assert imported <= set(sys.stdlib_module_names), imported
+
+
+def test_written_certificates_get_ordinary_permissions(tmp_path):
+    old = os.umask(0o022)
+    try:
+        write_certificate({"a": 1}, tmp_path / "c.json")
+    finally:
+        os.umask(old)
+    assert (tmp_path / "c.json").stat().st_mode & 0o777 == 0o644

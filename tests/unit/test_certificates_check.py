@@ -473,3 +473,17 @@ def test_default_limits_match_the_format():
     assert (DEFAULT_LIMITS.max_depth, DEFAULT_LIMITS.max_boxes, DEFAULT_LIMITS.max_terms) == (64, 2_000_000, 10_000)
     assert (DEFAULT_LIMITS.max_degree, DEFAULT_LIMITS.max_integer_digits) == (64, 10_000)
     assert (DEFAULT_LIMITS.max_prec, DEFAULT_LIMITS.max_variables) == (4096, 200)
+
+
+def test_messages_survive_very_long_numbers():
+    big = "9" * 5000
+    doc = B.exclusion_sqrt2()
+    doc["data"]["box"] = [[big, "1"]]
+    report = rejected_for(doc, "lower end 999999")
+    assert "characters" in report.reasons[0]
+    doc = B.paving_sqrt2()
+    doc["claim"]["count"] = 10**4200
+    rejected_for(doc, "claim.count: claims 1000")
+    data = canonical_bytes(seal(B.exclusion_sqrt2())).replace(b'"prec":53', b'"prec":' + big.encode())
+    report = check_document(parse_certificate(data))
+    assert report.unreadable                      # no canonical encoding for such an integer

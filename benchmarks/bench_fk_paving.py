@@ -1,0 +1,158 @@
+"""Benchmark 2: all 3-RPR forward-kinematics poses in a box, kinecert ``solve_all`` vs codac ``pave``
+with ``CtcInverse``, interleaved in one run.
+
+Domain: x, y in [-20, 20], c, s in [-9/8, 9/8] (c = cos θ, s = sin θ: every θ). The two tools do
+not answer the same question, and the table says so:
+
+- kinecert ``solve_all`` proves that the domain holds exactly ``count`` roots, each unique in its
+  certified Krawczyk box (existence, uniqueness, and no other root) — expected: count == 2,
+  complete == True;
+- codac ``pave(x0, CtcInverse(f, 0), eps)`` returns an outer paving: no root lies outside its
+  boxes, but no box is proven to hold a root, nor a single one. It runs at eps = 1e-3, 1e-6 and
+  at eps = the widest kinecert root enclosure (so codac's boxes are as tight as kinecert's),
+  with the centred form (codac's default), and once without it at 1e-6.
+
+Consistency check: every kinecert root enclosure meets some codac box (both enclose the same
+true roots). Run ``python benchmarks/bench_fk_paving.py [--quick]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import harness  # noqa: E402
+import systems  # noqa: E402
+from peers import codac_fk  # noqa: E402
+
+from kinecert.verify.box import Box  # noqa: E402
+from kinecert.verify.branch_and_prune import Budget, solve_all  # noqa: E402
+
+NAME = "fk_paving"
+DESCRIPTION = ("Branch-and-prune over the 3-RPR FK workspace (theta all): kinecert solve_all "
+               "(existence + uniqueness + completeness) vs codac pave with CtcInverse (outer paving)")
+EXPECTED_COUNT = 2
+CODAC_EPS = (1e-3, 1e-6)
+
+
+def run(reps: int, quick: bool) -> dict:
+    payload = harness.base_payload(NAME, DESCRIPTION, reps, quick)
+    bs = systems.three_rpr()
+    system = systems.kinecert_system(bs)
+    systems.check_consistency(bs, system)
+    domain = Box.from_intervals(systems.RPR_DOMAIN)
+    budget = Budget()
+    payload["settings"].update({
+        "domain": domain.to_text(), "kinecert_call": "solve_all(system, domain, prec=53, budget=Budget())",
+        "budget": {"max_boxes": budget.max_boxes, "seconds": budget.seconds, "min_width": str(budget.min_width)},
+        "codac_call": "pave(x0, CtcInverse(f, [0,0]^4, with_centered_form), eps); contractor construction timed",
+    })
+
+    # kinecert first (alone, for the enclosure width that sets codac's third eps), then all interleaved
+    first = solve_all(system, domain, budget=budget)
+    roots = first.distinct_roots
+    kc_width = max((float(r.enclosure.width()) for r in roots), default=1e-9)
+    available = codac_fk.available()
+    tools = {"kinecert": lambda: solve_all(system, domain, budget=budget)}
+    settings = []
+    if available:
+        function = codac_fk.rpr_function()
+        for p in ([0.5, 0.25, -0.5, 2.0], [3.0, -1.0, 0.75, 0.125]):
+            got = [lo for lo, _ in codac_fk.evaluate(function, p)]
+            want = list(bs.f(np.array(p)))
+            assert all(abs(a - b) <= 1e-9 * (1 + abs(b)) for a, b in zip(got, want)), "codac f differs"
+        settings = [(eps, True) for eps in CODAC_EPS] + [(kc_width, True), (1e-6, False)]
+        for eps, centred in settings:
+            key = f"codac eps={eps:.3g}{'' if centred else ' (no centred form)'}"
+            tools[key] = (lambda e=eps, c=centred: codac_fk.pave(function, systems.RPR_DOMAIN, e, c))
+    times, last = harness.interleaved(tools, reps, warmup=0)
+
+    result = last["kinecert"]
+    kc = {**harness.summary_ms(times["kinecert"]),
+          "seconds_reported": result.seconds, "complete": result.complete, "count": result.count,
+          "expected_count": EXPECTED_COUNT, "reason": result.reason, "boxes_processed": result.boxes,
+          "certified_boxes": len(roots),
+          "root_enclosures": [r.enclosure.to_text() for r in roots],
+          "root_points": [[float(v) for v in r.point] for r in roots],
+          "max_enclosure_width": kc_width,
+          "max_certified_box_width": max((float(r.box.width()) for r in roots), default=None),
+          "undecided_boxes": len(result.undecided),
+          "proves": {"existence": True, "uniqueness": True, "no_other_roots": bool(result.complete)}}
+    payload["cases"].append({"tool": "kinecert", "setting": "solve_all, prec 53", **kc})
+    ok = result.complete and result.count == EXPECTED_COUNT
+    if available:
+        for (eps, centred), key in zip(settings, [k for k in tools if k != "kinecert"]):
+            pr = last[key]
+            meets = all(any(codac_fk.box_meets(b, r.enclosure.lo, r.enclosure.hi) for b in pr.boxes)
+                        for r in roots)
+            ok = ok and meets
+            payload["cases"].append({
+                "tool": "codac", "setting": key, **harness.summary_ms(times[key]), "eps": eps,
+                "centred_form": centred, "boxes": len(pr.boxes), "connected_subsets": len(pr.subsets),
+                "max_box_width": pr.max_box_width, "subset_hulls": pr.subsets,
+                "meets_every_kinecert_enclosure": meets,
+                "proves": {"existence": False, "uniqueness": False, "no_other_roots": True},
+            })
+    else:
+        payload["cases"].append({"tool": "codac", "skipped": "codac is not installed (pip install -e '.[bench]')"})
+    payload["checks_passed"] = bool(ok)
+    payload["kinecert_count"] = result.count
+    payload["kinecert_complete"] = result.complete
+    return payload
+
+
+def table(payload: dict) -> str:
+    headers = ["tool", "setting", "time ms (median)", "boxes processed", "result boxes",
+               "candidates", "max result width", "existence", "uniqueness", "no other roots"]
+    rows = []
+    for c in payload["cases"]:
+        if "skipped" in c:
+            rows.append([c["tool"], c["skipped"]] + [None] * 8)
+            continue
+        p = c["proves"]
+        if c["tool"] == "kinecert":
+            rows.append(["kinecert", c["setting"], c["median_ms"], c["boxes_processed"], c["certified_boxes"],
+                         f"{c['count']} (proven)" if c["count"] is not None else "undecided",
+                         c["max_enclosure_width"], p["existence"], p["uniqueness"], p["no_other_roots"]])
+        else:
+            rows.append(["codac", c["setting"], c["median_ms"], None, c["boxes"],
+                         f"{c['connected_subsets']} subsets", c["max_box_width"], p["existence"],
+                         p["uniqueness"], p["no_other_roots"]])
+    kc = payload["cases"][0]
+    lines = [harness.markdown_table(headers, rows), "",
+             f"- kinecert: count = {kc['count']}, complete = {kc['complete']} "
+             f"(expected count == {EXPECTED_COUNT}, complete == True: "
+             f"{'OK' if kc['complete'] and kc['count'] == EXPECTED_COUNT else 'FAILED'})."]
+    codac_rows = [c for c in payload["cases"] if c["tool"] == "codac" and "skipped" not in c]
+    if codac_rows:
+        fastest = min(codac_rows, key=lambda c: c["median_ms"])
+        lines.append(f"- Goal faster than codac: kinecert {kc['median_ms']:.4g} ms vs codac "
+                     f"{fastest['median_ms']:.4g} ms ({fastest['setting']}) — "
+                     f"{'met' if kc['median_ms'] < fastest['median_ms'] else 'NOT met'} "
+                     f"(ratio kinecert/codac = {kc['median_ms'] / fastest['median_ms']:.3g}).")
+        lines.append("- Every kinecert root enclosure meets a codac box: "
+                     f"{'yes' if all(c['meets_every_kinecert_enclosure'] for c in codac_rows) else 'NO'}.")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=DESCRIPTION)
+    parser.add_argument("--quick", action="store_true", help="2 repetitions (smoke run)")
+    parser.add_argument("--reps", type=int, default=None)
+    parser.add_argument("--out", type=Path, default=None, help="results folder")
+    args = parser.parse_args(argv)
+    reps = args.reps or (2 if args.quick else 7)
+    payload = run(reps, args.quick)
+    out = args.out or (harness.RESULTS / "quick" if args.quick else harness.RESULTS)
+    print(table(payload))
+    print(f"wrote {harness.write_json(NAME, payload, out)}")
+    return 0 if payload["checks_passed"] else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

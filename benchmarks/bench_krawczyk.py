@@ -1,0 +1,244 @@
+"""Benchmark 1: Krawczyk certification time per root, kinecert vs the same algorithm on mpmath.iv vs
+a plain float solve (scipy ``root``/hybr and a numpy Newton), interleaved in one run.
+
+Cases: both 3-RPR forward-kinematics poses (n = 4) and the planted quadratic systems of n = 15 and
+n = 30 unknowns (benchmarks/systems.py). Every tool starts from the same point: the known root
+moved by 1e-8 in every coordinate (seeded signs).
+
+- kinecert: ``certify_root(system, start)`` (Newton polish, midpoint-inverse preconditioner,
+  epsilon-inflation, Krawczyk in Arb balls, tightening; the certificate box is rigorous).
+- mpmath.iv: benchmarks/peers/mpmath_krawczyk.py, the same steps at 53 bits.
+- scipy hybr: ``scipy.optimize.root(f, start, jac=jac, method="hybr", options={"xtol": 1e-14})``
+  with the numpy residual and analytic Jacobian (no guarantee of anything).
+- numpy Newton: x <- x - solve(J(x), F(x)) until the step stops shrinking (no guarantee).
+
+Timings exclude building the systems (every tool gets one warm-up call); kinecert's first call on a
+fresh system ("cold", parsing excluded, compiling its programs included) is reported separately.
+Run ``python benchmarks/bench_krawczyk.py [--quick] [--profile]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import io
+import pstats
+import sys
+import time
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+import scipy.optimize
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import harness  # noqa: E402
+import systems  # noqa: E402
+from peers.mpmath_krawczyk import IntervalSystem, certify_root_iv  # noqa: E402
+
+from kinecert.verify.krawczyk import certify_root  # noqa: E402
+
+NAME = "krawczyk"
+DESCRIPTION = ("Krawczyk certification time per root from a float approximation (perturbed by 1e-8): "
+               "kinecert certify_root vs the same algorithm on mpmath.iv vs scipy hybr / numpy Newton")
+GOAL_MS_N15 = 1.0       # issue 2: <= 1 ms per certified root at n = 15
+GOAL_RATIO_FLOAT = 3.0  # issue 2: certification <= 3x the float solve
+
+
+def scipy_solve(bs: systems.BenchSystem, start):
+    return scipy.optimize.root(bs.f, np.array(start), jac=bs.jac, method="hybr", options={"xtol": 1e-14})
+
+
+def numpy_newton(bs: systems.BenchSystem, start, iterations: int = 30):
+    x = np.array(start, dtype=np.float64)
+    last = np.inf
+    for _ in range(iterations):
+        step = np.linalg.solve(bs.jac(x), bs.f(x))
+        size = float(np.max(np.abs(step)))
+        x = x - step
+        if size <= 1e-15 * (1.0 + float(np.max(np.abs(x)))) or size >= 0.5 * last:
+            break
+        last = size
+    return x
+
+
+def _fraction(v) -> Fraction:
+    """Exact value of an fmpq or an mpf."""
+    if hasattr(v, "as_integer_ratio"):   # mpmath mpf (note: mpf.man_exp drops the sign)
+        return Fraction(*v.as_integer_ratio())
+    return Fraction(int(v.p), int(v.q))
+
+
+def _encloses(lo, hi, point) -> bool:
+    return all(_fraction(a) <= p <= _fraction(b) for a, b, p in zip(lo, hi, point))
+
+
+def kinecert_facts(result, bs, root_index) -> dict:
+    facts = {"certified": bool(result.certified), "prec": result.prec,
+             "reason": result.reason}
+    if result.certified:
+        facts["enclosure_max_width"] = float(result.enclosure.width())
+        facts["box_max_width"] = float(result.box.width())
+        if root_index < len(bs.exact_roots):
+            facts["encloses_exact_root"] = _encloses(result.enclosure.lo, result.enclosure.hi,
+                                                     bs.exact_roots[root_index])
+    return facts
+
+
+def mpmath_facts(result, bs, root_index) -> dict:
+    facts = {"certified": bool(result.certified), "krawczyk_tests": result.tests, "reason": result.reason}
+    if result.certified:
+        facts["enclosure_max_width"] = result.max_width("enclosure")
+        facts["box_max_width"] = result.max_width("box")
+        if root_index < len(bs.exact_roots):
+            lo, hi = zip(*result.enclosure)
+            facts["encloses_exact_root"] = _encloses(lo, hi, bs.exact_roots[root_index])
+    return facts
+
+
+def measure_case(bs: systems.BenchSystem, root_index: int, reps: int, with_mpmath: bool = True,
+                 with_newton: bool = True) -> dict:
+    """Time every tool on one root of one system (interleaved); return the case record."""
+    system = systems.kinecert_system(bs)
+    systems.check_consistency(bs, system)
+    start = bs.start(root_index)
+    # cold: a freshly parsed system (its programs are compiled on the first call)
+    fresh = systems.kinecert_system(bs)
+    t0 = time.perf_counter()
+    certify_root(fresh, start)
+    cold_ms = (time.perf_counter() - t0) * 1e3
+    tools = {"kinecert": lambda: certify_root(system, start),
+             "scipy_hybr": lambda: scipy_solve(bs, start)}
+    if with_newton:
+        tools["numpy_newton"] = lambda: numpy_newton(bs, start)
+    if with_mpmath:
+        isys = IntervalSystem(bs.polys)
+        tools["mpmath_iv"] = lambda: certify_root_iv(isys, start)
+    times, last = harness.interleaved(tools, reps)
+    record = {"system": bs.name, "n": bs.n, "root": root_index, "fingerprint": bs.fingerprint(),
+              "start": list(start), "meta": bs.meta, "tools": {}}
+    record["tools"]["kinecert"] = {**harness.summary_ms(times["kinecert"]), "cold_ms": cold_ms,
+                                   **kinecert_facts(last["kinecert"], bs, root_index)}
+    sol = last["scipy_hybr"]
+    record["tools"]["scipy_hybr"] = {**harness.summary_ms(times["scipy_hybr"]),
+                                     "success": bool(sol.success), "nfev": int(sol.nfev),
+                                     "max_residual": float(np.max(np.abs(bs.f(sol.x))))}
+    if with_newton:
+        x = last["numpy_newton"]
+        record["tools"]["numpy_newton"] = {**harness.summary_ms(times["numpy_newton"]),
+                                           "max_residual": float(np.max(np.abs(bs.f(x))))}
+    if with_mpmath:
+        record["tools"]["mpmath_iv"] = {**harness.summary_ms(times["mpmath_iv"]),
+                                        **mpmath_facts(last["mpmath_iv"], bs, root_index)}
+    med = {k: v["median_ms"] for k, v in record["tools"].items()}
+    record["ratios"] = {
+        "kinecert/scipy_hybr": harness.ratio(med["kinecert"], med["scipy_hybr"]),
+        "kinecert/numpy_newton": harness.ratio(med["kinecert"], med.get("numpy_newton")),
+        "mpmath_iv/kinecert": harness.ratio(med.get("mpmath_iv"), med["kinecert"]),
+    }
+    return record
+
+
+def goals(cases: list[dict]) -> dict:
+    """The issue's two goals, evaluated on the n = 15 case (and the ratio goal on every case)."""
+    out = {}
+    n15 = [c for c in cases if c["n"] == 15]
+    if n15:
+        ms = n15[0]["tools"]["kinecert"]["median_ms"]
+        out["per_root_ms_at_n15"] = {"goal_ms": GOAL_MS_N15, "measured_ms": ms, "met": ms <= GOAL_MS_N15}
+    worst = max(c["ratios"]["kinecert/scipy_hybr"] for c in cases)
+    out["certification_over_float_solve"] = {
+        "goal_ratio": GOAL_RATIO_FLOAT, "float_solve": "scipy hybr",
+        "worst_ratio": worst, "met_on_every_case": worst <= GOAL_RATIO_FLOAT,
+        "per_case": {f"{c['system']} root {c['root']}": c["ratios"]["kinecert/scipy_hybr"] for c in cases},
+    }
+    return out
+
+
+def cases_to_run():
+    rpr = systems.three_rpr()
+    return [(rpr, 0), (rpr, 1), (systems.planted_quadratic(15), 0), (systems.planted_quadratic(30), 0)]
+
+
+def run(reps: int, quick: bool) -> dict:
+    payload = harness.base_payload(NAME, DESCRIPTION, reps, quick)
+    payload["settings"].update({"start": "known root + 1e-8 per coordinate (seeded signs)",
+                                "scipy_options": {"method": "hybr", "xtol": 1e-14},
+                                "kinecert_call": "certify_root(system, start) (prec=53, default max_prec)"})
+    for bs, k in cases_to_run():
+        payload["cases"].append(measure_case(bs, k, reps))
+    payload["goals"] = goals(payload["cases"])
+    payload["checks_passed"] = all(
+        c["tools"]["kinecert"]["certified"] and c["tools"]["kinecert"].get("encloses_exact_root", True)
+        and c["tools"]["mpmath_iv"]["certified"] and c["tools"]["mpmath_iv"].get("encloses_exact_root", True)
+        for c in payload["cases"])
+    return payload
+
+
+def table(payload: dict) -> str:
+    headers = ["system", "n", "root", "kinecert ms", "mpmath.iv ms", "scipy hybr ms", "numpy Newton ms",
+               "kinecert / scipy", "kinecert / Newton", "mpmath / kinecert", "certified (kc, mp)",
+               "enclosure width (kc, mp)"]
+    rows = []
+    for c in payload["cases"]:
+        t = c["tools"]
+        kc, mp = t["kinecert"], t["mpmath_iv"]
+        rows.append([c["system"], c["n"], c["root"], kc["median_ms"], mp["median_ms"],
+                     t["scipy_hybr"]["median_ms"], t["numpy_newton"]["median_ms"],
+                     c["ratios"]["kinecert/scipy_hybr"], c["ratios"]["kinecert/numpy_newton"],
+                     c["ratios"]["mpmath_iv/kinecert"],
+                     f"{harness.fmt(kc['certified'])}, {harness.fmt(mp['certified'])}",
+                     f"{harness.fmt(kc.get('enclosure_max_width'))}, {harness.fmt(mp.get('enclosure_max_width'))}"])
+    text = harness.markdown_table(headers, rows)
+    g = payload["goals"]
+    lines = [text, ""]
+    if "per_root_ms_at_n15" in g:
+        p = g["per_root_ms_at_n15"]
+        lines.append(f"- Goal <= {p['goal_ms']:g} ms per certified root at n = 15: measured "
+                     f"{p['measured_ms']:.3g} ms — {'met' if p['met'] else 'NOT met'}.")
+    r = g["certification_over_float_solve"]
+    lines.append(f"- Goal certification <= {r['goal_ratio']:g}x the float solve (scipy hybr): worst ratio "
+                 f"{r['worst_ratio']:.3g}x — {'met' if r['met_on_every_case'] else 'NOT met'}.")
+    return "\n".join(lines)
+
+
+def profile_certify(n: int = 15, calls: int = 20, top: int = 14) -> str:
+    """A cProfile summary of kinecert's certify_root on the planted system of ``n`` unknowns."""
+    bs = systems.planted_quadratic(n)
+    system = systems.kinecert_system(bs)
+    start = bs.start(0)
+    certify_root(system, start)  # warm-up
+    prof = cProfile.Profile()
+    prof.enable()
+    for _ in range(calls):
+        certify_root(system, start)
+    prof.disable()
+    out = io.StringIO()
+    stats = pstats.Stats(prof, stream=out)
+    stats.sort_stats("tottime").print_stats(top)
+    stats.sort_stats("cumulative").print_stats(r"verify[/\\]", top)
+    return f"cProfile of {calls} calls of certify_root, planted quadratic n={n}\n" + out.getvalue()
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=DESCRIPTION)
+    parser.add_argument("--quick", action="store_true", help="2 repetitions (smoke run)")
+    parser.add_argument("--reps", type=int, default=None)
+    parser.add_argument("--out", type=Path, default=None, help="results folder")
+    parser.add_argument("--profile", action="store_true", help="also print a cProfile of certify_root at n=15")
+    args = parser.parse_args(argv)
+    reps = args.reps or (2 if args.quick else 15)
+    payload = run(reps, args.quick)
+    if args.profile:
+        text = profile_certify()
+        payload["profile_certify_n15"] = text.splitlines()
+        print(text)
+    out = args.out or (harness.RESULTS / "quick" if args.quick else harness.RESULTS)
+    print(table(payload))
+    print(f"wrote {harness.write_json(NAME, payload, out)}")
+    return 0 if payload["checks_passed"] else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,87 @@
+"""Benchmark 3: how certification time per root grows with the number of unknowns, kinecert
+``certify_root`` vs a plain float solve (scipy hybr, numpy Newton), interleaved in one run.
+
+Systems: the planted quadratic family of benchmarks/systems.py at n = 5, 10, 15, 20, 30 (seed 2024),
+each started from its planted root moved by 1e-8 per coordinate. The growth exponent k in
+time ~ n^k is a least-squares fit of log(median time) on log n over all five sizes (a summary,
+not a model: fixed costs dominate at small n). Run ``python benchmarks/bench_scaling.py [--quick]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import bench_krawczyk  # noqa: E402
+import harness  # noqa: E402
+import systems  # noqa: E402
+
+NAME = "scaling"
+DESCRIPTION = ("Certification time per root vs number of unknowns (planted quadratic systems): "
+               "kinecert certify_root vs scipy hybr / numpy Newton")
+SIZES = (5, 10, 15, 20, 30)
+TOOLS = ("kinecert", "scipy_hybr", "numpy_newton")
+
+
+def fit_exponent(ns, ms) -> float | None:
+    pts = [(math.log(n), math.log(t)) for n, t in zip(ns, ms) if t and t > 0]
+    if len(pts) < 2:
+        return None
+    mx = sum(p[0] for p in pts) / len(pts)
+    my = sum(p[1] for p in pts) / len(pts)
+    sxx = sum((p[0] - mx) ** 2 for p in pts)
+    return sum((p[0] - mx) * (p[1] - my) for p in pts) / sxx if sxx else None
+
+
+def run(reps: int, quick: bool) -> dict:
+    payload = harness.base_payload(NAME, DESCRIPTION, reps, quick)
+    payload["settings"].update({"sizes": list(SIZES), "seed": 2024,
+                                "start": "planted root + 1e-8 per coordinate (seeded signs)"})
+    for n in SIZES:
+        case = bench_krawczyk.measure_case(systems.planted_quadratic(n), 0, reps, with_mpmath=False)
+        payload["cases"].append(case)
+    payload["growth_exponent"] = {
+        tool: fit_exponent([c["n"] for c in payload["cases"]], [c["tools"][tool]["median_ms"] for c in payload["cases"]])
+        for tool in TOOLS}
+    payload["checks_passed"] = all(c["tools"]["kinecert"]["certified"]
+                                   and c["tools"]["kinecert"].get("encloses_exact_root", True)
+                                   for c in payload["cases"])
+    return payload
+
+
+def table(payload: dict) -> str:
+    headers = ["n", "kinecert ms", "kinecert cold ms", "scipy hybr ms", "numpy Newton ms",
+               "kinecert / scipy", "kinecert / Newton", "certified", "enclosure width"]
+    rows = []
+    for c in payload["cases"]:
+        t = c["tools"]
+        kc = t["kinecert"]
+        rows.append([c["n"], kc["median_ms"], kc["cold_ms"], t["scipy_hybr"]["median_ms"],
+                     t["numpy_newton"]["median_ms"], c["ratios"]["kinecert/scipy_hybr"],
+                     c["ratios"]["kinecert/numpy_newton"], kc["certified"], kc.get("enclosure_max_width")])
+    g = payload["growth_exponent"]
+    fit = ", ".join(f"{tool} n^{harness.fmt(g[tool])}" for tool in TOOLS)
+    return harness.markdown_table(headers, rows) + f"\n\n- Fitted growth of the median time over n = " \
+        f"{', '.join(str(n) for n in SIZES)}: {fit}."
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=DESCRIPTION)
+    parser.add_argument("--quick", action="store_true", help="2 repetitions (smoke run)")
+    parser.add_argument("--reps", type=int, default=None)
+    parser.add_argument("--out", type=Path, default=None, help="results folder")
+    args = parser.parse_args(argv)
+    reps = args.reps or (2 if args.quick else 15)
+    payload = run(reps, args.quick)
+    out = args.out or (harness.RESULTS / "quick" if args.quick else harness.RESULTS)
+    print(table(payload))
+    print(f"wrote {harness.write_json(NAME, payload, out)}")
+    return 0 if payload["checks_passed"] else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

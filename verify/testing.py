@@ -1,0 +1,362 @@
+"""Assertion helpers for test suites: containment, tightness and strict brackets of enclosures, and
+independent checks (200-digit Newton with mpmath) of certified roots, branches and root counts.
+
+Each helper raises ``AssertionError`` with a message that repeats the values involved, so a failing
+property shows what was enclosed, by what, and by how much it missed. Comparisons are exact: enclosure
+endpoints are read as rationals (an Arb ball as mid -+ rad, an ``mpmath.mpf`` as its binary value),
+and an exact value may be irrational (a :class:`~kinecert.verify.numbers.Surd`, or a string of the
+number grammar such as ``"sqrt(2)/2"``), compared exactly.
+
+Enclosures accepted: an ``arb`` ball; a pair ``(lo, hi)`` of exact numbers; an ``mpmath`` interval
+(``iv.mpf``); a :class:`~kinecert.verify.box.Box`; a sequence of scalar enclosures (a vector); anything
+with an ``enclosure`` attribute holding one of these (``RootResult``, ``CertifiedRoot``).
+Exact values accepted: int, ``Fraction``, ``fmpq``, ``fmpz``, ``Decimal``, finite ``mpmath.mpf``,
+``Surd``, a grammar string; a tuple or list of them for a box or vector. Python floats are refused:
+say ``Fraction(0.1)`` (the binary value) or ``Fraction("0.1")`` (one tenth), whichever you mean.
+
+The root checks are independent of the code under test: they re-evaluate the exact polynomials in
+mpmath at ``digits`` decimal digits (a private context; the global ``mpmath.mp`` is untouched).
+"""
+
+from __future__ import annotations
+
+import decimal
+import math
+from fractions import Fraction
+from typing import Any, Sequence
+
+import mpmath
+from flint import arb, fmpq, fmpz
+
+from .arbfun import arb_endpoints
+from .box import Box
+from .numbers import Surd, parse_number
+from .polynomial import PolySystem
+
+__all__ = [
+    "assert_encloses",
+    "assert_tight",
+    "assert_brackets",
+    "assert_certified_root",
+    "assert_certified_branch",
+    "assert_all_roots",
+    "newton_refine",
+]
+
+_Interval = tuple  # (lo, hi) of fmpq, or None for an unbounded end
+
+
+# reading values ----------------------------------------------------------------------------------
+def _mpf_to_fmpq(x) -> fmpq:
+    if not mpmath.isfinite(x):
+        raise AssertionError(f"not a finite number: {x!r}")
+    man, exp = x.man_exp
+    man = int(man)
+    return fmpq(man) * fmpq(2) ** exp if exp >= 0 else fmpq(man, 2 ** (-exp))
+
+
+def _exact(value: Any, what: str = "exact value"):
+    """An exact fmpq or Surd for ``value``; TypeError for floats and unknown types."""
+    if isinstance(value, bool):
+        raise TypeError(f"{what}: a boolean is not a number: {value!r}")
+    if isinstance(value, fmpq):
+        return value
+    if isinstance(value, int):
+        return fmpq(value)
+    if isinstance(value, fmpz):
+        return fmpq(int(value))
+    if isinstance(value, Fraction):
+        return fmpq(value.numerator, value.denominator)
+    if isinstance(value, decimal.Decimal):
+        if not value.is_finite():
+            raise AssertionError(f"{what} is not finite: {value!r}")
+        q = Fraction(value)
+        return fmpq(q.numerator, q.denominator)
+    if isinstance(value, mpmath.mpf):
+        return _mpf_to_fmpq(value)
+    if isinstance(value, Surd):
+        return value.as_fmpq() if value.is_rational() else value
+    if isinstance(value, str):
+        return _exact(parse_number(value, what))
+    if isinstance(value, float):
+        raise TypeError(f"{what}: refusing the float {value!r}: pass Fraction({value!r}) for its binary "
+                        f"value or Fraction({str(value)!r}) for the decimal, whichever you mean")
+    raise TypeError(f"{what}: cannot read {value!r} ({type(value).__name__}) as an exact number")
+
+
+def _is_scalar_enclosure(obj: Any) -> bool:
+    if isinstance(obj, (arb, mpmath.ctx_iv.ivmpf)):
+        return True
+    return (isinstance(obj, tuple) and len(obj) == 2
+            and not any(isinstance(v, (arb, tuple, list, Box)) for v in obj))
+
+
+def _interval(obj: Any) -> tuple:
+    """(lo, hi) exact endpoints of a scalar enclosure; an end is None when unbounded."""
+    if isinstance(obj, arb):
+        if not obj.is_finite():  # NaN midpoint or infinite radius
+            return None, None
+        return arb_endpoints(obj)
+    if isinstance(obj, mpmath.ctx_iv.ivmpf):
+        a, b = (mpmath.mp.make_mpf(raw) for raw in obj._mpi_)
+        return (_mpf_to_fmpq(a) if mpmath.isfinite(a) else None,
+                _mpf_to_fmpq(b) if mpmath.isfinite(b) else None)
+    if isinstance(obj, (tuple, list)) and len(obj) == 2:
+        lo, hi = _exact(obj[0], "lower end"), _exact(obj[1], "upper end")
+        if lo > hi:
+            raise AssertionError(f"not an interval: lower end {obj[0]} > upper end {obj[1]}")
+        return lo, hi
+    raise TypeError(f"cannot read {obj!r} ({type(obj).__name__}) as an enclosure")
+
+
+def _components(enclosure: Any) -> tuple[list[tuple], str]:
+    """The enclosure as a list of scalar intervals, and its description for messages."""
+    if hasattr(enclosure, "enclosure") and not isinstance(enclosure, (arb, Box, tuple, list)):
+        inner = enclosure.enclosure
+        if inner is None:
+            raise AssertionError(f"{type(enclosure).__name__} has no enclosure "
+                                 f"(status {getattr(enclosure, 'status', '?')}, reason {getattr(enclosure, 'reason', None)!r})")
+        return _components(inner)
+    if isinstance(enclosure, Box):
+        return list(enclosure.intervals()), f"box {enclosure}"
+    if _is_scalar_enclosure(enclosure):
+        return [_interval(enclosure)], f"enclosure {_show(enclosure)}"
+    if isinstance(enclosure, (list, tuple)):
+        return [_interval(e) for e in enclosure], f"enclosure [{', '.join(_show(e) for e in enclosure)}]"
+    raise TypeError(f"cannot read {enclosure!r} ({type(enclosure).__name__}) as an enclosure")
+
+
+def _show(obj: Any) -> str:
+    if isinstance(obj, (tuple, list)) and len(obj) == 2 and not isinstance(obj[0], arb):
+        return f"[{obj[0]}, {obj[1]}]"
+    return str(obj)
+
+
+def _values(exact_value: Any, n: int) -> list:
+    if isinstance(exact_value, (tuple, list)):
+        if len(exact_value) != n:
+            raise AssertionError(f"{len(exact_value)} values {exact_value!r} for an enclosure of {n} components")
+        return [_exact(v) for v in exact_value]
+    if n != 1:
+        raise AssertionError(f"a single value {exact_value!r} for an enclosure of {n} components")
+    return [_exact(exact_value)]
+
+
+def _approx(q) -> str:
+    try:
+        return f"{float(q):.17g}"
+    except (OverflowError, TypeError, ValueError):
+        return str(q)
+
+
+# the assertions ----------------------------------------------------------------------------------
+def assert_encloses(enclosure: Any, exact_value: Any, *, allow_infinite: bool = False) -> None:
+    """Assert that ``enclosure`` contains ``exact_value`` (closed containment, decided exactly).
+
+    A non-finite enclosure fails unless ``allow_infinite`` (it is true but says nothing).
+    """
+    comps, desc = _components(enclosure)
+    values = _values(exact_value, len(comps))
+    for i, ((lo, hi), v) in enumerate(zip(comps, values)):
+        where = f" in component {i}" if len(comps) > 1 else ""
+        if lo is None or hi is None:
+            if allow_infinite:
+                if (lo is None or lo <= v) and (hi is None or v <= hi):
+                    continue
+            else:
+                raise AssertionError(f"{desc} is not finite{where} (pass allow_infinite=True to accept that)")
+        if not (lo <= v <= hi):
+            side = f"below the lower end {lo} (~{_approx(lo)})" if v < lo else f"above the upper end {hi} (~{_approx(hi)})"
+            raise AssertionError(f"{desc} does not enclose {v} (~{_approx(v)}){where}: the value is {side}")
+
+
+def assert_tight(enclosure: Any, max_width: Any) -> None:
+    """Assert that every component of ``enclosure`` has width hi - lo <= ``max_width`` (exact comparison;
+    ``max_width`` may be a float, read as its binary value)."""
+    bound = fmpq(Fraction(max_width).numerator, Fraction(max_width).denominator) \
+        if isinstance(max_width, float) and math.isfinite(max_width) else _exact(max_width, "max_width")
+    comps, desc = _components(enclosure)
+    for i, (lo, hi) in enumerate(comps):
+        where = f" in component {i}" if len(comps) > 1 else ""
+        if lo is None or hi is None:
+            raise AssertionError(f"{desc} is not finite{where}: no width bound holds (wanted <= {max_width})")
+        width = hi - lo
+        if width > bound:
+            raise AssertionError(f"{desc} is too wide{where}: width {_approx(width)} > max_width {max_width}")
+
+
+def assert_brackets(enclosure: Any, reference_lo: Any, reference_hi: Any = None) -> None:
+    """Assert lo < reference_lo <= reference_hi < hi: the enclosure STRICTLY brackets a (narrower,
+    higher-precision) reference interval that is known to contain the true value.
+
+    Strictness is the point: an enclosure endpoint inside the reference interval could be wrong and
+    go unnoticed. ``reference_lo`` may also be a whole reference interval (arb, ``iv.mpf`` or pair) with
+    ``reference_hi`` omitted; for boxes pass tuples. For an exactly known value use assert_encloses.
+    """
+    comps, desc = _components(enclosure)
+    if reference_hi is None:
+        refs, _ = _components(reference_lo)
+    else:
+        los = reference_lo if isinstance(reference_lo, (tuple, list)) and len(comps) > 1 else [reference_lo]
+        his = reference_hi if isinstance(reference_hi, (tuple, list)) and len(comps) > 1 else [reference_hi]
+        refs = [(_exact(a, "reference_lo"), _exact(b, "reference_hi")) for a, b in zip(los, his)]
+    if len(refs) != len(comps):
+        raise AssertionError(f"a reference of {len(refs)} components for {desc} of {len(comps)}")
+    for i, ((lo, hi), (rlo, rhi)) in enumerate(zip(comps, refs)):
+        where = f" in component {i}" if len(comps) > 1 else ""
+        if rlo is None or rhi is None or rlo > rhi:
+            raise AssertionError(f"the reference [{rlo}, {rhi}]{where} is not a finite interval")
+        if lo is None or hi is None:
+            raise AssertionError(f"{desc} is not finite{where}")
+        if not lo < rlo:
+            raise AssertionError(f"{desc} does not strictly bracket the reference [{_approx(rlo)}, {_approx(rhi)}]"
+                                 f"{where}: lower end {lo} (~{_approx(lo)}) >= reference lower end {rlo}")
+        if not rhi < hi:
+            raise AssertionError(f"{desc} does not strictly bracket the reference [{_approx(rlo)}, {_approx(rhi)}]"
+                                 f"{where}: upper end {hi} (~{_approx(hi)}) <= reference upper end {rhi}")
+
+
+# independent Newton in mpmath --------------------------------------------------------------------
+def _mp_context(digits: int) -> mpmath.ctx_mp.MPContext:
+    ctx = mpmath.MPContext()
+    ctx.dps = digits
+    return ctx
+
+
+def _mp_programs(system: PolySystem, ctx):
+    def compile_(poly):
+        return [(tuple(int(e) for e in exps), ctx.mpf(int(c.p)) / int(c.q)) for exps, c in poly.terms()]
+
+    f = [compile_(eq) for eq in system.equations]
+    j = [[compile_(d) for d in row] for row in system.jacobian]
+    return f, j
+
+
+def _mp_eval(terms, values, ctx):
+    total = ctx.mpf(0)
+    for exps, c in terms:
+        t = c
+        for x, e in zip(values, exps):
+            if e:
+                t *= x ** e
+        total += t
+    return total
+
+
+def newton_refine(system: PolySystem, start: Sequence, params: Sequence = (), digits: int = 200,
+                  iterations: int = 100):
+    """Newton's method for the square ``system`` in mpmath at ``digits`` digits from the exact ``start``.
+
+    Returns (point as mpf list, max |F_i| there, converged). A test oracle, not a proof: it is independent
+    of kinecert's evaluators (it reads the exact polynomial terms directly).
+    """
+    ctx = _mp_context(digits)
+    f, j = _mp_programs(system, ctx)
+    n = system.nvars
+    x = [ctx.mpf(int(q.p)) / int(q.q) for q in (_exact(v, "start") for v in start)]
+    p = [ctx.mpf(int(q.p)) / int(q.q) for q in (_exact(v, "params") for v in params)]
+    tol = ctx.mpf(10) ** (-(digits - 8))
+    converged = False
+    for _ in range(iterations):
+        vals = x + p
+        fx = ctx.matrix([_mp_eval(t, vals, ctx) for t in f])
+        jx = ctx.matrix([[_mp_eval(t, vals, ctx) for t in row] for row in j])
+        try:
+            step = ctx.lu_solve(jx, fx)
+        except ZeroDivisionError:
+            break
+        x = [x[i] - step[i] for i in range(n)]
+        if not all(ctx.isfinite(v) for v in x):
+            break
+        size = max(abs(step[i]) for i in range(n))
+        if size <= tol * (1 + max(abs(v) for v in x)):
+            converged = True
+            break
+    vals = x + p
+    residual = max(abs(_mp_eval(t, vals, ctx)) for t in f)
+    return x, residual, converged
+
+
+def assert_certified_root(system: PolySystem, result: Any, digits: int = 200, residual=None,
+                          params: Sequence | None = None) -> None:
+    """Assert that a certified root result really holds a root: Newton at ``digits`` digits (mpmath)
+    from the midpoint of its box converges to a point inside the box (and inside its enclosure, up to
+    the Newton point's own error), with residual max |F_i| < ``residual`` (default 10**-(3*digits/4)).
+
+    ``result``: a RootResult (must be CERTIFIED), a CertifiedRoot, or a Box. Parameters are fixed at the
+    midpoint of ``result.parameters`` unless ``params`` gives them.
+    """
+    status = getattr(result, "status", None)
+    if status is not None and getattr(status, "value", status) != "CERTIFIED":
+        raise AssertionError(f"not a certified root: status {status}, reason {getattr(result, 'reason', None)!r}")
+    box = result if isinstance(result, Box) else result.box
+    enclosure = None if isinstance(result, Box) else getattr(result, "enclosure", None)
+    if params is None:
+        pbox = getattr(result, "parameters", None)
+        params = list(pbox.midpoint()) if pbox is not None and pbox.dim else []
+    prec = getattr(result, "prec", 0) or 0
+    digits = max(digits, int(prec * 0.302) + 40)  # beyond the result's own precision
+    bound = mpmath.mpf(10) ** (-(3 * digits // 4)) if residual is None else mpmath.mpf(residual)
+    x, res, converged = newton_refine(system, box.midpoint(), params, digits)
+    if not converged:
+        raise AssertionError(f"Newton at {digits} digits from the midpoint of {box} did not converge "
+                             f"(last point {[mpmath.nstr(v, 20) for v in x]}, residual {mpmath.nstr(res, 5)})")
+    point = [_mpf_to_fmpq(mpmath.mpf(v)) for v in x]
+    if not box.contains_point(point):
+        raise AssertionError(f"Newton at {digits} digits converged to {[mpmath.nstr(v, 30) for v in x]}, "
+                             f"outside the certified box {box}")
+    if not res < bound:
+        raise AssertionError(f"residual {mpmath.nstr(res, 5)} at the Newton point {[mpmath.nstr(v, 30) for v in x]}"
+                             f" is not below {mpmath.nstr(bound, 5)}")
+    if enclosure is not None:
+        slack = fmpq(1, 10 ** (digits - 12))
+        for i, (a, b) in enumerate(enclosure.intervals()):
+            s = slack * (1 + abs(point[i]))
+            if not a - s <= point[i] <= b + s:
+                raise AssertionError(f"the root {mpmath.nstr(x[i], 40)} (component {i}) lies outside the "
+                                     f"enclosure [{a}, {b}] of the certified box {box}")
+
+
+def assert_certified_branch(system: PolySystem, branch: Any, samples: int = 3, digits: int = 100) -> None:
+    """Assert that every piece of a certified branch holds a root for sampled t: at t_lo, t_hi and
+    ``samples`` interior values, Newton (mpmath, ``digits`` digits) from the piece's box midpoint
+    converges inside the box. Consecutive pieces must tile the covered range without gaps."""
+    pieces = list(branch.pieces)
+    previous_hi = None
+    for k, piece in enumerate(pieces):
+        if previous_hi is not None and piece.t_lo != previous_hi:
+            raise AssertionError(f"piece {k} starts at t = {piece.t_lo}, the previous one ends at {previous_hi}")
+        previous_hi = piece.t_hi
+        ts = [piece.t_lo, piece.t_hi] + [piece.t_lo + (piece.t_hi - piece.t_lo) * fmpq(i + 1, samples + 1)
+                                         for i in range(samples)]
+        for t in ts:
+            x, res, converged = newton_refine(system, piece.box.midpoint(), [t], digits)
+            shown = [mpmath.nstr(v, 20) for v in x]
+            if not converged:
+                raise AssertionError(f"piece {k} over [{piece.t_lo}, {piece.t_hi}]: at t = {t} Newton from the box "
+                                     f"midpoint did not converge (ended at {shown})")
+            if not piece.box.contains_point([_mpf_to_fmpq(mpmath.mpf(v)) for v in x]):
+                raise AssertionError(f"piece {k} over [{piece.t_lo}, {piece.t_hi}]: at t = {t} Newton converged "
+                                     f"to {shown}, outside the piece's box {piece.box}")
+
+
+def assert_all_roots(result: Any, roots: Sequence[Sequence]) -> None:
+    """Assert that a complete solve_all result found exactly ``roots`` (exact points) and nothing else:
+    the search is complete, ``count == len(roots)``, and every distinct root's enclosure holds exactly
+    one of ``roots`` (so each root is enclosed by exactly one certified root)."""
+    if not result.complete:
+        raise AssertionError(f"the search is not complete: {result.reason} ({len(result.undecided)} undecided "
+                             f"boxes, {result.boxes} boxes processed)")
+    distinct = result.distinct_roots
+    if result.count != len(roots):
+        raise AssertionError(f"count {result.count} != {len(roots)} known roots {[tuple(map(str, r)) for r in roots]}; "
+                             f"enclosures found: {[str(r.enclosure) for r in distinct]}")
+    used = set()
+    for k, cert in enumerate(distinct):
+        held = [i for i, r in enumerate(roots) if cert.enclosure.contains_point(list(r))]
+        if len(held) != 1:
+            raise AssertionError(f"certified root {k} with enclosure {cert.enclosure} holds {len(held)} of the known "
+                                 f"roots {[tuple(map(str, roots[i])) for i in held]}, expected exactly one")
+        if held[0] in used:
+            raise AssertionError(f"the known root {tuple(map(str, roots[held[0]]))} is enclosed twice")
+        used.add(held[0])
