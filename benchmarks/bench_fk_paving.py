@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -100,6 +101,22 @@ def run(reps: int, quick: bool) -> dict:
             })
     else:
         payload["cases"].append({"tool": "codac", "skipped": "codac is not installed (pip install -e '.[bench]')"})
+    payload["rounding"] = {
+        "mode_for_kinecert": harness.rounding_mode_name(),
+        "codac_import_changed_mode": codac_fk.IMPORT_CHANGED_MODE,
+        "codac_mode_fegetround": codac_fk.CODAC_MODE,
+        "note": "codac runs under the mode it sets on import; everything else under the caller's mode",
+    }
+    if available and codac_fk.IMPORT_CHANGED_MODE:
+        # diagnostic: what a process that merely imports codac does to kinecert's search
+        with codac_fk.codac_rounding():
+            mode = harness.rounding_mode_name()
+            t0 = time.perf_counter()
+            under = solve_all(system, domain, budget=budget)
+            seconds = time.perf_counter() - t0
+        payload["diagnostic_kinecert_under_codac_rounding"] = {
+            "rounding_mode": mode, "ms": seconds * 1e3, "complete": under.complete, "count": under.count,
+            "reason": under.reason, "boxes_processed": under.boxes, "undecided_boxes": len(under.undecided)}
     payload["checks_passed"] = bool(ok)
     payload["kinecert_count"] = result.count
     payload["kinecert_complete"] = result.complete
@@ -137,6 +154,12 @@ def table(payload: dict) -> str:
                      f"(ratio kinecert/codac = {kc['median_ms'] / fastest['median_ms']:.3g}).")
         lines.append("- Every kinecert root enclosure meets a codac box: "
                      f"{'yes' if all(c['meets_every_kinecert_enclosure'] for c in codac_rows) else 'NO'}.")
+    diag = payload.get("diagnostic_kinecert_under_codac_rounding")
+    if diag:
+        lines.append(f"- Caution: `import codac` switches the process to {diag['rounding_mode']} rounding; "
+                     f"codac ran under it, kinecert under {payload['rounding']['mode_for_kinecert']}. "
+                     f"kinecert solve_all run once under {diag['rounding_mode']} rounding: complete = "
+                     f"{diag['complete']}, count = {diag['count']} ({diag['reason'] or 'no reason'}).")
     return "\n".join(lines)
 
 

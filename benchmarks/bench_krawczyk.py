@@ -228,7 +228,7 @@ def main(argv=None) -> int:
     parser.add_argument("--out", type=Path, default=None, help="results folder")
     parser.add_argument("--profile", action="store_true", help="also print a cProfile of certify_root at n=15")
     args = parser.parse_args(argv)
-    reps = args.reps or (2 if args.quick else 15)
+    reps = args.reps or (2 if args.quick else 21)
     payload = run(reps, args.quick)
     if args.profile:
         text = profile_certify()

@@ -75,7 +75,7 @@ def main(argv=None) -> int:
     parser.add_argument("--reps", type=int, default=None)
     parser.add_argument("--out", type=Path, default=None, help="results folder")
     args = parser.parse_args(argv)
-    reps = args.reps or (2 if args.quick else 15)
+    reps = args.reps or (2 if args.quick else 21)
     payload = run(reps, args.quick)
     out = args.out or (harness.RESULTS / "quick" if args.quick else harness.RESULTS)
     print(table(payload))

@@ -25,9 +25,9 @@ import bench_scaling  # noqa: E402
 import harness  # noqa: E402
 
 BENCHMARKS = (
-    (bench_krawczyk, "Krawczyk certification per root", 15),
+    (bench_krawczyk, "Krawczyk certification per root", 21),
     (bench_fk_paving, "All 3-RPR forward-kinematics poses (branch-and-prune vs codac)", 7),
-    (bench_scaling, "Scaling with the number of unknowns", 15),
+    (bench_scaling, "Scaling with the number of unknowns", 21),
 )
 QUICK_REPS = 2
 

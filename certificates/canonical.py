@@ -282,18 +282,11 @@ def parse_polynomial(text: str, variables, *, max_terms: int | None = None,
         rough = text.count("+") + text.count("-") + 1
         if rough > max_terms:
             raise TooLarge("polynomial terms", rough, max_terms)
-    body = text
-    signs = []
-    if body.startswith("-"):
-        body = body[1:]
-        first_sign = -1
-    else:
-        first_sign = 1
-    pieces = _BINARY_OP_RE.split(body)
+    first_sign = -1 if text.startswith("-") else 1
+    pieces = _BINARY_OP_RE.split(text[1:] if first_sign < 0 else text)
     # pieces = [term, op, term, op, ..., term]
-    signs.append(first_sign)
     terms_text = pieces[0::2]
-    signs.extend(-1 if op == "-" else 1 for op in pieces[1::2])
+    signs = [first_sign] + [-1 if op == "-" else 1 for op in pieces[1::2]]
     result: dict = {}
     for sign, term in zip(signs, terms_text):
         exps, coef = _parse_term(term, index, nvars, text, max_digits, max_degree)

@@ -4,10 +4,13 @@ What it trusts, and nothing else:
 
 * Python's ``json`` parser and ``hashlib.sha256``, and ``fractions.Fraction`` (exact rational
   arithmetic and comparisons);
-* mpmath's interval context (``mpmath.ctx_iv``) for ``+ - * /`` of intervals with outward rounding
-  at the certificate's precision, and the exact dyadic representation of its endpoints
-  (read back exactly as Fractions for every comparison). Square roots and transcendental
-  functions are not used; integer powers are products of endpoint intervals;
+* mpmath's interval context (``mpmath.ctx_iv``, a private instance per document, so no global
+  precision is touched) for ``+ - * /`` of intervals with outward rounding at the certificate's
+  ``prec``, its outward conversion of Python ints, and the exact dyadic representation of its
+  endpoints (read back exactly as Fractions for every comparison; ``libmp.mpf_neg`` negates an
+  endpoint exactly). A rational p/q enters as ``mpf(p) / mpf(q)``, never through a float.
+  Square roots and transcendental functions are not used; an integer power is a product of
+  endpoint intervals (x**e is monotone in x, or in |x| for even e);
 * ``kinecert.certificates.canonical`` (standard library only) for canonical bytes and for parsing
   rationals and polynomial text.
 
@@ -22,8 +25,9 @@ What a valid certificate proves, per kind (F = ``problem.equations``, J = its Ja
 * ``krawczyk``: K = y - Y F(y, P) + (I - Y J(X, P))(X - y) lies strictly inside X, with y in X, so
   F(., p) has exactly one root in X for every p in P (Krawczyk 1969, Moore 1977).
 * ``exclusion``: the natural interval extension of F_i over X x P excludes 0: no root in X.
-* ``paving``: a subdivision tree of the domain D whose leaves are excluded, emptied or contracted
-  by Krawczyk, or inside a certified root box; the root boxes' enclosures are pairwise disjoint
+* ``paving``: a subdivision tree of the domain D whose leaves are excluded, or emptied by a
+  Krawczyk contraction (a contract node's point must lie in its box, so every root of the box lies
+  in K), or inside a certified root box; the root boxes' enclosures are pairwise disjoint
   and inside D (or disjoint from D): F has exactly ``claim.count`` roots in D.
 * ``branch``: a chain of parametric Krawczyk pieces over consecutive t intervals, glued by
   Krawczyk images at the junctions: one continuous branch x(t) of roots over the whole range.
@@ -164,7 +168,12 @@ def _check_depth(doc, max_depth: int) -> None:
         value, depth = stack.pop()
         if depth > max_depth:
             raise LimitExceeded("$", "JSON nesting depth", f"more than {max_depth}", max_depth)
-        children = value.values() if isinstance(value, dict) else value
+        if isinstance(value, dict):
+            children = value.values()
+        elif isinstance(value, list):
+            children = value
+        else:
+            continue
         for child in children:
             if isinstance(child, (dict, list)):
                 stack.append((child, depth + 1))

@@ -72,6 +72,6 @@ def arb_from_interval(lo: fmpq, hi: fmpq) -> arb:
 
 
 def float_to_fmpq(x: float) -> fmpq:
-    """The exact rational value of a finite float."""
-    q = Fraction(x)
-    return fmpq(q.numerator, q.denominator)
+    """The exact rational value of a finite float (ValueError/OverflowError for nan/inf)."""
+    num, den = float(x).as_integer_ratio()
+    return fmpq(num, den)

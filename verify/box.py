@@ -52,6 +52,14 @@ class Box:
 
     # construction -------------------------------------------------------------------------
     @classmethod
+    def _trusted(cls, lo: tuple[fmpq, ...], hi: tuple[fmpq, ...]) -> "Box":
+        """Internal: a box from endpoints already known to be valid (skips the checks)."""
+        box = object.__new__(cls)
+        object.__setattr__(box, "lo", lo)
+        object.__setattr__(box, "hi", hi)
+        return box
+
+    @classmethod
     def from_intervals(cls, intervals: Iterable[Sequence], field: str = "box") -> "Box":
         """Build from pairs (lo, hi) of ints, Fractions, fmpq, rational strings or finite floats."""
         lo, hi = [], []
@@ -161,8 +169,8 @@ class Box:
         at = (a + b) / 2 if at is None else to_fmpq(at)
         if not a < at < b:
             raise BoxError(f"cut {at} not strictly inside component {dim} [{a}, {b}]", field="box")
-        left = Box(self.lo, self.hi[:dim] + (at,) + self.hi[dim + 1:])
-        right = Box(self.lo[:dim] + (at,) + self.lo[dim + 1:], self.hi)
+        left = Box._trusted(self.lo, self.hi[:dim] + (at,) + self.hi[dim + 1:])
+        right = Box._trusted(self.lo[:dim] + (at,) + self.lo[dim + 1:], self.hi)
         return left, right
 
     def bisect(self, dim: int | None = None) -> tuple["Box", "Box"]:

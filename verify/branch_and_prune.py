@@ -1,7 +1,8 @@
 """Branch-and-prune: all roots of a square polynomial system in a box, and a proof that there are no others.
 
 Every box of a tree that starts at the domain ends in one of:
-- ``exclude``: some equation's natural interval enclosure over the box misses 0 (screened in batches by
+- ``exclude``: some equation's natural interval enclosure over the box misses 0, or
+  ``exclude_centred``: its mean-value form at a point c of the box does (both screened in batches by
   the outward-rounded float engine, re-checkable with any interval arithmetic);
 - ``contract``: the Krawczyk image K(B) ∩ B (every root in B lies in it) replaces B, or is empty;
 - ``root``: the box lies inside the Krawczyk box X_j of a certified root r_j (the unique root of X_j);
@@ -27,6 +28,7 @@ from flint import fmpq
 from .box import Box
 from .errors import BoxError, InputError
 from .arbfun import float_to_fmpq
+from .centred_np import centred_enclosure, float_midpoints
 from .interval_np import FloatIntervalEvaluator, outward_float_bounds
 from .krawczyk import RootResult, Status, widen_within, certify_root, krawczyk_test
 from .hints import float_systems, floats_to_fmpq_matrix, midpoint_inverse, newton_float
@@ -208,6 +210,9 @@ class _Solver:
         n = self.n
         jlo = jlo.reshape(-1, n, n)
         jhi = jhi.reshape(-1, n, n)
+        centre = float_midpoints(lo, hi)
+        clo, chi = centred_enclosure(self.f_eval, lo, hi, centre, jlo, jhi, n)
+        excluded_centred = (clo > 0) | (chi < 0)
         promising = _krawczyk_promising(jlo, jhi)
         widths = hi[:, :n] - lo[:, :n]
         with np.errstate(all="ignore"):
@@ -219,6 +224,13 @@ class _Solver:
             if excluded[k].any():
                 eq = int(np.argmax(excluded[k]))
                 self.nodes[ident] = ("exclude", eq)
+                self.excluded_volume += box.volume()
+                out.append(())
+                continue
+            if excluded_centred[k].any():
+                eq = int(np.argmax(excluded_centred[k]))
+                point = tuple(float_to_fmpq(float(v)) for v in centre[k, :n])
+                self.nodes[ident] = ("exclude_centred", eq, point)
                 self.excluded_volume += box.volume()
                 out.append(())
                 continue
@@ -271,6 +283,9 @@ class _Solver:
                 self.nodes[ident] = ("root", j)
                 return ()
             return None
+        covered = self._cover_near_root(ident, box, y)
+        if covered is not None:
+            return covered
         if outcome.contracted is not None:
             # widened a little, so that a checker with other rounding still finds K ∩ B inside it
             shrunk = widen_within(outcome.contracted, box, self.prec)
@@ -279,24 +294,39 @@ class _Solver:
                 self.nodes[ident] = ("contract", tuple(y), precond, shrunk, child)
                 self.excluded_volume += box.volume() - shrunk.volume()
                 return (child,)
-        # a root near the box: certify it with a large Krawczyk box that covers this box
+        return None
+
+    def _cover_near_root(self, ident: int, box: Box, y):
+        """A root near the box (Newton hint): certify it in a Krawczyk box centred on it that covers the box.
+
+        Roots on the faces of tiles (where bisection puts them, e.g. at exact dyadic poses) can never
+        pass K(B) ⊂ int(B) for the tile itself; a centred cover can.
+        """
+        system = self.system
         x, ok = newton_float(system, [float(v) for v in y], self.pmid)
         if not ok:
             return None
         scale = float(box.width())
-        near = all(abs(float(x[i]) - float(y[i])) <= scale for i in range(self.n))
-        if not near:
+        if not all(abs(float(x[i]) - float(y[i])) <= scale for i in range(self.n)):
             return None
-        root = certify_root(system, list(x), self.parameters, self.prec, self.prec)
-        if not root.certified:
-            return None
-        cover = _centred_cover(box, root.point)
-        test = krawczyk_test(system, cover, root.point, root.preconditioner, self.parameters, self.prec) \
-            if cover.contains_point(root.point) else None
-        if test is not None and test.status is Status.CERTIFIED:
-            j = self._register(cover, root.enclosure, root.point, root.preconditioner)
+        known = next((r for r in self.roots if r.alias_of is None
+                      and r.enclosure.contains_point([float_to_fmpq(float(v)) for v in x])), None)
+        if known is not None:
+            point, precond, enclosure, fallback = known.point, known.preconditioner, known.enclosure, None
         else:
-            j = self._register(root.box, root.enclosure, root.point, root.preconditioner)
+            root = certify_root(system, list(x), self.parameters, self.prec, self.prec)
+            if not root.certified:
+                return None
+            point, precond, enclosure, fallback = root.point, root.preconditioner, root.enclosure, root.box
+        cover = _centred_cover(box, point)
+        test = krawczyk_test(system, cover, point, precond, self.parameters, self.prec) \
+            if cover.contains_point(point) else None
+        if test is not None and test.status is Status.CERTIFIED:
+            j = self._register(cover, enclosure, point, precond)
+        elif fallback is not None:
+            j = self._register(fallback, enclosure, point, precond)
+        else:
+            return None
         if j is not None and self.roots[j].box.contains(box):
             self.nodes[ident] = ("root", j)
             return ()
@@ -379,6 +409,12 @@ def _dyadic_midpoint(a: fmpq, b: fmpq) -> fmpq:
     """A dyadic rational near the midpoint of [a, b], strictly inside (keeps endpoints short)."""
     from .box import _round_dyadic
 
+    fa, fb = float(a), float(b)
+    fm = (fa + fb) / 2
+    if fa < fm < fb:
+        cand = float_to_fmpq(fm)
+        if a < cand < b:
+            return cand
     mid = (a + b) / 2
     for bits in (24, 53, 106):
         cand = _round_dyadic(mid, bits, down=True)

@@ -93,6 +93,8 @@ def paving_certificate(system: PolySystem, result: SolveResult, claim: dict, ver
             tree.append(["split", node[1], _q(node[2])])
         elif kind == "exclude":
             tree.append(["exclude", node[1]])
+        elif kind == "exclude_centred":
+            tree.append(["exclude_centred", node[1], _point(node[2])])
         elif kind == "root":
             tree.append(["root", node[1]])
         elif kind == "contract":
@@ -102,7 +104,7 @@ def paving_certificate(system: PolySystem, result: SolveResult, claim: dict, ver
     data = {"prec": check_prec(result.prec), "domain": _box(result.domain), "parameters": _box(result.parameters),
             "roots": roots, "tree": tree}
     method = {"name": "branch-and-prune",
-              "steps": "natural-form exclusion, Krawczyk contraction, Krawczyk certification, bisection"}
+              "steps": "natural and centred-form exclusion, Krawczyk contraction, Krawczyk certification, bisection"}
     return _document("paving", claim, verdict, system, method, data, prov)
 
 

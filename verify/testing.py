@@ -48,10 +48,15 @@ _Interval = tuple  # (lo, hi) of fmpq, or None for an unbounded end
 
 # reading values ----------------------------------------------------------------------------------
 def _mpf_to_fmpq(x) -> fmpq:
-    if not mpmath.isfinite(x):
-        raise AssertionError(f"not a finite number: {x!r}")
-    man, exp = x.man_exp
+    """The exact binary value of an mpf of any mpmath context (``man_exp`` drops the sign: use the raw tuple)."""
+    sign, man, exp, _ = x._mpf_
     man = int(man)
+    if man == 0:
+        if x._mpf_ == mpmath.libmp.fzero:
+            return fmpq(0)
+        raise AssertionError(f"not a finite number: {x!r}")
+    if sign:
+        man = -man
     return fmpq(man) * fmpq(2) ** exp if exp >= 0 else fmpq(man, 2 ** (-exp))
 
 
@@ -72,7 +77,7 @@ def _exact(value: Any, what: str = "exact value"):
             raise AssertionError(f"{what} is not finite: {value!r}")
         q = Fraction(value)
         return fmpq(q.numerator, q.denominator)
-    if isinstance(value, mpmath.mpf):
+    if hasattr(value, "_mpf_"):  # an mpf of any mpmath context
         return _mpf_to_fmpq(value)
     if isinstance(value, Surd):
         return value.as_fmpq() if value.is_rational() else value
@@ -301,7 +306,7 @@ def assert_certified_root(system: PolySystem, result: Any, digits: int = 200, re
     if not converged:
         raise AssertionError(f"Newton at {digits} digits from the midpoint of {box} did not converge "
                              f"(last point {[mpmath.nstr(v, 20) for v in x]}, residual {mpmath.nstr(res, 5)})")
-    point = [_mpf_to_fmpq(mpmath.mpf(v)) for v in x]
+    point = [_mpf_to_fmpq(v) for v in x]
     if not box.contains_point(point):
         raise AssertionError(f"Newton at {digits} digits converged to {[mpmath.nstr(v, 30) for v in x]}, "
                              f"outside the certified box {box}")
@@ -335,7 +340,7 @@ def assert_certified_branch(system: PolySystem, branch: Any, samples: int = 3, d
             if not converged:
                 raise AssertionError(f"piece {k} over [{piece.t_lo}, {piece.t_hi}]: at t = {t} Newton from the box "
                                      f"midpoint did not converge (ended at {shown})")
-            if not piece.box.contains_point([_mpf_to_fmpq(mpmath.mpf(v)) for v in x]):
+            if not piece.box.contains_point([_mpf_to_fmpq(v) for v in x]):
                 raise AssertionError(f"piece {k} over [{piece.t_lo}, {piece.t_hi}]: at t = {t} Newton converged "
                                      f"to {shown}, outside the piece's box {piece.box}")
 

@@ -12,7 +12,6 @@ term, the claimed count) and re-check it:
 
 from __future__ import annotations
 
-import copy
 import importlib.util
 import math
 import re

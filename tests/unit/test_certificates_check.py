@@ -378,6 +378,8 @@ def test_limit_exceeded_carries_the_limit():
     (b"[" * 100000 + b"]" * 100000, "JSON nesting depth"),
     (b'{"a": ' + b"1" * 10001 + b"}", "integer digits"),
     (b'"text"', "a certificate is a JSON object"),
+    (b"0", "a certificate is a JSON object"),
+    (b"null", "a certificate is a JSON object"),
 ])
 def test_parse_certificate_refuses_malformed_bytes(data, fragment):
     with pytest.raises(UnreadableCertificate, match=__import__("re").escape(fragment)):

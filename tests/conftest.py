@@ -1,0 +1,56 @@
+"""Shared test configuration: hypothesis profiles, the `slow` marker, and a guard on flint's global precision.
+
+Profiles (choose with the environment variable HYPOTHESIS_PROFILE, default "dev"):
+- dev: random examples (a fresh search each run), the example database on, no deadline;
+- ci:  derandomized (the same examples on every run and machine), no database, no deadline, fewer
+       examples, so `make test` is reproducible and stays within a few minutes on 2 cores.
+Tests that are expensive per example scale their own max_examples from the loaded profile
+(``settings.default.max_examples``), so both profiles keep their proportions.
+"""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+from flint import ctx
+from hypothesis import HealthCheck, settings
+
+settings.register_profile(
+    "dev",
+    max_examples=60,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+settings.register_profile(
+    "ci",
+    max_examples=30,
+    derandomize=True,
+    deadline=None,
+    database=None,
+    print_blob=True,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "dev"))
+
+
+def pytest_configure(config):
+    markers = config.getini("markers")
+    if not any(str(m).startswith("slow") for m in markers):
+        config.addinivalue_line("markers", "slow: long campaigns, deselected by default; run with `make test-slow`")
+
+
+@pytest.fixture(autouse=True)
+def _flint_precision_guard():
+    """Fail a test that leaves flint's process-global ``ctx.prec`` changed (and restore it).
+
+    DESIGN.md: precision is explicit; ``ctx.prec`` may be set only inside a context manager
+    (``kinecert.verify.precision.workprec``), so no test can leak a precision into the next one.
+    """
+    saved = ctx.prec
+    yield
+    leaked = ctx.prec
+    if leaked != saved:
+        ctx.prec = saved
+        pytest.fail(f"flint.ctx.prec was {saved} bits before the test and {leaked} after it: "
+                    f"set precision with workprec(...) only", pytrace=False)
