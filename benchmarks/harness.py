@@ -11,6 +11,7 @@ from __future__ import annotations
 import ctypes
 import ctypes.util
 import datetime as _dt
+import gc
 import json
 import os
 import platform
@@ -95,7 +96,9 @@ def interleaved(tools: dict[str, Callable[[], object]], reps: int, warmup: int =
     """Time each tool ``reps`` times, rotating the order every repetition.
 
     Returns (timings in seconds per tool, the last value each tool returned). ``warmup`` untimed
-    calls per tool come first (caches, compiled programs, imports).
+    calls per tool come first (caches, compiled programs, imports). As in ``timeit``, the garbage
+    collector is off during a timed call (and run between calls), so one tool's garbage is not
+    collected on another tool's clock.
     """
     last: dict[str, object] = {}
     for _ in range(warmup):
@@ -106,9 +109,16 @@ def interleaved(tools: dict[str, Callable[[], object]], reps: int, warmup: int =
     for rep in range(reps):
         order = names[rep % len(names):] + names[:rep % len(names)]
         for name in order:
-            start = time.perf_counter()
-            last[name] = tools[name]()
-            times[name].append(time.perf_counter() - start)
+            last.pop(name, None)
+            gc.collect()
+            gc.disable()
+            try:
+                start = time.perf_counter()
+                value = tools[name]()
+                times[name].append(time.perf_counter() - start)
+            finally:
+                gc.enable()
+            last[name] = value
     return times, last
 
 

@@ -464,6 +464,16 @@ class _Arith:
             total = total + t
         return total
 
+    def centred(self, system, i: int, box, centre, params):
+        """Mean-value form F_i(c, P) + sum_j dF_i/dx_j(X, P) (X_j - c_j), for c in X (X convex)."""
+        xs, cs = self.intervals(box), self.points(centre)
+        total = self.enclose(system.F[i], cs + params, {})
+        cache = {}
+        for j, d in enumerate(system.J[i]):
+            if d:
+                total = total + self.enclose(d, xs + params, cache) * (xs[j] - cs[j])
+        return total
+
     def krawczyk(self, system, box, point, precond, params) -> list:
         """K = y - Y F(y, P) + (I - Y J(X, P))(X - y), componentwise enclosures."""
         n = len(box)
@@ -660,39 +670,62 @@ class _Check:
         roots = []
         for j, entry in enumerate(self.read.count(data["roots"], "data.roots", "roots")):
             path = f"data.roots[{j}]"
-            entry = _object(entry, path, ("box", "point", "preconditioner", "enclosure", "in_domain"))
+            entry = _object(entry, path, ("box", "point", "preconditioner", "enclosure", "in_domain"),
+                            ("alias_of",))
             if not isinstance(entry["in_domain"], bool):
                 raise _Invalid(f"{path}.in_domain", f"expected a boolean, got {_type(entry['in_domain'])}")
+            alias = None
+            if "alias_of" in entry:
+                if j == 0:
+                    raise _Invalid(f"{path}.alias_of", "the first root cannot be an alias")
+                alias = _int(entry["alias_of"], f"{path}.alias_of", 0, j - 1)
+                if roots[alias][5] is not None:
+                    raise _Invalid(f"{path}.alias_of", f"data.roots[{alias}] is itself an alias")
             roots.append((self.read.box(entry["box"], f"{path}.box", n),
                           self.read.point(entry["point"], f"{path}.point", n),
                           self.read.matrix(entry["preconditioner"], f"{path}.preconditioner", n),
                           self.read.box(entry["enclosure"], f"{path}.enclosure", n),
-                          entry["in_domain"]))
+                          entry["in_domain"], alias))
         count = self.claim.get("count")
         if isinstance(count, bool) or not isinstance(count, int):
             raise _Invalid("claim.count", "a paving's claim needs an integer count")
         self._paving_tree(self.read.count(data["tree"], "data.tree", "tree nodes"), domain, roots, params)
-        for j, (box, point, precond, enclosure, in_domain) in enumerate(roots):
+        for j, (box, point, precond, enclosure, in_domain, alias) in enumerate(roots):
+            # X = box holds exactly one root; E = enclosure (inside X) passes the same test, so that
+            # root lies in E. An alias's X holds the enclosure of an earlier root: the same root.
+            # E holds the root when it contains K(X) (every root of X is in K(X)), or when it passes
+            # the test itself with the same point and preconditioner.
             path = f"data.roots[{j}]"
             K = self._krawczyk_strict(path, box, point, precond, params)
             if not _box_inside(enclosure, box):
                 self.fail(f"{path}.enclosure", "enclosure not inside the root box")
-            if K is not None:
-                for i, (k, (lo, hi)) in enumerate(zip(K, enclosure)):
-                    if not _inside(k, lo, hi):
-                        self.fail(f"{path}.enclosure", f"Krawczyk image of the root box not inside "
-                                                       f"the enclosure ({self._name(i)}): K = {arith.fmt(k)}")
+            if K is None or not all(_inside(k, lo, hi) for k, (lo, hi) in zip(K, enclosure)):
+                self._krawczyk_strict(f"{path}.enclosure", enclosure, point, precond, params)
+            if alias is not None:
+                if not _box_inside(roots[alias][3], box):
+                    self.fail(f"{path}.alias_of", f"the enclosure of data.roots[{alias}] is not inside this box")
+                if in_domain != roots[alias][4]:
+                    self.fail(f"{path}.in_domain", f"differs from data.roots[{alias}].in_domain")
+                continue
             if in_domain and not _box_inside(enclosure, domain):
                 self.fail(f"{path}.enclosure", "in_domain is true but the enclosure is not inside the domain")
             if not in_domain and not _box_separated(enclosure, domain):
                 self.fail(f"{path}.enclosure", "in_domain is false but the enclosure meets the domain")
-        inside = [(roots[j][3], j) for j in range(len(roots)) if roots[j][4]]
+        inside = [(roots[j][3], j) for j in range(len(roots)) if roots[j][4] and roots[j][5] is None]
         for j, k in _overlapping_pairs(inside):
             self.fail(f"data.roots[{k}].enclosure", f"not disjoint from data.roots[{j}].enclosure "
                                                     "(the two roots may coincide)")
         if count != len(inside):
             self.fail("claim.count", f"claims {_show(count)} roots, the certificate has {len(inside)} "
                                      "root(s) with in_domain true")
+        if "claimed_count" in self.claim:
+            # a design's claim compared with the proven count: PROVED iff equal, REFUTED iff not
+            claimed = self.claim["claimed_count"]
+            if isinstance(claimed, bool) or not isinstance(claimed, int):
+                raise _Invalid("claim.claimed_count", "expected an integer")
+            if (claimed == len(inside)) != (self.doc["verdict"] == "PROVED"):
+                self.fail("verdict", f"{self.doc['verdict']} does not follow: claimed {claimed} roots, "
+                                     f"proven {len(inside)}")
         self.established = (f"the system has exactly {len(inside)} root(s) in data.domain"
                             + (" for every parameter value in data.parameters" if self.parameters else ""))
 
@@ -722,6 +755,18 @@ class _Check:
                 value = arith.enclose(self.system.F[i], arith.intervals(box) + params, {})
                 if not _excludes_zero(value):
                     self.fail(path, f"interval enclosure of equation {i} over the box does not "
+                                    f"exclude 0: {arith.fmt(value)}")
+            elif tag == "exclude_centred":
+                _list(node, path, 3)
+                i = _int(node[1], f"{path}[1]", 0, len(self.equations) - 1)
+                centre = self.read.point(node[2], f"{path}[2]", n)
+                outside = _point_in(centre, box)
+                if outside is not None:
+                    self.fail(f"{path}[2]", f"centre not inside the box ({self._name(outside)})")
+                    continue
+                value = arith.centred(self.system, i, box, centre, params)
+                if not _excludes_zero(value):
+                    self.fail(path, f"centred-form enclosure of equation {i} over the box does not "
                                     f"exclude 0: {arith.fmt(value)}")
             elif tag == "root":
                 j = _int(_list(node, path, 2)[1], f"{path}[1]", 0, len(roots) - 1)
@@ -753,7 +798,7 @@ class _Check:
                                                     f"contracted box ({self._name(i)}): K = {arith.fmt(k)}")
                 stack.append((target, empty))
             else:
-                raise _Invalid(f"{path}[0]", f"unknown node {tag[:40]!r} (split, exclude, root, contract)")
+                raise _Invalid(f"{path}[0]", f"unknown node {tag[:40]!r} (split, exclude, exclude_centred, root, contract)")
         if pos != len(nodes):
             self.fail("data.tree", f"{len(nodes) - pos} node(s) left over after the domain is covered")
 

@@ -19,7 +19,8 @@ def to_fmpq(value) -> fmpq:
 
 
 def arb_pow(x: arb, k: int) -> arb:
-    """Encloses ``x**k`` (k >= 0); even powers of a ball around 0 give [0, |x|^k], never NaN.
+    """Encloses ``x**k`` (k >= 0); even powers of a ball around 0 give [0, |x|^k] (lower end 0 up to the
+    30-bit rounding of an Arb radius, about -2^-26 |x|^k), never NaN.
 
     (``arb.__pow__`` with an integer goes through the real power and returns NaN for balls
     containing 0, which is sound but useless.)
@@ -42,7 +43,7 @@ def arb_pow(x: arb, k: int) -> arb:
 
 
 def _square(x: arb) -> arb:
-    """Encloses x**2, with lower end >= 0 when x straddles 0."""
+    """Encloses x**2; when x straddles 0, the ball [0, |x|^2] (lower end 0 up to radius rounding)."""
     if x > 0 or x < 0:
         return x * x
     top = x.abs_upper()

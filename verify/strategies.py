@@ -50,6 +50,7 @@ __all__ = [
     "dyadics",
     "boxes",
     "points_in",
+    "boxes_in",
     "polynomials",
     "poly_systems",
     "square_systems_with_planted_roots",
@@ -202,6 +203,28 @@ def points_in(box: Box, max_denominator: int = 64) -> st.SearchStrategy[tuple[fm
     if not isinstance(box, Box):
         raise InvalidArgument(f"points_in needs a Box, got {box!r}")
     return _points_in(box, max_denominator)
+
+
+@st.composite
+def _boxes_in(draw, box, min_width, max_denominator):
+    lo, hi = [], []
+    for a, b in box.intervals():
+        w = draw(_rational_between(min(min_width, b - a), b - a, max_denominator, False))
+        start = draw(_rational_between(a, b - w, max_denominator, False))
+        lo.append(start)
+        hi.append(start + w)
+    return Box(tuple(lo), tuple(hi))
+
+
+def boxes_in(box: Box, min_width=0, max_denominator: int = 64) -> st.SearchStrategy[Box]:
+    """Sub-boxes of ``box`` (exact rational endpoints), each component at least ``min_width`` wide (or the
+    whole component when it is narrower)."""
+    if not isinstance(box, Box):
+        raise InvalidArgument(f"boxes_in needs a Box, got {box!r}")
+    min_width = _exact(min_width, "min_width")
+    if min_width < 0:
+        raise InvalidArgument(f"min_width must be >= 0, got {min_width}")
+    return _boxes_in(box, min_width, max_denominator)
 
 
 # polynomials --------------------------------------------------------------------------------------

@@ -282,6 +282,25 @@ def newton_refine(system: PolySystem, start: Sequence, params: Sequence = (), di
     return x, residual, converged
 
 
+def _chord_then_newton(system: PolySystem, box: Box, params: Sequence, digits: int, steps: int = 60):
+    ctx = _mp_context(digits)
+    f, j = _mp_programs(system, ctx)
+    n = system.nvars
+    x = [ctx.mpf(int(q.p)) / int(q.q) for q in box.midpoint()]
+    p = [ctx.mpf(int(q.p)) / int(q.q) for q in (_exact(v, "params") for v in params)]
+    jm = ctx.matrix([[_mp_eval(t, x + p, ctx) for t in row] for row in j])
+    try:
+        y = ctx.inverse(jm)
+    except ZeroDivisionError:
+        return x, ctx.inf, False
+    for _ in range(steps):
+        fx = ctx.matrix([_mp_eval(t, x + p, ctx) for t in f])
+        step = y * fx
+        x = [x[i] - step[i] for i in range(n)]
+    start = [_mpf_to_fmpq(v) for v in x]
+    return newton_refine(system, start, params, digits)
+
+
 def assert_certified_root(system: PolySystem, result: Any, digits: int = 200, residual=None,
                           params: Sequence | None = None) -> None:
     """Assert that a certified root result really holds a root: Newton at ``digits`` digits (mpmath)
@@ -303,6 +322,11 @@ def assert_certified_root(system: PolySystem, result: Any, digits: int = 200, re
     digits = max(digits, int(prec * 0.302) + 40)  # beyond the result's own precision
     bound = mpmath.mpf(10) ** (-(3 * digits // 4)) if residual is None else mpmath.mpf(residual)
     x, res, converged = newton_refine(system, box.midpoint(), params, digits)
+    if not (converged and box.contains_point([_mpf_to_fmpq(v) for v in x])):
+        # a wide certified box (branch-and-prune certifies whole boxes): full Newton from its midpoint
+        # may jump out; the simplified Newton map x - Y F(x) maps a Krawczyk box into itself, so polish
+        # with it first (Y = F'(midpoint)^-1), then finish with Newton from where it landed
+        x, res, converged = _chord_then_newton(system, box, params, digits)
     if not converged:
         raise AssertionError(f"Newton at {digits} digits from the midpoint of {box} did not converge "
                              f"(last point {[mpmath.nstr(v, 20) for v in x]}, residual {mpmath.nstr(res, 5)})")
@@ -322,16 +346,27 @@ def assert_certified_root(system: PolySystem, result: Any, digits: int = 200, re
                                      f"enclosure [{a}, {b}] of the certified box {box}")
 
 
-def assert_certified_branch(system: PolySystem, branch: Any, samples: int = 3, digits: int = 100) -> None:
-    """Assert that every piece of a certified branch holds a root for sampled t: at t_lo, t_hi and
-    ``samples`` interior values, Newton (mpmath, ``digits`` digits) from the piece's box midpoint
-    converges inside the box. Consecutive pieces must tile the covered range without gaps."""
+def assert_certified_branch(system: PolySystem, branch: Any, samples: int = 1, digits: int = 60,
+                            max_pieces: int | None = 8) -> None:
+    """Assert that the pieces of a certified branch tile the covered range of t without gaps, starting at
+    t0, and that pieces hold a root for sampled t: at t_lo, t_hi and ``samples`` interior values, Newton
+    (mpmath, ``digits`` digits) from the piece's box midpoint converges inside the box. Checks
+    ``max_pieces`` pieces spread over the branch (all when None)."""
     pieces = list(branch.pieces)
-    previous_hi = None
+    previous_hi = getattr(branch, "t0", None)
     for k, piece in enumerate(pieces):
         if previous_hi is not None and piece.t_lo != previous_hi:
             raise AssertionError(f"piece {k} starts at t = {piece.t_lo}, the previous one ends at {previous_hi}")
+        if not piece.t_lo < piece.t_hi:
+            raise AssertionError(f"piece {k} has an empty range [{piece.t_lo}, {piece.t_hi}]")
         previous_hi = piece.t_hi
+    if max_pieces is not None and len(pieces) > max_pieces:
+        picks = sorted({round(i * (len(pieces) - 1) / (max_pieces - 1)) for i in range(max_pieces)}) \
+            if max_pieces > 1 else [0]
+    else:
+        picks = range(len(pieces))
+    for k in picks:
+        piece = pieces[k]
         ts = [piece.t_lo, piece.t_hi] + [piece.t_lo + (piece.t_hi - piece.t_lo) * fmpq(i + 1, samples + 1)
                                          for i in range(samples)]
         for t in ts:

@@ -120,7 +120,8 @@ def exclusion_sqrt2() -> dict:
 def paving_sqrt2() -> dict:
     """x^2 - 2 has exactly 2 roots in [-2, 2].
 
-    Root boxes +-[7/5, 3/2] (as in krawczyk_sqrt2), enclosures +-[141/100, 71/50].
+    Root boxes +-[7/5, 3/2], enclosures +-[141/100, 71/50], both passing the Krawczyk test with
+    y = +-707/500 and Y = +-250/707 (the enclosure holds the point and passes the test itself).
     Tree (preorder): split at 0; [-2, 0]: split -3/2 -> exclude [-2, -3/2]; split -7/5 ->
     root 0 on [-3/2, -7/5], exclude [-7/5, 0]. [0, 2]: split 1 -> [0, 1] contract with y = 1/2,
     Y = 1 (K ~ [1.75, 2.75] misses [0, 1]) then exclude -1; [1, 2] contract with y = 3/2, Y = 1/3
@@ -138,11 +139,11 @@ def paving_sqrt2() -> dict:
         ["split", 0, "3/2"], ["root", 1], ["exclude", 0],
     ]
     roots = [
-        {"box": box((Q(-3, 2), Q(-7, 5))), "point": point(Q(-29, 20)),
-         "preconditioner": [point(Q(-10, 29))], "enclosure": box((Q(-71, 50), Q(-141, 100))),
+        {"box": box((Q(-3, 2), Q(-7, 5))), "point": point(Q(-707, 500)),
+         "preconditioner": [point(Q(-250, 707))], "enclosure": box((Q(-71, 50), Q(-141, 100))),
          "in_domain": True},
-        {"box": box((Q(7, 5), Q(3, 2))), "point": point(Q(29, 20)),
-         "preconditioner": [point(Q(10, 29))], "enclosure": box((Q(141, 100), Q(71, 50))),
+        {"box": box((Q(7, 5), Q(3, 2))), "point": point(Q(707, 500)),
+         "preconditioner": [point(Q(250, 707))], "enclosure": box((Q(141, 100), Q(71, 50))),
          "in_domain": True},
     ]
     return document("paving", "x^2 - 2 has exactly 2 roots in [-2, 2]",
@@ -213,7 +214,25 @@ def range_bound_min() -> dict:
                      "witness": point(0), "tree": _range_tree(0, 1, lo, "min", 4)})
 
 
+def paving_alias_centred() -> dict:
+    """The paving of paving_sqrt2 with a centred-form exclusion and an alias root.
+
+    [6/5, 7/5] is excluded by the mean-value form at c = 13/10: (169/100 - 2) + 2*[6/5, 7/5]*[-1/10, 1/10]
+    = [-0.59, -0.03]. [7/5, 3/2] is split at 29/20: [29/20, 3/2] goes to root 1 and [7/5, 29/20] to
+    root 2, an alias of root 1 whose box [7/5, 29/20] holds root 1's enclosure [141/100, 71/50]
+    (K ~ [1.4137, 1.4148] with y = 707/500, Y = 250/707), so both name the same root.
+    """
+    doc = paving_sqrt2()
+    tree = doc["data"]["tree"]
+    tree[11] = ["exclude_centred", 0, point(Q(13, 10))]
+    tree[13:14] = [["split", 0, "29/20"], ["root", 2], ["root", 1]]
+    alias = dict(doc["data"]["roots"][1], box=box((Q(7, 5), Q(29, 20))), alias_of=1)
+    doc["data"]["roots"].append(alias)
+    return doc
+
+
 VALID = {
+    "paving-alias-centred": paving_alias_centred,
     "krawczyk-sqrt2": krawczyk_sqrt2,
     "krawczyk-parametric": krawczyk_parametric,
     "krawczyk-circle-line-refuted": krawczyk_circle_line,
@@ -292,8 +311,25 @@ INVALID = {
         _edit(paving_sqrt2, _set(["data", "tree", 9, 3], box((Q(13, 10), Q(8, 5))))),
         "outside the contracted box"),
     "paving-enclosure-too-small": (
-        _edit(paving_sqrt2, _set(["data", "roots", 1, "enclosure"], box((Q(1413, 1000), Q(71, 50))))),
-        "not inside the enclosure"),
+        _edit(paving_sqrt2, _set(["data", "roots", 1, "enclosure"], box((Q(1415, 1000), Q(71, 50))))),
+        "data.roots[1].enclosure.point: point not inside the box"),
+    "paving-enclosure-misses-root": (
+        _edit(paving_sqrt2, lambda d: d["data"]["roots"][1].update(
+            enclosure=box((Q(1, 2), Q(71, 50))), point=point(Q(1, 2)))),
+        "data.roots[1].enclosure.box: Krawczyk image not strictly inside"),
+    "paving-alias-box-misses-target": (
+        _edit(paving_alias_centred, _set(["data", "roots", 2, "box"], box((Q(7, 5), Q(1415, 1000))))),
+        "is not inside this box"),
+    "paving-alias-of-itself": (_edit(paving_alias_centred, _set(["data", "roots", 2, "alias_of"], 2)),
+                               "alias_of"),
+    "paving-centred-outside-box": (_edit(paving_alias_centred, _set(["data", "tree", 11, 2], point(1))),
+                                   "centre not inside the box"),
+    # centred at 6/5: (36/25 - 2) + [12/5, 14/5]*[0, 1/5] = [-0.56, 0.0], which touches 0
+    "paving-centred-fails": (_edit(paving_alias_centred, _set(["data", "tree", 11, 2], point(Q(6, 5)))),
+                             "centred-form enclosure"),
+    "paving-refuted-but-count-matches": (
+        _edit(paving_sqrt2, lambda d: (d.update(verdict="REFUTED"), d["claim"].update(claimed_count=2))),
+        "REFUTED does not follow"),
     "paving-split-outside": (_edit(paving_sqrt2, _set(["data", "tree", 0], ["split", 0, "3"])),
                              "not strictly inside"),
     "branch-gap": (_edit(branch_sqrt_t, _set(["data", "pieces", 1, "t"], point(Q(8, 5), 2))),
