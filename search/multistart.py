@@ -4,6 +4,7 @@ Nothing returned here is a proof: these are approximate roots (deduplicated by d
 Krawczyk test may certify, and the list may miss roots. Deterministic for a given seed.
 """
 
+from kinecert.verify.fpmode import in_round_to_nearest
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -24,6 +25,7 @@ class Candidate:
     hits: int
 
 
+@in_round_to_nearest
 def multistart(system: PolySystem, domain: Box, starts: int = 1000, seed: int = 0,
                tol: float = 1e-9) -> list[Candidate]:
     """Newton from ``starts`` uniform random points of ``domain``; candidates inside it, deduplicated."""

@@ -2,28 +2,33 @@
 
 from __future__ import annotations
 
+import math
 from fractions import Fraction
 
 from flint import arb, fmpq
 
 
 def to_fmpq(value) -> fmpq:
-    """Exact conversion of int, Fraction or fmpq to fmpq."""
+    """Exact conversion of int, Fraction, fmpq or a finite float (its exact dyadic value) to fmpq."""
     if isinstance(value, fmpq):
         return value
     if isinstance(value, Fraction):
         return fmpq(value.numerator, value.denominator)
     if isinstance(value, int) and not isinstance(value, bool):
         return fmpq(value)
+    if isinstance(value, float) and math.isfinite(value):
+        return fmpq(*value.as_integer_ratio())
     raise TypeError(f"expected an exact rational, got {value!r}")
 
 
 def arb_pow(x: arb, k: int) -> arb:
-    """Encloses ``x**k`` (k >= 0); even powers of a ball around 0 give [0, |x|^k] (lower end 0 up to the
-    30-bit rounding of an Arb radius, about -2^-26 |x|^k), never NaN.
+    """Encloses ``x**k`` (k >= 0) over the whole ball: from the powers of its two ends (x**k is monotone on
+    each side of 0), and [0, max|x|**k] for an even k and a ball around 0 (lower end 0 up to the 30-bit
+    rounding of an Arb radius, about -2^-28 max|x|**k), never NaN.
 
     (``arb.__pow__`` with an integer goes through the real power and returns NaN for balls
-    containing 0, which is sound but useless.)
+    containing 0, which is sound but useless; repeated squaring of a ball around 0 is sound but loose:
+    x**6 over [-1, 1] came out as [-0.5, 1].)
     """
     if isinstance(k, bool) or not isinstance(k, int) or k < 0:
         raise ValueError(f"arb_pow needs an integer exponent k >= 0, got {k!r}")  # k < 0 never ended
@@ -31,6 +36,15 @@ def arb_pow(x: arb, k: int) -> arb:
         return arb(1)
     if k == 1:
         return x
+    if not x.is_finite():
+        return _power_by_squaring(x, k)
+    if k % 2 == 1 or x > 0 or x < 0:
+        # monotone on the ball: the ends' powers bound it (each end is a ball around the exact end)
+        return _power_by_squaring(x.lower(), k).union(_power_by_squaring(x.upper(), k))
+    return arb(0).union(_power_by_squaring(x.abs_upper(), k))
+
+
+def _power_by_squaring(x: arb, k: int) -> arb:
     result = arb(1)
     base = x
     while k:

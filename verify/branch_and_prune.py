@@ -15,6 +15,7 @@ enclosure straddles the domain boundary, or two enclosures that overlap without 
 other's Krawczyk box, leave the count UNDECIDED. The search is deterministic (FIFO order, fixed cuts).
 """
 
+from .fpmode import in_round_to_nearest
 from __future__ import annotations
 
 import time
@@ -322,7 +323,8 @@ class _Solver:
         test = krawczyk_test(system, cover, point, precond, self.parameters, self.prec) \
             if cover.contains_point(point) else None
         if test is not None and test.status is Status.CERTIFIED:
-            j = self._register(cover, enclosure, point, precond)
+            j = self._register(cover, self._self_certified(enclosure, fallback, cover, point, precond),
+                               point, precond)
         elif fallback is not None:
             j = self._register(fallback, enclosure, point, precond)
         else:
@@ -332,22 +334,36 @@ class _Solver:
             return ()
         return None
 
+    def _self_certified(self, enclosure: Box, fallback: Box | None, box: Box, point, precond) -> Box:
+        """An enclosure of the root of ``box`` that passes the Krawczyk test itself with this data.
+
+        A tight enclosure found with another box proves nothing about ``box`` until it passes on its
+        own; else the fallback (a box that passed with this data), else ``box`` itself.
+        """
+        for candidate in (enclosure, fallback):
+            if candidate is not None and box.contains(candidate) and candidate.contains_point(point):
+                test = krawczyk_test(self.system, candidate, point, precond, self.parameters, self.prec)
+                if test.status is Status.CERTIFIED:
+                    return candidate
+        return box
+
     def _register_certified_box(self, box: Box, y, precond) -> int | None:
         """A box that passed Krawczyk: register it with a tight enclosure when one can be certified."""
         root = certify_root(self.system, [float(v) for v in y], self.parameters, self.prec, self.prec)
-        if root.certified and box.contains(root.enclosure):
-            test = krawczyk_test(self.system, box, root.point, root.preconditioner, self.parameters, self.prec) \
-                if box.contains_point(root.point) else None
-            if test is not None and test.status is Status.CERTIFIED:
-                return self._register(box, root.enclosure, root.point, root.preconditioner)
+        if root.certified and box.contains(root.enclosure) and box.contains_point(root.point):
+            test = krawczyk_test(self.system, box, root.point, root.preconditioner, self.parameters, self.prec)
+            if test.status is Status.CERTIFIED:
+                enclosure = self._self_certified(root.enclosure, root.box, box, root.point, root.preconditioner)
+                return self._register(box, enclosure, root.point, root.preconditioner)
         # fallback: the box is its own enclosure (it passes the test with the midpoint data)
         return self._register(box, box, tuple(y), precond)
 
     def _register(self, box: Box, enclosure: Box, point, precond) -> int | None:
         """Add a certified root (or an alias of a known one); return its index, None if ambiguous.
 
-        ``enclosure`` must contain ``point`` and pass the Krawczyk test with the same data, and lie in
-        ``box``; a root is an alias of an earlier one when either box holds the other's enclosure.
+        ``enclosure`` lies in ``box`` and either contains K(box) or passes the Krawczyk test itself
+        with the same data; a root is an alias of an earlier one when either box holds the other's
+        enclosure.
         """
         alias = None
         for j, known in enumerate(self.roots):
@@ -448,6 +464,7 @@ def _krawczyk_promising(jlo: np.ndarray, jhi: np.ndarray) -> np.ndarray:
     return result
 
 
+@in_round_to_nearest
 def solve_all(system: PolySystem, domain: Box, parameters: Box | None = None, prec: int = 53,
               budget: Budget | None = None, batch: int = 1024) -> SolveResult:
     """Find all roots of the square system in ``domain`` and prove there are no others (see module doc)."""

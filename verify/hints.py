@@ -78,10 +78,16 @@ def float_systems(system: PolySystem) -> FloatSystem:
 
 def newton_float(system: PolySystem, x0: Sequence[float], params: Sequence[float] = (),
                  iterations: int = 30, tol: float = 1e-15) -> tuple[np.ndarray, bool]:
-    """Float Newton from x0; returns (x, converged). A hint only."""
+    """Float Newton from x0; returns (x, converged). A hint only.
+
+    Converged: the step fell below ``tol`` relative to |x|, or it stopped shrinking (by half) once
+    below 1e-8 relative — the float noise floor of an ill-conditioned system, where more steps only
+    wander.
+    """
     fs = float_systems(system)
     x = np.array(x0, dtype=np.float64)
     p = np.array(params, dtype=np.float64)
+    previous = np.inf
     with np.errstate(all="ignore"):
         for _ in range(iterations):
             f = fs.residual(x, p)
@@ -92,12 +98,17 @@ def newton_float(system: PolySystem, x0: Sequence[float], params: Sequence[float
                 step = np.linalg.solve(jac, f)
             except np.linalg.LinAlgError:
                 return x, False
-            x = x - step
-            if not np.all(np.isfinite(x)):
+            size = float(np.max(np.abs(step))) if step.size else 0.0
+            scale = 1.0 + float(np.max(np.abs(x)))
+            if not np.isfinite(size):
                 return x, False
-            if np.max(np.abs(step)) <= tol * (1.0 + np.max(np.abs(x))):
+            if size <= 1e-8 * scale and size > previous / 2:
+                return x, True  # stalled at the noise floor: keep the better iterate
+            x = x - step
+            if size <= tol * scale:
                 return x, True
-    return x, bool(np.max(np.abs(step)) <= 1e-8 * (1.0 + np.max(np.abs(x))))
+            previous = size
+    return x, bool(previous <= 1e-8 * (1.0 + float(np.max(np.abs(x)))))
 
 
 def newton_midpoint(system: PolySystem, x0: Sequence[fmpq], params: Sequence[fmpq], prec: int,

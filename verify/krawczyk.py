@@ -12,6 +12,7 @@ test itself is done in Arb ball arithmetic, so a CERTIFIED result is rigorous. A
 never pass (I - Y F'(X) cannot be contracting around it): it comes back UNDECIDED.
 """
 
+from .fpmode import in_round_to_nearest
 from __future__ import annotations
 
 import enum
@@ -51,7 +52,8 @@ class KrawczykOutcome:
 class RootResult:
     """A certified root: F has exactly one root in ``box``, and it lies in ``enclosure``.
 
-    ``point``, ``preconditioner``, ``prec`` and ``parameters`` are the data that re-check the test.
+    ``point``, ``preconditioner``, ``prec`` and ``parameters`` are the data that re-check the test
+    (preconditioner entries are exact: rationals, or floats standing for their exact dyadic values).
     For UNDECIDED, ``reason`` says why (and box/enclosure are None).
     """
 
@@ -59,7 +61,7 @@ class RootResult:
     box: Box | None
     enclosure: Box | None
     point: tuple[fmpq, ...] | None
-    preconditioner: tuple[tuple[fmpq, ...], ...] | None
+    preconditioner: tuple[tuple, ...] | None
     prec: int
     parameters: Box | None = None
     reason: str | None = None
@@ -83,9 +85,25 @@ def _parameter_balls(system: PolySystem, parameters: Box | None) -> list[arb]:
     return parameters.to_arbs()
 
 
-def krawczyk_image(system: PolySystem, box: Box, point: Sequence[fmpq],
-                   preconditioner: Sequence[Sequence[fmpq]], parameters: Box | None, prec: int) -> list[arb]:
-    """Balls enclosing the Krawczyk image K(X) (for all parameters in ``parameters``) at ``prec`` bits."""
+def preconditioner_matrix(preconditioner, n: int) -> arb_mat:
+    """The preconditioner as an exact ``arb_mat`` (from nested rationals, a float array or an arb_mat).
+
+    Floats and dyadic rationals convert exactly, so the matrix the test uses is the one recorded.
+    Build it once per root and pass it to :func:`krawczyk_image` to save the conversion.
+    """
+    if isinstance(preconditioner, arb_mat):
+        return preconditioner
+    if isinstance(preconditioner, np.ndarray):
+        return arb_mat(n, n, [arb(float(v)) for v in preconditioner.ravel()])
+    return arb_mat(n, n, [arb(to_fmpq(v)) for row in preconditioner for v in row])
+
+
+def krawczyk_image(system: PolySystem, box: Box, point: Sequence[fmpq], preconditioner,
+                   parameters: Box | None, prec: int) -> list[arb]:
+    """Balls enclosing the Krawczyk image K(X) (for all parameters in ``parameters``) at ``prec`` bits.
+
+    ``preconditioner``: nested rationals, or the ``arb_mat`` of :func:`preconditioner_matrix`.
+    """
     system.require_square("the Krawczyk test")
     n = system.nvars
     y = [to_fmpq(v) for v in point]
@@ -97,9 +115,10 @@ def krawczyk_image(system: PolySystem, box: Box, point: Sequence[fmpq],
             fy = system.evaluate_arb([arb(v) for v in y] + pballs)
         xb = box.to_arbs()
         jac = system.jacobian_arb(xb + pballs)
-        ymat = arb_mat(n, n, [arb(to_fmpq(v)) for row in preconditioner for v in row])
-        ycol = arb_mat(n, 1, [arb(v) for v in y])
-        shift = arb_mat(n, 1, [xb[i] - arb(y[i]) for i in range(n)])
+        ymat = preconditioner_matrix(preconditioner, n)
+        yb = [arb(v) for v in y]
+        ycol = arb_mat(n, 1, yb)
+        shift = arb_mat(n, 1, [xb[i] - yb[i] for i in range(n)])
         image = ycol - ymat * arb_mat(n, 1, fy) + (_identity(n) - ymat * jac) * shift
         return [image[i, 0] for i in range(n)]
 
@@ -145,8 +164,7 @@ def _preconditioner_at(system, point, pmid, prec):
 
         jac = float_systems(system).jacobian(np.array([float(v) for v in point]),
                                              np.array([float(v) for v in pmid]))
-        inv = midpoint_inverse(jac)
-        return None if inv is None else floats_to_fmpq_matrix(inv)
+        return midpoint_inverse(jac)
     with workprec(prec):
         jac = system.jacobian_arb([arb(v) for v in point] + [arb(v) for v in pmid])
     return arb_midpoint_inverse(jac, prec)
@@ -170,6 +188,7 @@ def _validate_point(values: Sequence, n: int, field: str) -> list:
     return out
 
 
+@in_round_to_nearest
 def certify_root(system: PolySystem, approx: Sequence, parameters: Box | None = None, prec: int = 53,
                  max_prec: int = DEFAULT_MAX_PREC, inflations: int = 10) -> RootResult:
     """Certify a unique root near ``approx`` (floats or rationals), climbing the precision ladder.
@@ -206,24 +225,24 @@ def certify_root(system: PolySystem, approx: Sequence, parameters: Box | None = 
 
 
 def _inflate_and_test(system, y, precond, parameters, prec, inflations) -> RootResult | None:
+    """Epsilon-inflation: X = y ± r with r from the Newton correction, grown towards K(X) until it passes."""
     n = system.nvars
+    ymat = preconditioner_matrix(precond, n)
     # the first radius: a few times the Newton correction |Y F(y)|, with a floor relative to |y|
     with workprec(prec):
         fy = system.evaluate_arb([arb(v) for v in y] + _parameter_balls(system, parameters))
-        ymat = arb_mat(n, n, [arb(v) for row in precond for v in row])
         corr = ymat * arb_mat(n, 1, fy)
     floor_scale = fmpq(1, 2 ** max(prec - 12, 1))
     rad = []
     for i in range(n):
         c = corr[i, 0]
-        mag = arb_endpoints(c)[1] if c.is_finite() else fmpq(1)
-        mag = max(abs(mag), abs(arb_endpoints(c)[0])) if c.is_finite() else mag
+        mag = max(abs(e) for e in arb_endpoints(c)) if c.is_finite() else fmpq(1)
         rad.append(max(4 * mag, floor_scale * (abs(y[i]) + 1)))
     for _ in range(inflations):
         box = Box(tuple(y[i] - rad[i] for i in range(n)), tuple(y[i] + rad[i] for i in range(n))).round_out(prec + 8)
-        outcome = krawczyk_test(system, box, y, precond, parameters, prec)
+        outcome = krawczyk_test(system, box, y, ymat, parameters, prec)
         if outcome.status is Status.CERTIFIED:
-            return _finish(system, box, outcome, y, precond, parameters, prec)
+            return _finish(system, box, outcome, y, precond, ymat, parameters, prec)
         if outcome.image is None:
             rad = [r * 16 for r in rad]
             continue
@@ -234,38 +253,36 @@ def _inflate_and_test(system, y, precond, parameters, prec, inflations) -> RootR
     return None
 
 
-def _finish(system, box, outcome, y, precond, parameters, prec) -> RootResult:
-    """Tighten by iterating X <- K(X) ∩ X, then choose a certificate box with a margin for the checker."""
-    tight = outcome.image
-    current = box
-    for _ in range(6):
-        candidate = tight.intersection(current)
-        if candidate is None or not candidate.contains_point(y):
+def _finish(system, box, outcome, y, precond, ymat, parameters, prec) -> RootResult:
+    """Tighten X <- K(X) while that still gains (each step re-tested), and enclose the root by K(X).
+
+    The returned ``box`` passed the test; ``enclosure`` is K(box) widened by a margin for the
+    checker's rounding, so "every root of box lies in K(box) ⊂ enclosure" needs no further test.
+    """
+    near_rounding = fmpq(1, 2 ** max(prec - 16, 1))
+    current, tight = box, outcome.image
+    for _ in range(3):
+        if all(w <= near_rounding * (abs(c) + 1) for w, c in zip(tight.widths(), tight.midpoint())):
             break
-        candidate = candidate.round_out(prec + 8)
-        again = krawczyk_test(system, candidate, y, precond, parameters, prec)
+        candidate = widen_within(tight, current, prec)
+        if candidate is None or candidate == current or not candidate.contains_point(y):
+            break
+        again = krawczyk_test(system, candidate, y, ymat, parameters, prec)
         if again.status is not Status.CERTIFIED:
             break
-        shrink = again.image.width() / max(tight.width(), fmpq(1, 2 ** 1000))
+        gained = again.image.width() * 2 < tight.width()
         current, tight = candidate, again.image
-        if shrink > fmpq(1, 2):
+        if not gained:
             break
-    # certificate box: the tight image widened by its own width (a margin far above rounding noise)
-    margin_abs = fmpq(1, 2 ** max(prec - 16, 1))
-    cert_box = Box(tuple(a - (b - a) - margin_abs * (abs(a) + 1) for a, b in zip(tight.lo, tight.hi)),
-                   tuple(b + (b - a) + margin_abs * (abs(b) + 1) for a, b in zip(tight.lo, tight.hi))
-                   ).round_out(prec + 8)
-    final = krawczyk_test(system, cert_box, y, precond, parameters, prec) if cert_box.contains_point(y) else None
-    if final is None or final.status is not Status.CERTIFIED:
-        cert_box, final = current, krawczyk_test(system, current, y, precond, parameters, prec)
-    # the enclosure passes the Krawczyk test itself (same point and preconditioner), so a checker can
-    # confirm that it holds the root without trusting the tightening
-    enclosure = widen_within(final.image, cert_box, prec)
-    if not (enclosure.contains_point(y)
-            and krawczyk_test(system, enclosure, y, precond, parameters, prec).status is Status.CERTIFIED):
-        enclosure = cert_box
-    return RootResult(Status.CERTIFIED, cert_box, enclosure, tuple(y), tuple(tuple(r) for r in precond),
-                      prec, parameters)
+    enclosure = widen_within(tight, current, prec)
+    return RootResult(Status.CERTIFIED, current, enclosure, tuple(y), _exact_rows(precond), prec, parameters)
+
+
+def _exact_rows(precond) -> tuple[tuple, ...]:
+    """Rows of exact numbers: Python floats (exact dyadics, converted when a certificate is written)."""
+    if isinstance(precond, np.ndarray):
+        return tuple(tuple(float(v) for v in row) for row in precond)
+    return tuple(tuple(row) for row in precond)
 
 
 def widen_within(image: Box, outer: Box, prec: int) -> Box:

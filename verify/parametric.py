@@ -10,6 +10,7 @@ minimum, the chain stops and the result is UNDECIDED beyond that point, with the
 where the Jacobian is (nearly) singular reported: a dead centre or branch point is never stepped over.
 """
 
+from .fpmode import in_round_to_nearest
 from __future__ import annotations
 
 import time
@@ -80,6 +81,7 @@ def _check_system(system: PolySystem, parameter: str) -> None:
             f"it has {system.parameters}", field="parameters")
 
 
+@in_round_to_nearest
 def follow_branch(system: PolySystem, parameter: str, t_range: Sequence, start: Sequence,
                   prec: int = 53, max_pieces: int = 100_000, seconds: float = 60.0,
                   min_step_fraction: fmpq = fmpq(1, 2 ** 36)) -> BranchResult:

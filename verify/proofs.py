@@ -8,6 +8,7 @@ provenance and the assumptions that are not verified. Sealing and writing are do
 
 from __future__ import annotations
 
+from fractions import Fraction
 from typing import Iterable, Sequence
 
 from kinecert import __version__
@@ -33,6 +34,9 @@ def check_prec(prec: int) -> int:
 
 
 def _q(value) -> str:
+    """Exact text of a rational; a float stands for its exact (dyadic) value."""
+    if isinstance(value, float):
+        return rational_text(Fraction(value))
     return rational_text(value)
 
 

@@ -40,6 +40,8 @@ __all__ = [
     "assert_certified_root",
     "assert_certified_branch",
     "assert_all_roots",
+    "assert_paving",
+    "paving_leaves",
     "newton_refine",
 ]
 
@@ -92,8 +94,8 @@ def _exact(value: Any, what: str = "exact value"):
 def _is_scalar_enclosure(obj: Any) -> bool:
     if isinstance(obj, (arb, mpmath.ctx_iv.ivmpf)):
         return True
-    return (isinstance(obj, tuple) and len(obj) == 2
-            and not any(isinstance(v, (arb, tuple, list, Box)) for v in obj))
+    return (isinstance(obj, (tuple, list)) and len(obj) == 2
+            and not any(isinstance(v, (arb, mpmath.ctx_iv.ivmpf, tuple, list, Box)) for v in obj))
 
 
 def _interval(obj: Any) -> tuple:
@@ -400,3 +402,99 @@ def assert_all_roots(result: Any, roots: Sequence[Sequence]) -> None:
         if held[0] in used:
             raise AssertionError(f"the known root {tuple(map(str, roots[held[0]]))} is enclosed twice")
         used.add(held[0])
+
+
+def paving_leaves(result: Any) -> tuple[list[tuple[tuple, Box]], list[tuple[Box, Box]]]:
+    """Replay the flat preorder tree of a solve_all result from its domain.
+
+    Returns (leaves, contractions): every leaf node with its box, and every (box, contracted box) pair.
+    Raises AssertionError if the tree does not replay (a cut outside its box, a contraction that grows,
+    nodes left over or missing).
+    """
+    stack = [result.domain]
+    leaves, contractions = [], []
+    for k, node in enumerate(result.tree):
+        if not stack:
+            raise AssertionError(f"tree node {k} {node!r} has no box left to apply to")
+        box = stack.pop()
+        kind = node[0]
+        if kind == "split":
+            _, dim, at = node
+            if not box.lo[dim] < at < box.hi[dim]:
+                raise AssertionError(f"tree node {k}: cut {at} not inside component {dim} of {box}")
+            left, right = box.split(dim, at)
+            stack.extend((right, left))
+        elif kind == "contract":
+            shrunk = node[3]
+            if not box.contains(shrunk):
+                raise AssertionError(f"tree node {k}: contraction {shrunk} is not inside its box {box}")
+            contractions.append((box, shrunk))
+            stack.append(shrunk)
+        elif kind in ("exclude", "root", "undecided"):
+            leaves.append((node, box))
+        else:
+            raise AssertionError(f"tree node {k}: unknown kind {kind!r}")
+    if stack:
+        raise AssertionError(f"the tree ends with {len(stack)} boxes not covered")
+    return leaves, contractions
+
+
+def _samples(box: Box) -> list[tuple[fmpq, ...]]:
+    """A few exact points of a box: its midpoint, corners (lo, hi) and two interior points."""
+    mid = box.midpoint()
+    pts = [mid, tuple(box.lo), tuple(box.hi)]
+    for u in (fmpq(1, 3), fmpq(5, 7)):
+        pts.append(tuple(a + (b - a) * u for a, b in box.intervals()))
+    return pts
+
+
+def assert_paving(system: PolySystem, result: Any, known_roots: Sequence[Sequence] | None = None) -> None:
+    """Assert that a solve_all result's tree is a consistent proof, by replaying it exactly.
+
+    - the leaves and the contracted-away parts tile the domain (volumes add up exactly) and the reported
+      excluded volume equals the excluded leaves plus the contracted-away parts;
+    - an ("exclude", i) leaf: F_i has one strict sign at sampled exact points of its box;
+      an ("exclude", -1) leaf (Krawczyk found no root): F != 0 at the samples;
+    - a ("root", j) leaf lies in root j's Krawczyk box;
+    - with ``known_roots`` (exact points): none lies in an excluded leaf or a contracted-away part, and
+      each one inside the domain lies in a root leaf or an undecided box.
+    """
+    leaves, contractions = paving_leaves(result)
+    covered = sum((box.volume() for _, box in leaves), fmpq(0))
+    pruned = sum((box.volume() - shrunk.volume() for box, shrunk in contractions), fmpq(0))
+    if covered + pruned != result.domain.volume():
+        raise AssertionError(f"leaves ({covered}) and contracted parts ({pruned}) do not add up to the domain's "
+                             f"volume {result.domain.volume()}")
+    excluded = sum((box.volume() for node, box in leaves if node[0] == "exclude"), fmpq(0)) + pruned
+    if excluded != result.excluded_volume:
+        raise AssertionError(f"excluded volume {result.excluded_volume} reported, {excluded} in the tree")
+    for node, box in leaves:
+        if node[0] == "exclude":
+            for p in _samples(box):
+                values = system.evaluate_exact(p, list(result.parameters.midpoint()) if result.parameters else [])
+                if node[1] >= 0:
+                    v = values[node[1]]
+                    ref = system.evaluate_exact(box.midpoint(), list(result.parameters.midpoint())
+                                                if result.parameters else [])[node[1]]
+                    if v == 0 or (v > 0) != (ref > 0):
+                        raise AssertionError(f"box {box} is excluded by equation {node[1]}, but it takes the value "
+                                             f"{v} at {tuple(map(str, p))} and {ref} at the midpoint")
+                elif all(v == 0 for v in values):
+                    raise AssertionError(f"box {box} is excluded by Krawczyk, but {tuple(map(str, p))} is a root")
+        elif node[0] == "root":
+            if not result.roots[node[1]].box.contains(box):
+                raise AssertionError(f"leaf {box} is attributed to root {node[1]} whose box "
+                                     f"{result.roots[node[1]].box} does not contain it")
+    if known_roots is None:
+        return
+    for r in known_roots:
+        r = list(r)
+        for node, box in leaves:
+            if node[0] == "exclude" and box.contains_point(r):
+                raise AssertionError(f"the root {tuple(map(str, r))} lies in the excluded box {box} ({node})")
+        for box, shrunk in contractions:
+            if box.contains_point(r) and not shrunk.contains_point(r):
+                raise AssertionError(f"the root {tuple(map(str, r))} lies in {box} but not in its contraction {shrunk}")
+        if result.domain.contains_point(r) and not any(
+                node[0] in ("root", "undecided") and box.contains_point(r) for node, box in leaves):
+            raise AssertionError(f"the root {tuple(map(str, r))} lies in no root or undecided leaf")

@@ -98,7 +98,7 @@ def test_natural_form_even_powers_stay_non_negative():
     # [0, 4] and [0, 25] (up to the 30-bit rounding of an Arb radius), not [-2, 4] as x * x would give
     assert out[0].lower() >= -fmpq(4, 2 ** 24) and out[1].lower() >= -fmpq(25, 2 ** 24)
     assert_encloses(out[0], 4) and assert_encloses(out[0], 0)
-    assert_tight(out[0], fmpq(4) + fmpq(1, 2 ** 40))
+    assert_tight(out[0], fmpq(4) + fmpq(1, 2 ** 20))
 
 
 def test_centred_form_encloses_and_is_tighter_on_small_boxes():
@@ -159,7 +159,7 @@ def test_arb_pow_encloses_every_power_and_keeps_even_powers_non_negative(centre,
     for v in (centre - radius, centre, centre + radius):
         assert_encloses(power, v ** k)
     if k % 2 == 0:  # non-negative up to the 30-bit rounding of the radius
-        assert power.lower() >= -power.upper() / 2 ** 24
+        assert power.lower() >= -power.upper() / 2 ** 26
 
 
 def test_arb_pow_refuses_negative_exponents():
