@@ -4,13 +4,13 @@ Nothing returned here is a proof: these are approximate roots (deduplicated by d
 Krawczyk test may certify, and the list may miss roots. Deterministic for a given seed.
 """
 
-from kinecert.verify.fpmode import in_round_to_nearest
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
 
+from kinecert.verify.fpmode import in_round_to_nearest
 from kinecert.verify.box import Box
 from kinecert.verify.hints import newton_float
 from kinecert.verify.polynomial import PolySystem

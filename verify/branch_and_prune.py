@@ -15,7 +15,6 @@ enclosure straddles the domain boundary, or two enclosures that overlap without 
 other's Krawczyk box, leave the count UNDECIDED. The search is deterministic (FIFO order, fixed cuts).
 """
 
-from .fpmode import in_round_to_nearest
 from __future__ import annotations
 
 import time
@@ -26,6 +25,7 @@ from typing import Sequence
 import numpy as np
 from flint import fmpq
 
+from .fpmode import in_round_to_nearest
 from .box import Box
 from .errors import BoxError, InputError
 from .arbfun import float_to_fmpq

@@ -12,7 +12,6 @@ test itself is done in Arb ball arithmetic, so a CERTIFIED result is rigorous. A
 never pass (I - Y F'(X) cannot be contracting around it): it comes back UNDECIDED.
 """
 
-from .fpmode import in_round_to_nearest
 from __future__ import annotations
 
 import enum
@@ -22,6 +21,7 @@ from typing import Sequence
 import numpy as np
 from flint import arb, arb_mat, fmpq
 
+from .fpmode import in_round_to_nearest
 from .arbfun import arb_endpoints, float_to_fmpq, to_fmpq
 from .box import Box
 from .errors import BoxError, InputError

@@ -10,7 +10,6 @@ minimum, the chain stops and the result is UNDECIDED beyond that point, with the
 where the Jacobian is (nearly) singular reported: a dead centre or branch point is never stepped over.
 """
 
-from .fpmode import in_round_to_nearest
 from __future__ import annotations
 
 import time
@@ -20,6 +19,7 @@ from typing import Sequence
 import numpy as np
 from flint import fmpq
 
+from .fpmode import in_round_to_nearest
 from .arbfun import float_to_fmpq, to_fmpq
 from .box import Box, _round_dyadic
 from .errors import InputError

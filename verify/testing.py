@@ -468,19 +468,21 @@ def assert_paving(system: PolySystem, result: Any, known_roots: Sequence[Sequenc
     excluded = sum((box.volume() for node, box in leaves if node[0] == "exclude"), fmpq(0)) + pruned
     if excluded != result.excluded_volume:
         raise AssertionError(f"excluded volume {result.excluded_volume} reported, {excluded} in the tree")
+    pmid = list(result.parameters.midpoint()) if getattr(result, "parameters", None) is not None else []
     for node, box in leaves:
         if node[0] == "exclude":
-            for p in _samples(box):
-                values = system.evaluate_exact(p, list(result.parameters.midpoint()) if result.parameters else [])
-                if node[1] >= 0:
-                    v = values[node[1]]
-                    ref = system.evaluate_exact(box.midpoint(), list(result.parameters.midpoint())
-                                                if result.parameters else [])[node[1]]
-                    if v == 0 or (v > 0) != (ref > 0):
-                        raise AssertionError(f"box {box} is excluded by equation {node[1]}, but it takes the value "
-                                             f"{v} at {tuple(map(str, p))} and {ref} at the midpoint")
-                elif all(v == 0 for v in values):
-                    raise AssertionError(f"box {box} is excluded by Krawczyk, but {tuple(map(str, p))} is a root")
+            samples = _samples(box)
+            values = [system.evaluate_exact(p, pmid) for p in samples]
+            if node[1] >= 0:
+                signs = {(v[node[1]] > 0) - (v[node[1]] < 0) for v in values}
+                if 0 in signs or len(signs) != 1:
+                    raise AssertionError(f"box {box} is excluded by equation {node[1]}, but that equation takes the "
+                                         f"values {[str(v[node[1]]) for v in values]} at the points "
+                                         f"{[tuple(map(str, p)) for p in samples]}")
+            else:
+                for p, v in zip(samples, values):
+                    if all(x == 0 for x in v):
+                        raise AssertionError(f"box {box} is excluded by Krawczyk, but {tuple(map(str, p))} is a root")
         elif node[0] == "root":
             if not result.roots[node[1]].box.contains(box):
                 raise AssertionError(f"leaf {box} is attributed to root {node[1]} whose box "
