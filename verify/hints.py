@@ -17,6 +17,14 @@ from .polynomial import PolySystem, TermList
 from .precision import workprec
 
 
+def _float_or_inf(q) -> float:
+    """float(q), or ±inf beyond the float range (a hint may overflow; it must not crash)."""
+    try:
+        return float(q)
+    except OverflowError:
+        return float("inf") if q > 0 else float("-inf")
+
+
 class FloatProgram:
     """Float64 evaluation of term lists at a point (round-to-nearest: a hint, not an enclosure).
 
@@ -33,7 +41,7 @@ class FloatProgram:
                 k = index.setdefault(tuple(exps), len(index))
                 rows.append(i)
                 cols.append(k)
-                vals.append(float(coeff))
+                vals.append(_float_or_inf(coeff))
         self._exps = np.array(list(index), dtype=np.int64).reshape(-1, nnames)
         self._used = [np.flatnonzero(self._exps[:, v]) for v in range(nnames)]
         self._coeffs = np.zeros((len(polys), len(index)))

@@ -92,10 +92,26 @@ def preconditioner_matrix(preconditioner, n: int) -> arb_mat:
     Build it once per root and pass it to :func:`krawczyk_image` to save the conversion.
     """
     if isinstance(preconditioner, arb_mat):
+        if preconditioner.nrows() != n or preconditioner.ncols() != n:
+            raise InputError(f"the preconditioner must be {n} x {n}", field="preconditioner")
         return preconditioner
-    if isinstance(preconditioner, np.ndarray):
-        return arb_mat(n, n, [arb(float(v)) for v in preconditioner.ravel()])
-    return arb_mat(n, n, [arb(to_fmpq(v)) for row in preconditioner for v in row])
+    rows = preconditioner.tolist() if isinstance(preconditioner, np.ndarray) else preconditioner
+    if len(rows) != n or any(len(row) != n for row in rows):
+        raise InputError(f"the preconditioner must be {n} x {n}", field="preconditioner")
+    try:
+        return arb_mat(n, n, [arb(to_fmpq(v)) for row in rows for v in row])
+    except TypeError:
+        raise InputError("preconditioner entries must be exact rationals or finite floats, got "
+                         f"{[v for row in rows for v in row if not _is_exact(v)][:1]}",
+                         field="preconditioner") from None
+
+
+def _is_exact(v) -> bool:
+    try:
+        to_fmpq(v)
+        return True
+    except TypeError:
+        return False
 
 
 def krawczyk_image(system: PolySystem, box: Box, point: Sequence[fmpq], preconditioner,
@@ -238,7 +254,12 @@ def _inflate_and_test(system, y, precond, parameters, prec, inflations) -> RootR
         c = corr[i, 0]
         mag = max(abs(e) for e in arb_endpoints(c)) if c.is_finite() else fmpq(1)
         rad.append(max(4 * mag, floor_scale * (abs(y[i]) + 1)))
+    # inflation never goes beyond a box of the size of the point itself: a test that keeps failing
+    # there is ill-conditioned or singular (and huge boxes only cost time and memory)
+    cap = [max(fmpq(1, 2 ** 10) * (abs(y[i]) + 1), 2 ** 20 * rad[i]) for i in range(n)]
     for _ in range(inflations):
+        if any(r > c for r, c in zip(rad, cap)):
+            return None
         box = Box(tuple(y[i] - rad[i] for i in range(n)), tuple(y[i] + rad[i] for i in range(n))).round_out(prec + 8)
         outcome = krawczyk_test(system, box, y, ymat, parameters, prec)
         if outcome.status is Status.CERTIFIED:
@@ -296,6 +317,7 @@ def widen_within(image: Box, outer: Box, prec: int) -> Box:
 def certify_box(system: PolySystem, box: Box, parameters: Box | None = None, prec: int = 53,
                 point: Sequence[fmpq] | None = None) -> KrawczykOutcome:
     """One Krawczyk test on ``box`` with y = its midpoint (or ``point``) and the float midpoint inverse."""
+    system.require_square("certify_box")
     if box.dim != system.nvars:
         raise BoxError(f"box has {box.dim} components, the system {system.nvars} unknowns", field="box")
     y = list(point) if point is not None else [v for v in box.round_out(prec + 8).midpoint()]

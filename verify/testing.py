@@ -430,7 +430,7 @@ def paving_leaves(result: Any) -> tuple[list[tuple[tuple, Box]], list[tuple[Box,
                 raise AssertionError(f"tree node {k}: contraction {shrunk} is not inside its box {box}")
             contractions.append((box, shrunk))
             stack.append(shrunk)
-        elif kind in ("exclude", "root", "undecided"):
+        elif kind in ("exclude", "exclude_centred", "root", "undecided"):
             leaves.append((node, box))
         else:
             raise AssertionError(f"tree node {k}: unknown kind {kind!r}")
@@ -453,7 +453,8 @@ def assert_paving(system: PolySystem, result: Any, known_roots: Sequence[Sequenc
 
     - the leaves and the contracted-away parts tile the domain (volumes add up exactly) and the reported
       excluded volume equals the excluded leaves plus the contracted-away parts;
-    - an ("exclude", i) leaf: F_i has one strict sign at sampled exact points of its box;
+    - an ("exclude", i) or ("exclude_centred", i, c) leaf: F_i has one strict sign at sampled exact points
+      of its box;
       an ("exclude", -1) leaf (Krawczyk found no root): F != 0 at the samples;
     - a ("root", j) leaf lies in root j's Krawczyk box;
     - with ``known_roots`` (exact points): none lies in an excluded leaf or a contracted-away part, and
@@ -465,12 +466,12 @@ def assert_paving(system: PolySystem, result: Any, known_roots: Sequence[Sequenc
     if covered + pruned != result.domain.volume():
         raise AssertionError(f"leaves ({covered}) and contracted parts ({pruned}) do not add up to the domain's "
                              f"volume {result.domain.volume()}")
-    excluded = sum((box.volume() for node, box in leaves if node[0] == "exclude"), fmpq(0)) + pruned
+    excluded = sum((box.volume() for node, box in leaves if node[0].startswith("exclude")), fmpq(0)) + pruned
     if excluded != result.excluded_volume:
         raise AssertionError(f"excluded volume {result.excluded_volume} reported, {excluded} in the tree")
     pmid = list(result.parameters.midpoint()) if getattr(result, "parameters", None) is not None else []
     for node, box in leaves:
-        if node[0] == "exclude":
+        if node[0].startswith("exclude"):  # "exclude" (natural form) or "exclude_centred" (mean-value form)
             samples = _samples(box)
             values = [system.evaluate_exact(p, pmid) for p in samples]
             if node[1] >= 0:
@@ -492,7 +493,7 @@ def assert_paving(system: PolySystem, result: Any, known_roots: Sequence[Sequenc
     for r in known_roots:
         r = list(r)
         for node, box in leaves:
-            if node[0] == "exclude" and box.contains_point(r):
+            if node[0].startswith("exclude") and box.contains_point(r):
                 raise AssertionError(f"the root {tuple(map(str, r))} lies in the excluded box {box} ({node})")
         for box, shrunk in contractions:
             if box.contains_point(r) and not shrunk.contains_point(r):
