@@ -33,6 +33,24 @@ What a valid certificate proves, per kind (F = ``problem.equations``, J = its Ja
   Krawczyk images at the junctions: one continuous branch x(t) of roots over the whole range.
 * ``range-bound``: a witness value and a subdivision tree of interval / mean-value enclosures:
   max (or min) of the polynomial over the box lies in the stated bound.
+* ``identity`` (exact, ``Fraction`` only): expressions (polynomial text, or JSON trees of + - * ^)
+  are expanded exactly and compared term by term: p == q; each listed polynomial is zero; or
+  target == sum_i multipliers[i] * relations[i] (relations default to problem.equations), so the
+  target vanishes wherever every relation does; or a polynomial is non-zero at an exact point.
+* ``rank`` (exact): an r x r minor of the rational matrix M has non-zero determinant (rank >= r)
+  and n - r kernel vectors (M v = 0 exactly) have a non-zero (n-r) x (n-r) minor (rank <= r).
+* ``separation``: S = {x in D : g_j(x, p) <= 0 for all j} (g = problem.equations). A paving of D
+  whose non-"maybe" leaves have some g_j > 0 (natural enclosure) covers S by the maybe leaves;
+  both seeds are certainly in S, and no chain of touching maybe leaves joins the leaves holding
+  them: a connected subset of S holding one seed lies in the closed union of one component's
+  leaves, so the seeds are in different connected components of S (for every p in P).
+* ``merge``: a chain of boxes in D, each with every g_j <= 0 on it (natural enclosure), each
+  meeting the next: its union is connected, inside S, and holds both seeds (for every p in P).
+* ``composite``: every part (a full certificate, sealed, checked by these same rules, documents
+  nested at most ``Limits.max_composite_depth`` deep) is valid; the claim is their conjunction.
+
+Work is bounded: besides the size limits, every parsed, derived (Jacobian) or multiplied term and
+every exact matrix step counts against ``Limits.max_total_terms`` for the whole document.
 """
 
 from __future__ import annotations
@@ -67,7 +85,8 @@ __all__ = [
 ]
 
 FORMAT = "kinecert.certificate/1"
-KINDS = ("krawczyk", "exclusion", "paving", "branch", "range-bound")
+KINDS = ("krawczyk", "exclusion", "paving", "branch", "range-bound", "identity", "rank", "separation",
+         "merge", "composite")
 VERDICTS = ("PROVED", "REFUTED")
 TOP_LEVEL = ("format", "kind", "claim", "verdict", "problem", "method", "data", "provenance", "sha256")
 MAX_REASONS = 50
@@ -96,6 +115,9 @@ class Limits:
     max_integer_digits: int = 10_000     # decimal digits of a numerator, denominator or JSON int
     max_prec: int = 4096                 # bits of working precision
     max_variables: int = 200             # variables + parameters of the problem
+    max_total_terms: int = 2_000_000     # terms parsed, derived and multiplied, and matrix steps
+    max_matrix_dim: int = 200            # rows or columns of a rank certificate's matrix
+    max_composite_depth: int = 4         # documents nested in composites (the top level is 1)
 
 
 DEFAULT_LIMITS = Limits()
@@ -273,8 +295,16 @@ def _int(value, path: str, lo: int | None = None, hi: int | None = None) -> int:
 class _Reader:
     """Reads the numeric fields of one document under the limits."""
 
-    def __init__(self, limits: Limits):
+    def __init__(self, limits: Limits, budget: list | None = None):
         self.limits = limits
+        self.budget = [0] if budget is None else budget   # work charged so far, shared with parts
+
+    def charge(self, terms: int, path: str) -> None:
+        """Count ``terms`` (polynomial terms or exact steps) against the document's total."""
+        self.budget[0] += terms
+        if self.budget[0] > self.limits.max_total_terms:
+            raise LimitExceeded(path, "total polynomial terms (parsed, derived and multiplied)",
+                                self.budget[0], self.limits.max_total_terms)
 
     def rational(self, value, path: str) -> Fraction:
         if not isinstance(value, str):
@@ -316,13 +346,15 @@ class _Reader:
     def polynomial(self, value, path: str, names) -> dict:
         text = _str(value, path)
         try:
-            return canonical.parse_polynomial(
+            poly = canonical.parse_polynomial(
                 text, names, max_terms=self.limits.max_terms, max_degree=self.limits.max_degree,
                 max_digits=self.limits.max_integer_digits)
         except canonical.TooLarge as exc:
             raise LimitExceeded(path, exc.limit, exc.value, exc.maximum) from None
         except ValueError as exc:
             raise _Invalid(path, str(exc)) from None
+        self.charge(len(poly), path)
+        return poly
 
 
 def _derivative(poly: dict, k: int) -> dict:
@@ -334,6 +366,22 @@ def _derivative(poly: dict, k: int) -> dict:
             key = exps[:k] + (e - 1,) + exps[k + 1:]
             out[key] = out.get(key, Fraction(0)) + coef * e
     return {e: c for e, c in out.items() if c != 0}
+
+
+def _add(a: dict, b: dict, sign: int = 1) -> dict:
+    """Exact a + sign * b of ``{exponents: Fraction}`` polynomials."""
+    out = dict(a)
+    for exps, coef in b.items():
+        out[exps] = out.get(exps, Fraction(0)) + sign * coef
+    return {e: c for e, c in out.items() if c != 0}
+
+
+def _indices(value, path: str, count: int, size: int) -> list:
+    """``count`` strictly increasing indices in [0, size)."""
+    out = [_int(v, f"{path}[{i}]", 0, size - 1) for i, v in enumerate(_list(value, path, count))]
+    if any(a >= b for a, b in zip(out, out[1:])):
+        raise _Invalid(path, "indices must be strictly increasing")
+    return out
 
 
 # ============================================================== interval arithmetic
@@ -610,9 +658,11 @@ class _Check:
             raise _Invalid("problem", f"this kind needs a square system: {len(self.equations)} "
                                       f"equation(s) in {self.n} variable(s)")
 
-    def _start(self, data: dict, path: str = "data.prec") -> _Arith:
+    def _start(self, data: dict, path: str = "data.prec", jacobian: bool = True) -> _Arith:
         self.arith = _Arith(self.read.prec(data["prec"], path))
-        self.system = _System(self.equations, self.n, self.arith)
+        if jacobian:   # charged before it is computed: at most n derived terms per term
+            self.read.charge(self.n * sum(len(p) for p in self.equations), "problem.equations (Jacobian)")
+        self.system = _System(self.equations, self.n if jacobian else 0, self.arith)
         return self.arith
 
     def _name(self, i: int) -> str:
@@ -813,6 +863,25 @@ class _Check:
         left[dim], right[dim] = (lo, at), (at, hi)
         return (left, False), (right, False)
 
+    def _leaves(self, nodes: list, root, what: str):
+        """Preorder walk of a split tree covering ``root``: yields (path, node, box, tag) per leaf."""
+        stack, pos = [root], 0
+        while stack:
+            if pos == len(nodes):
+                self.fail("data.tree", f"ends after {len(nodes)} node(s) with {len(stack)} box(es) not covered")
+                return
+            box = stack.pop()
+            path, node = f"data.tree[{pos}]", nodes[pos]
+            pos += 1
+            tag = _str(_list(node, path)[0] if node else None, f"{path}[0]")
+            if tag == "split":
+                _list(node, path, 3)
+                stack.extend(b for b, _ in reversed(self._split(node, path, box)))
+            else:
+                yield path, node, box, tag
+        if pos < len(nodes):
+            self.fail("data.tree", f"{len(nodes) - pos} node(s) left over after {what} is covered")
+
     def _kind_branch(self, data) -> None:
         data = _object(data, "data", ("prec", "parameter", "parameter_values", "range", "start", "pieces"))
         self._square()
@@ -876,6 +945,7 @@ class _Check:
         n = self.n
         poly = self.read.polynomial(data["polynomial"], "data.polynomial", self.variables)
         terms = arith.compile(poly)
+        self.read.charge(n * len(poly), "data.polynomial (gradient)")
         grad = [arith.compile(_derivative(poly, k)) for k in range(n)]
         box = self.read.box(data["box"], "data.box", n)
         sense = _str(data["sense"], "data.sense")
@@ -896,19 +966,7 @@ class _Check:
             if sense == "min" and not (b is not None and b <= hi):
                 self.fail("data.witness", f"value at the witness {arith.fmt(w)} not certainly <= {_show(hi)}")
         nodes = self.read.count(data["tree"], "data.tree", "tree nodes")
-        stack, pos = [box], 0
-        while stack:
-            if pos == len(nodes):
-                self.fail("data.tree", f"ends after {len(nodes)} node(s) with {len(stack)} box(es) not covered")
-                break
-            current = stack.pop()
-            path, node = f"data.tree[{pos}]", nodes[pos]
-            pos += 1
-            tag = _str(_list(node, path)[0] if node else None, f"{path}[0]")
-            if tag == "split":
-                _list(node, path, 3)
-                stack.extend(b for b, _ in reversed(self._split(node, path, current)))
-                continue
+        for path, node, current, tag in self._leaves(nodes, box, "the box"):
             if tag != "leaf" or len(node) < 2 or node[1] not in ("natural", "centred"):
                 raise _Invalid(path, "expected ['split', dim, at], ['leaf', 'natural'] or "
                                      "['leaf', 'centred', point]")
@@ -932,8 +990,6 @@ class _Check:
                 self.fail(path, f"enclosure {arith.fmt(value)} not certainly <= {_show(hi)}")
             if sense == "min" and not (a is not None and a >= lo):
                 self.fail(path, f"enclosure {arith.fmt(value)} not certainly >= {_show(lo)}")
-        if pos < len(nodes):
-            self.fail("data.tree", f"{len(nodes) - pos} node(s) left over after the box is covered")
         self.established = f"the {sense} of data.polynomial over data.box lies in [{_show(lo)}, {_show(hi)}]"
 
 

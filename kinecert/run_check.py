@@ -38,7 +38,7 @@ def run_check(args) -> int:
     with progress(show_progress, len(files)) as advance:
         for path in files:
             try:
-                design = load_design(path)
+                design = load_design(relative(path))  # certificates name inputs relative to the cwd
                 results = decide(design, options)
             except InputError as exc:
                 bad = True

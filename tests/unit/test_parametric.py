@@ -1,0 +1,121 @@
+"""Certified continuous branches by chained parametric Krawczyk pieces (verify/parametric.py)."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from functools import lru_cache
+
+import pytest
+from flint import fmpq
+
+from kinecert.verify.errors import InputError, PrecisionError, SystemError_
+from kinecert.verify.numbers import Surd
+from kinecert.verify.parametric import follow_branch
+from kinecert.verify.polynomial import PolySystem
+from kinecert.verify.precision import MAX_PREC
+from kinecert.verify.testing import assert_certified_branch, assert_encloses
+
+CIRCLE = PolySystem.from_strings(["x^2 + y^2 - 1", "y - t"], ["x", "y"], ["t"])
+
+
+@lru_cache(maxsize=None)
+def root_on_circle(t: fmpq, sign: int = 1) -> tuple[Surd, Surd]:
+    """The exact root (sign * sqrt(1 - t^2), t) of CIRCLE at a rational t."""
+    q = Fraction(int(t.p), int(t.q))
+    return sign * Surd.sqrt_of(1 - q * q), Surd.rational(q)
+
+
+def sample_ts(piece, count=1):
+    return [piece.t_lo, piece.t_hi] + [piece.t_lo + (piece.t_hi - piece.t_lo) * fmpq(k, count + 1)
+                                       for k in range(1, count + 1)]
+
+
+def test_circle_branch_over_a_regular_range_is_complete():
+    t0, t1 = fmpq(-1, 2), fmpq(1, 2)
+    branch = follow_branch(CIRCLE, "t", [t0, t1], [0.866, -0.5])
+    assert branch.complete and branch.reason is None and branch.singularity is None
+    assert branch.reached == t1 and branch.pieces[0].t_lo == t0
+    assert branch.start.certified
+    assert_encloses(branch.start, root_on_circle(t0))
+    for piece in branch.pieces:
+        for t in sample_ts(piece):
+            assert_encloses(piece.box, root_on_circle(t))  # the branch we started on ...
+        assert piece.box.lo[0] > 0                            # ... and never the other one (x < 0)
+    for a, b in zip(branch.pieces, branch.pieces[1:]):
+        assert a.t_hi == b.t_lo
+        assert_encloses(a.box, root_on_circle(a.t_hi))
+        assert_encloses(b.box, root_on_circle(a.t_hi))
+    assert_certified_branch(CIRCLE, branch)
+    for t in (t0, fmpq(0), fmpq(1, 3), t1):
+        assert branch.piece_at(t) is not None
+    assert branch.piece_at(fmpq(3, 4)) is None
+
+
+def test_the_other_branch():
+    branch = follow_branch(CIRCLE, "t", [fmpq(-1, 2), fmpq(1, 2)], [-0.866, -0.5])
+    assert branch.complete
+    for piece in branch.pieces:
+        assert piece.box.hi[0] < 0
+        for t in sample_ts(piece, 1):
+            assert_encloses(piece.box, root_on_circle(t, -1))
+
+
+def test_the_branch_stops_undecided_at_the_turning_point():
+    """x = sqrt(1 - t^2) has a branch point at t = 1: the chain must stop there, reporting it."""
+    branch = follow_branch(CIRCLE, "t", [fmpq(-1, 2), fmpq(3, 2)], [0.866, -0.5])
+    assert not branch.complete and branch.reason
+    lo, hi = branch.singularity
+    assert lo <= 1 <= hi and hi - lo < fmpq(1, 1000)
+    assert branch.reached <= 1
+    for piece in branch.pieces:
+        assert piece.t_hi <= 1
+        for t in sample_ts(piece):
+            assert_encloses(piece.box, root_on_circle(t))
+    assert_certified_branch(CIRCLE, branch, max_pieces=4)
+
+
+def test_a_singular_start_is_reported():
+    branch = follow_branch(CIRCLE, "t", [fmpq(1), fmpq(3, 2)], [0.0, 1.0])
+    assert not branch.complete and not branch.pieces
+    assert branch.singularity == (1, 1) and "regular" in branch.reason
+
+
+def test_a_fast_monotone_branch():
+    system = PolySystem.from_strings(["x^3 + x - t"], ["x"], ["t"])
+    branch = follow_branch(system, "t", [fmpq(-10), fmpq(10)], [-2.0])
+    assert branch.complete
+    assert_certified_branch(system, branch, max_pieces=6)
+    assert_encloses(branch.piece_at(fmpq(2)).box, 1)   # 1 + 1 = 2
+    assert_encloses(branch.piece_at(fmpq(10)).box, 2)  # 8 + 2 = 10
+
+
+def test_budgets():
+    branch = follow_branch(CIRCLE, "t", [fmpq(-1, 2), fmpq(1, 2)], [0.866, -0.5], max_pieces=2)
+    assert not branch.complete and len(branch.pieces) == 2 and "budget" in branch.reason
+
+
+# bad input ---------------------------------------------------------------------------------------
+def test_bad_input():
+    with pytest.raises(InputError):
+        follow_branch(CIRCLE, "s", [0, 1], [1.0, 0.0])
+    with pytest.raises(InputError):
+        follow_branch(CIRCLE, "t", [fmpq(1, 2), fmpq(-1, 2)], [1.0, 0.0])
+    with pytest.raises(InputError):
+        follow_branch(CIRCLE, "t", [0, 0], [1.0, 0.0])
+    with pytest.raises(InputError):
+        follow_branch(CIRCLE, "t", [0, 1], [float("nan"), 0.0])
+    with pytest.raises(PrecisionError):
+        follow_branch(CIRCLE, "t", [0, 1], [1.0, 0.0], prec=MAX_PREC + 1)
+    with pytest.raises(SystemError_):
+        follow_branch(PolySystem.from_strings(["x - t", "x + t"], ["x"], ["t"]), "t", [0, 1], [0.0])
+    two = PolySystem.from_strings(["x - t*s"], ["x"], ["t", "s"])
+    with pytest.raises(InputError):
+        follow_branch(two, "t", [0, 1], [0.0])
+
+
+@pytest.mark.xfail(strict=True, reason="bug: a NaN or infinite float in t_range raises ValueError/OverflowError "
+                                       "from Fraction (float_to_fmpq) instead of an InputError naming the range")
+@pytest.mark.parametrize("t_range", [[float("nan"), 1.0], [0.0, float("inf")]])
+def test_non_finite_range_is_an_input_error(t_range):
+    with pytest.raises(InputError):
+        follow_branch(CIRCLE, "t", t_range, [1.0, 0.0])
