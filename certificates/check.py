@@ -562,13 +562,15 @@ class _System:
 class _Check:
     """Checks one parsed document; collects reasons, raises _Invalid / LimitExceeded."""
 
-    def __init__(self, doc: dict, limits: Limits):
+    def __init__(self, doc: dict, limits: Limits, budget: list | None = None, depth: int = 1):
         self.doc = doc
-        self.read = _Reader(limits)
+        self.read = _Reader(limits, budget)
         self.limits = limits
+        self.depth = depth                 # nesting level of this document in composites
         self.reasons: list = []
         self.extra_failures = 0
         self.established: str | None = None
+        self.part_assumptions: list = []   # unverified assumptions of composite parts
 
     def fail(self, path: str, message: str) -> None:
         if len(self.reasons) < MAX_REASONS:
@@ -599,7 +601,9 @@ class _Check:
         self._problem(doc["problem"])
         dispatch = {"krawczyk": self._kind_krawczyk, "exclusion": self._kind_exclusion,
                     "paving": self._kind_paving, "branch": self._kind_branch,
-                    "range-bound": self._kind_range_bound}
+                    "range-bound": self._kind_range_bound, "identity": self._kind_identity,
+                    "rank": self._kind_rank, "separation": self._kind_separation,
+                    "merge": self._kind_merge, "composite": self._kind_composite}
         dispatch[kind](doc["data"])
 
     def _claim(self, claim) -> dict:
@@ -992,6 +996,275 @@ class _Check:
                 self.fail(path, f"enclosure {arith.fmt(value)} not certainly >= {_show(lo)}")
         self.established = f"the {sense} of data.polynomial over data.box lies in [{_show(lo)}, {_show(hi)}]"
 
+    # ---------------------------------------------------------------- exact kinds
+
+    def _expr(self, e, path: str) -> dict:
+        """Exact expansion of an expression: polynomial text, ['+', e, ...], ['*', e, ...],
+        ['-', e], ['-', e, e] or ['^', e, k] (k a JSON integer), over the problem's names."""
+        if isinstance(e, str):
+            return self.read.polynomial(e, path, self.names)
+        items = _list(e, path)
+        op = _str(items[0] if items else None, f"{path}[0]")
+        if (op not in ("+", "-", "*", "^") or len(items) < 2 or (op == "-" and len(items) > 3)
+                or (op == "^" and len(items) != 3)):
+            raise _Invalid(path, "expected polynomial text, ['+', e, ...], ['*', e, ...], ['-', e], "
+                                 "['-', e, e] or ['^', e, k]")
+        if op == "^":
+            base = self._expr(items[1], f"{path}[1]")
+            out = {(0,) * len(self.names): Fraction(1)}
+            for _ in range(_int(items[2], f"{path}[2]", 0, self.limits.max_degree)):
+                out = self._mul(out, base, path)
+            return out
+        args = [self._expr(a, f"{path}[{i}]") for i, a in enumerate(items[1:], 1)]
+        if op == "-":
+            return _add({}, args[0], -1) if len(args) == 1 else _add(args[0], args[1], -1)
+        out = args[0]
+        for a in args[1:]:
+            out = _add(out, a) if op == "+" else self._mul(out, a, path)
+        return out
+
+    def _mul(self, a: dict, b: dict, path: str) -> dict:
+        self.read.charge(len(a) * len(b), path)
+        out: dict = {}
+        for ea, ca in a.items():
+            for eb, cb in b.items():
+                e = tuple(x + y for x, y in zip(ea, eb))
+                out[e] = out.get(e, Fraction(0)) + ca * cb
+        out = {e: c for e, c in out.items() if c != 0}
+        degree = max((sum(e) for e in out), default=0)
+        if degree > self.limits.max_degree:
+            raise LimitExceeded(path, "total degree", degree, self.limits.max_degree)
+        return out
+
+    def _term(self, poly: dict) -> str:
+        """Text of the leading term of a non-zero polynomial (for a message)."""
+        text = canonical.polynomial_text([max(poly.items())], self.names)
+        return text if len(text) <= 80 else text[:60] + "..."
+
+    def _kind_identity(self, data) -> None:
+        if not isinstance(data, dict):
+            raise _Invalid("data", f"expected an object, got {_type(data)}")
+        if "zero" in data:
+            _object(data, "data", ("zero",))
+            for k, e in enumerate(self.read.count(data["zero"], "data.zero", "expressions")):
+                p = self._expr(e, f"data.zero[{k}]")
+                if p:
+                    self.fail(f"data.zero[{k}]", f"not identically zero: it has the term {self._term(p)}")
+            self.established = "every expression of data.zero is identically zero"
+        elif "target" in data:
+            _object(data, "data", ("target", "multipliers"), ("relations",))
+            target = self._expr(data["target"], "data.target")
+            if "relations" in data:
+                rels = [self._expr(e, f"data.relations[{k}]")
+                        for k, e in enumerate(self.read.count(data["relations"], "data.relations", "relations"))]
+            else:
+                rels = self.equations
+            mults = _list(data["multipliers"], "data.multipliers", len(rels))
+            total: dict = {}
+            for k, (h, g) in enumerate(zip(mults, rels)):
+                total = _add(total, self._mul(self._expr(h, f"data.multipliers[{k}]"), g, f"data.multipliers[{k}]"))
+            rest = _add(target, total, -1)
+            if rest:
+                self.fail("data.target", "target - sum of multipliers[i] * relations[i] is not zero: "
+                                         f"it has the term {self._term(rest)}")
+            where = "data.relations" if "relations" in data else "problem.equations"
+            self.established = (f"data.target = sum of data.multipliers[i] * {where}[i] identically: the target "
+                                f"vanishes wherever every polynomial of {where} vanishes")
+        elif "nonzero" in data:
+            _object(data, "data", ("nonzero", "point"))
+            p = self._expr(data["nonzero"], "data.nonzero")
+            point = self.read.point(data["point"], "data.point", len(self.names))
+            value = sum((c * _monomial(point, e) for e, c in p.items()), Fraction(0))
+            if value == 0:
+                self.fail("data.point", "the polynomial vanishes at the point: non-zero not shown")
+            self.established = f"data.nonzero is not the zero polynomial: its value at data.point is {_show(value)}"
+        else:
+            _object(data, "data", ("polynomial", "equals"))
+            rest = _add(self._expr(data["polynomial"], "data.polynomial"), self._expr(data["equals"], "data.equals"), -1)
+            if rest:
+                self.fail("data.equals", f"the two sides differ: the difference has the term {self._term(rest)}")
+            self.established = "data.polynomial and data.equals are the same polynomial"
+
+    def _det(self, a: list, path: str) -> Fraction:
+        """Exact determinant by Gaussian elimination over Fractions (1 for a 0 x 0 matrix)."""
+        k = len(a)
+        self.read.charge(k ** 3, path)
+        a, det = [list(row) for row in a], Fraction(1)
+        for c in range(k):
+            p = next((i for i in range(c, k) if a[i][c] != 0), None)
+            if p is None:
+                return Fraction(0)
+            if p != c:
+                a[c], a[p], det = a[p], a[c], -det
+            det *= a[c][c]
+            for i in range(c + 1, k):
+                f = a[i][c] / a[c][c]
+                if f:
+                    for j in range(c, k):
+                        a[i][j] -= f * a[c][j]
+        return det
+
+    def _kind_rank(self, data) -> None:
+        data = _object(data, "data", ("matrix", "rank", "witness", "kernel"))
+        rows = _list(data["matrix"], "data.matrix")
+        if not rows:
+            raise _Invalid("data.matrix", "a matrix needs at least one row")
+        m, n = len(rows), len(_list(rows[0], "data.matrix[0]"))
+        if max(m, n) > self.limits.max_matrix_dim:
+            raise LimitExceeded("data.matrix", "matrix rows or columns", max(m, n), self.limits.max_matrix_dim)
+        self.read.charge(m * n, "data.matrix")
+        M = [self.read.point(row, f"data.matrix[{i}]", n) for i, row in enumerate(rows)]
+        r = _int(data["rank"], "data.rank", 0, min(m, n))
+        w = _object(data["witness"], "data.witness", ("rows", "cols"))
+        ri = _indices(w["rows"], "data.witness.rows", r, m)
+        ci = _indices(w["cols"], "data.witness.cols", r, n)
+        if self._det([[M[i][j] for j in ci] for i in ri], "data.witness") == 0:
+            self.fail("data.witness", f"the {r} x {r} minor on these rows and columns is zero: rank >= {r} not shown")
+        kernel = _object(data["kernel"], "data.kernel", ("basis", "cols"))
+        basis = [self.read.point(v, f"data.kernel.basis[{t}]", n)
+                 for t, v in enumerate(_list(kernel["basis"], "data.kernel.basis", n - r))]
+        self.read.charge(len(basis) * m * n, "data.kernel.basis")
+        for t, v in enumerate(basis):
+            bad = next((i for i, row in enumerate(M) if sum(x * y for x, y in zip(row, v)) != 0), None)
+            if bad is not None:
+                self.fail(f"data.kernel.basis[{t}]", f"not in the kernel: row {bad} of M v is not zero")
+        kc = _indices(kernel["cols"], "data.kernel.cols", n - r, n)
+        if self._det([[v[j] for j in kc] for v in basis], "data.kernel") == 0:
+            self.fail("data.kernel.cols", f"the basis minor on these coordinates is zero: the {n - r} kernel "
+                                          f"vectors are not shown independent (rank <= {r} not shown)")
+        if "claimed_rank" in self.claim:   # PROVED iff the design's claimed rank is the proven one
+            claimed = self.claim["claimed_rank"]
+            if isinstance(claimed, bool) or not isinstance(claimed, int):
+                raise _Invalid("claim.claimed_rank", "expected an integer")
+            if (claimed == r) != (self.doc["verdict"] == "PROVED"):
+                self.fail("verdict", f"{self.doc['verdict']} does not follow: claimed rank {_show(claimed)}, proven {r}")
+        self.established = f"data.matrix ({m} x {n}) has rank exactly {r} (kernel dimension {n - r})"
+
+    # ---------------------------------------------------------------- regions and composites
+
+    def _region(self, data) -> tuple:
+        if self.n == 0:
+            raise _Invalid("problem.variables", "this kind needs at least one variable")
+        arith = self._start(data, jacobian=False)
+        domain = self.read.box(data["domain"], "data.domain", self.n)
+        params = arith.intervals(self.read.box(data["parameters"], "data.parameters", len(self.parameters)))
+        seeds = [self.read.point(v, f"data.seeds[{i}]", self.n)
+                 for i, v in enumerate(_list(data["seeds"], "data.seeds", 2))]
+        return arith, domain, params, seeds
+
+    def _not_in_set(self, xs: list, params: list):
+        """(j, enclosure) for the first g_j not certainly <= 0 over xs x params, else None."""
+        cache: dict = {}
+        for j, f in enumerate(self.system.F):
+            value = self.arith.enclose(f, xs + params, cache)
+            b = _upper(value)
+            if b is None or b > 0:
+                return j, value
+        return None
+
+    def _kind_separation(self, data) -> None:
+        data = _object(data, "data", ("prec", "domain", "parameters", "tree", "seeds"))
+        arith, domain, params, seeds = self._region(data)
+        for i, seed in enumerate(seeds):
+            bad = None if _point_in(seed, domain) is None else (-1, None)
+            bad = bad or self._not_in_set(arith.points(seed), params)
+            if bad is not None:
+                self.fail(f"data.seeds[{i}]", "seed not inside the domain" if bad[0] < 0 else
+                          f"inequality {bad[0]} at the seed is not certainly <= 0: {arith.fmt(bad[1])}")
+        maybe = []
+        nodes = self.read.count(data["tree"], "data.tree", "tree nodes")
+        for path, node, box, tag in self._leaves(nodes, domain, "the domain"):
+            if tag == "maybe" and len(node) == 1:
+                maybe.append((box, len(maybe)))
+            elif tag == "out" and len(node) == 2:
+                j = _int(node[1], f"{path}[1]", 0, len(self.equations) - 1)
+                value = arith.enclose(self.system.F[j], arith.intervals(box) + params, {})
+                a = _lower(value)
+                if a is None or a <= 0:
+                    self.fail(path, f"interval enclosure of inequality {j} over the box is not certainly > 0: "
+                                    f"{arith.fmt(value)}")
+            else:
+                raise _Invalid(path, "expected ['split', dim, at], ['out', j] or ['maybe']")
+        parent = list(range(len(maybe)))   # union-find over touching maybe leaves
+
+        def root(k: int) -> int:
+            while parent[k] != k:
+                parent[k] = parent[parent[k]]
+                k = parent[k]
+            return k
+
+        for j, k in _overlapping_pairs(maybe):
+            parent[root(j)] = root(k)
+        holders = [{root(k) for box, k in maybe if _point_in(seed, box) is None} for seed in seeds]
+        for i, held in enumerate(holders):
+            if not held:
+                self.fail(f"data.seeds[{i}]", "no maybe leaf holds the seed")
+        if holders[0] & holders[1]:
+            self.fail("data.seeds", "the maybe leaves holding the two seeds are joined by a chain of touching "
+                                    "maybe leaves: separation not shown")
+        self.established = ("data.seeds lie in S = {x in data.domain : every problem.equations[j] <= 0} and in "
+                            "different connected components of S"
+                            + (" for every parameter value in data.parameters" if self.parameters else ""))
+
+    def _kind_merge(self, data) -> None:
+        data = _object(data, "data", ("prec", "domain", "parameters", "chain", "seeds"))
+        arith, domain, params, seeds = self._region(data)
+        chain = [self.read.box(b, f"data.chain[{k}]", self.n)
+                 for k, b in enumerate(self.read.count(data["chain"], "data.chain", "boxes"))]
+        if not chain:
+            raise _Invalid("data.chain", "a merge needs at least one box")
+        for k, box in enumerate(chain):
+            path = f"data.chain[{k}]"
+            if not _box_inside(box, domain):
+                self.fail(path, "box not inside the domain")
+            bad = self._not_in_set(arith.intervals(box), params)
+            if bad is not None:
+                self.fail(path, f"interval enclosure of inequality {bad[0]} over the box is not certainly <= 0: "
+                                f"{arith.fmt(bad[1])}")
+            if k and _box_separated(chain[k - 1], box):
+                self.fail(path, f"box does not meet data.chain[{k - 1}]")
+        for i, k in ((0, 0), (1, len(chain) - 1)):
+            if _point_in(seeds[i], chain[k]) is not None:
+                self.fail(f"data.seeds[{i}]", f"seed not inside data.chain[{k}]")
+        self.established = ("data.seeds lie in one connected component of S = {x in data.domain : every "
+                            "problem.equations[j] <= 0}: the chain of boxes joins them inside S"
+                            + (" for every parameter value in data.parameters" if self.parameters else ""))
+
+    def _kind_composite(self, data) -> None:
+        data = _object(data, "data", ("parts", "combine"))
+        if data["combine"] != "all":
+            raise _Invalid("data.combine", f"expected 'all', got {str(data['combine'])[:40]!r}")
+        parts = self.read.count(data["parts"], "data.parts", "parts")
+        if not parts:
+            raise _Invalid("data.parts", "a composite needs at least one part")
+        if self.depth + 1 > self.limits.max_composite_depth:
+            raise LimitExceeded("data.parts", "composite nesting depth", self.depth + 1, self.limits.max_composite_depth)
+        established = []
+        for k, part in enumerate(parts):
+            path = f"data.parts[{k}]"
+            if not isinstance(part, dict) or part.get("format") != FORMAT:
+                raise _Invalid(path, f"a part is a full {FORMAT} document")
+            child = _Check(part, self.limits, self.read.budget, self.depth + 1)
+            try:
+                child.run()
+            except _Invalid as exc:
+                child.fail(exc.path, exc.message)
+            for reason in child.reasons:
+                self.fail(path, reason)
+            self.extra_failures += child.extra_failures
+            header = _header(part)
+            self.part_assumptions += [f"{path}: {a}" for a in header["unverified_assumptions"] + child.part_assumptions]
+            established.append(f"[{k}] {child.established}")
+        self.established = "every part holds: " + "; ".join(established)
+
+
+def _monomial(point: list, exps: tuple) -> Fraction:
+    out = Fraction(1)
+    for v, e in zip(point, exps):
+        if e:
+            out *= v ** e
+    return out
+
 
 def _overlapping_pairs(boxes: list) -> list:
     """Pairs (j, k) of (box, j) entries whose closed boxes meet; sort-and-sweep on component 0."""
@@ -1055,8 +1328,10 @@ def check_document(doc, limits: Limits = DEFAULT_LIMITS, path: str | None = None
     if check.extra_failures:
         reasons.append(f"... and {check.extra_failures} more failure(s)")
     valid = not reasons
+    header = _header(doc)
+    header["unverified_assumptions"] += check.part_assumptions
     return Report(path=path, valid=valid, reasons=reasons,
-                  established=check.established if valid else None, **_header(doc))
+                  established=check.established if valid else None, **header)
 
 
 def check_file(path, limits: Limits = DEFAULT_LIMITS) -> Report:

@@ -103,8 +103,9 @@ class SolveResult:
 
 class _Solver:
     def __init__(self, system: PolySystem, domain: Box, parameters: Box | None, prec: int, budget: Budget,
-                 batch: int):
+                 batch: int, bisection: str):
         self.system = system
+        self.bisection = bisection
         self.domain = domain
         self.parameters = parameters
         self.prec = prec
@@ -251,7 +252,8 @@ class _Solver:
             self.nodes[ident] = ("undecided",)
             self.undecided.append(ident)
             return ()
-        dim = int(np.argmax(smear)) if np.all(np.isfinite(smear)) and smear.max() > 0 else box.widest()
+        use_smear = self.bisection == "smear" and np.all(np.isfinite(smear)) and smear.max() > 0
+        dim = int(np.argmax(smear)) if use_smear else box.widest()
         if box.lo[dim] == box.hi[dim]:
             dim = box.widest()
         at = _dyadic_midpoint(box.lo[dim], box.hi[dim])
@@ -466,13 +468,19 @@ def _krawczyk_promising(jlo: np.ndarray, jhi: np.ndarray) -> np.ndarray:
 
 @in_round_to_nearest
 def solve_all(system: PolySystem, domain: Box, parameters: Box | None = None, prec: int = 53,
-              budget: Budget | None = None, batch: int = 1024) -> SolveResult:
-    """Find all roots of the square system in ``domain`` and prove there are no others (see module doc)."""
+              budget: Budget | None = None, batch: int = 1024, bisection: str = "smear") -> SolveResult:
+    """Find all roots of the square system in ``domain`` and prove there are no others (see module doc).
+
+    ``bisection``: "smear" (the component j maximising max_i |dF_i/dx_j(B)| * width_j, the default)
+    or "widest". ``parameters``: a box of parameter values; the result then holds for every value.
+    """
     system.require_square("solve_all")
+    if bisection not in ("smear", "widest"):
+        raise InputError(f"bisection must be 'smear' or 'widest', got {bisection!r}", field="bisection")
     check_prec(prec)
     if not isinstance(domain, Box) or domain.dim != system.nvars:
         raise BoxError(f"the domain must be a Box of {system.nvars} components", field="domain")
     for i, (a, b) in enumerate(domain.intervals()):
         if a == b:
             raise BoxError(f"component {i} of the domain is a single point [{a}, {b}]", field=f"domain[{i}]")
-    return _Solver(system, domain, parameters, prec, budget or Budget(), batch).run()
+    return _Solver(system, domain, parameters, prec, budget or Budget(), batch, bisection).run()

@@ -119,7 +119,12 @@ def bound_range(poly: fmpq_mpoly, variables, box: Box, sense: str = "max", rtol:
         if hi is None:
             hi = fmpq(10) ** 300
     tree = _preorder(nodes, leaf_of)
-    lo, top = (best_lo, hi) if sense == "max" else (-hi, -best_lo)
+    # the attained value is exact; move it outward by a few ulps at ``prec`` so that any interval
+    # re-evaluation at the witness (a checker's, at any precision >= prec) certainly clears it
+    from .box import _round_dyadic
+
+    attained = _round_dyadic(best_lo - fmpq(1, 2 ** max(prec - 4, 1)) * (abs(best_lo) + 1), prec, down=True)
+    lo, top = (attained, hi) if sense == "max" else (-hi, -attained)
     return RangeResult(sense, lo, top, tuple(best_point), tree, count, converged, prec, time.monotonic() - began)
 
 
