@@ -413,6 +413,13 @@ def _inside(x, lo: Fraction, hi: Fraction) -> bool:
     return a is not None and b is not None and lo <= a and b <= hi
 
 
+def _meet(lo: Fraction, hi: Fraction, a: Fraction | None, b: Fraction | None):
+    """[lo, hi] met with [a, b] (None: unbounded), or None if empty."""
+    lo = lo if a is None else max(lo, a)
+    hi = hi if b is None else min(hi, b)
+    return (lo, hi) if lo <= hi else None
+
+
 def _excludes_zero(x) -> bool:
     a, b = _lower(x), _upper(x)
     return (b is not None and b < 0) or (a is not None and a > 0)
@@ -521,6 +528,64 @@ class _Arith:
             if d:
                 total = total + self.enclose(d, xs + params, cache) * (xs[j] - cs[j])
         return total
+
+    def project(self, system, box, params, passes: int):
+        """The projection contraction of verify/projection_np.py; the contracted box, or None if empty.
+
+        For each equation and each term t_k = c * prod x^a with an unknown v of exponent 1 or 2 whose
+        cofactor R = t_k / v^e excludes 0, every root has v^e in -(sum of the other terms) / R. The
+        projections of one unknown, all from the box at the start of the equation, are met; the box
+        (exact rationals) is updated after each equation. Every step is inclusion-isotone, so this
+        (tighter) computation gives a subset of the producer's box.
+        """
+        n = len(box)
+        current = [list(pair) for pair in box]
+        for _ in range(passes):
+            for terms in system.F:
+                values = [self.span(lo, hi) for lo, hi in current] + params
+                encs = [self._term(coef, monomial, values, None) for coef, monomial in terms]
+                bounds = {}
+                for k, (coef, monomial) in enumerate(terms):
+                    for v, e in monomial:
+                        if v >= n or e not in (1, 2):
+                            continue
+                        rest = self._term(coef, monomial, values, v)
+                        if not _excludes_zero(rest):
+                            continue
+                        others = self.zero
+                        for l, t in enumerate(encs):
+                            if l != k:
+                                others = others + t
+                        q = (self.zero - others) / rest
+                        lo, hi = bounds.get(v, current[v])
+                        piece = (_meet(lo, hi, _lower(q), _upper(q)) if e == 1
+                                 else self._square_preimage(_lower(q), _upper(q), lo, hi))
+                        if piece is None:
+                            return None
+                        bounds[v] = piece
+                for v, pair in bounds.items():
+                    current[v] = list(pair)
+        return current
+
+    def _term(self, coef, monomial, values, skip):
+        t = coef
+        for i, e in monomial:
+            if i != skip:
+                t = t * (values[i] if e == 1 else self._power(values[i], e))
+        return t
+
+    def _square_preimage(self, qa, qb, lo, hi):
+        """The hull of {v in [lo, hi] : v^2 in [qa, qb]} (None: unbounded end), or None if empty."""
+        if qb is not None and qb < 0:
+            return None
+        top = None if qb is None else _upper(self.ctx.sqrt(self.num(qb)))
+        bottom = _lower(self.ctx.sqrt(self.num(qa))) if qa is not None and qa > 0 else Fraction(0)
+        bottom = max(bottom, Fraction(0))
+        pieces = [p for p in (_meet(lo, hi, bottom, top),
+                              _meet(lo, hi, None if top is None else -top, -bottom)) if p is not None]
+        if not pieces:
+            return None
+        return min(p[0] for p in pieces), max(p[1] for p in pieces)
 
     def krawczyk(self, system, box, point, precond, params) -> list:
         """K = y - Y F(y, P) + (I - Y J(X, P))(X - y), componentwise enclosures."""
@@ -826,6 +891,20 @@ class _Check:
                 j = _int(_list(node, path, 2)[1], f"{path}[1]", 0, len(roots) - 1)
                 if not _box_inside(box, roots[j][0]):
                     self.fail(path, f"box not inside data.roots[{j}].box")
+            elif tag == "project":
+                _list(node, path, 3)
+                passes = _int(node[1], f"{path}[1]", 1, 8)
+                result = arith.project(self.system, box, params, passes)
+                if node[2] is None:
+                    if result is not None:
+                        self.fail(path, "the projection contraction does not empty the box")
+                    continue
+                target = self.read.box(node[2], f"{path}[2]", n)
+                if not _box_inside(target, box):
+                    self.fail(f"{path}[2]", "contracted box not inside the box")
+                if result is not None and not _box_inside(result, target):
+                    self.fail(f"{path}[2]", "the projection contraction leaves points outside the contracted box")
+                stack.append((target, False))
             elif tag == "contract":
                 _list(node, path, 4)
                 point = self.read.point(node[1], f"{path}[1]", n)
@@ -852,7 +931,7 @@ class _Check:
                                                     f"contracted box ({self._name(i)}): K = {arith.fmt(k)}")
                 stack.append((target, empty))
             else:
-                raise _Invalid(f"{path}[0]", f"unknown node {tag[:40]!r} (split, exclude, exclude_centred, root, contract)")
+                raise _Invalid(f"{path}[0]", f"unknown node {tag[:40]!r} (split, exclude, exclude_centred, project, root, contract)")
         if pos != len(nodes):
             self.fail("data.tree", f"{len(nodes) - pos} node(s) left over after the domain is covered")
 

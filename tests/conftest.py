@@ -3,7 +3,8 @@
 Profiles (choose with the environment variable HYPOTHESIS_PROFILE, default "dev"):
 - dev: random examples (a fresh search each run), the example database on, no deadline;
 - ci:  derandomized (the same examples on every run and machine), no database, no deadline, fewer
-       examples, so `make test` is reproducible and stays within a few minutes on 2 cores.
+       examples, so `make test` is reproducible and stays within a few minutes on 2 cores;
+- thorough: ten times dev's examples, for a bug hunt by hand.
 Tests that are expensive per example scale their own max_examples from the loaded profile
 (``settings.default.max_examples``), so both profiles keep their proportions.
 """
@@ -29,6 +30,12 @@ settings.register_profile(
     deadline=None,
     database=None,
     print_blob=True,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+settings.register_profile(
+    "thorough",  # a bug hunt: HYPOTHESIS_PROFILE=thorough pytest tests/properties
+    max_examples=600,
+    deadline=None,
     suppress_health_check=[HealthCheck.too_slow],
 )
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "dev"))

@@ -4,6 +4,8 @@ Every box of a tree that starts at the domain ends in one of:
 - ``exclude``: some equation's natural interval enclosure over the box misses 0, or
   ``exclude_centred``: its mean-value form at a point c of the box does (both screened in batches by
   the outward-rounded float engine, re-checkable with any interval arithmetic);
+- ``project``: the projection contraction of verify/projection_np.py replaces B by a sub-box that
+  holds every root of B, or proves B empty;
 - ``contract``: the Krawczyk image K(B) ∩ B (every root in B lies in it) replaces B, or is empty;
 - ``root``: the box lies inside the Krawczyk box X_j of a certified root r_j (the unique root of X_j);
 - ``split``: two halves cover the box;
@@ -31,6 +33,7 @@ from .errors import BoxError, InputError
 from .arbfun import float_to_fmpq
 from .centred_np import centred_enclosure, float_midpoints
 from .interval_np import FloatIntervalEvaluator, outward_float_bounds
+from .projection_np import PASSES, ProjectionContractor
 from .krawczyk import RootResult, Status, widen_within, certify_root, krawczyk_test
 from .hints import float_systems, floats_to_fmpq_matrix, midpoint_inverse, newton_float
 from .polynomial import PolySystem
@@ -114,6 +117,7 @@ class _Solver:
         n = system.nvars
         names = len(system.names)
         self.f_eval = FloatIntervalEvaluator([t.as_pair() for t in system.term_lists], names)
+        self.projector = ProjectionContractor(system.term_lists, n, names)
         self.j_eval = FloatIntervalEvaluator([t.as_pair() for t in system.jacobian_term_lists], names)
         if parameters is not None and parameters.dim:
             plo, phi = parameters.to_floats()
@@ -220,9 +224,17 @@ class _Solver:
         with np.errstate(all="ignore"):
             smear = np.nanmax(np.maximum(np.abs(jlo), np.abs(jhi)) * widths[:, None, :], axis=1)
         smear = np.where(np.isfinite(smear), smear, np.inf)
+        survivors = ~(excluded.any(axis=1) | excluded_centred.any(axis=1))
+        plo, phi, pempty = self.projector.contract(lo[survivors], hi[survivors])
+        projected = {int(k): (plo[r], phi[r], bool(pempty[r])) for r, k in enumerate(np.flatnonzero(survivors))}
         out = []
         for k, ident in enumerate(ids):
             box = self.boxes[ident]
+            if k in projected:
+                children = self._project(ident, box, lo[k, :n], hi[k, :n], *projected[k])
+                if children is not None:
+                    out.append(children)
+                    continue
             if excluded[k].any():
                 eq = int(np.argmax(excluded[k]))
                 self.nodes[ident] = ("exclude", eq)
@@ -238,6 +250,27 @@ class _Solver:
                 continue
             out.append(self._process_box(ident, box, bool(promising[k]), smear[k]))
         return out
+
+    def _project(self, ident: int, box: Box, lo, hi, plo, phi, empty: bool):
+        """Record a projection node when it empties the box or shrinks it by a fifth somewhere."""
+        n = self.n
+        if empty:
+            self.nodes[ident] = ("project", None, None)
+            self.excluded_volume += box.volume()
+            return ()
+        widths = hi - lo
+        new_widths = phi[:n] - plo[:n]
+        if not np.any(new_widths <= 0.8 * widths):
+            return None
+        new_lo = tuple(max(a, float_to_fmpq(float(f))) for a, f in zip(box.lo, plo[:n]))
+        new_hi = tuple(min(b, float_to_fmpq(float(f))) for b, f in zip(box.hi, phi[:n]))
+        if any(a > b for a, b in zip(new_lo, new_hi)):  # cannot happen: the contraction is not empty
+            return None
+        shrunk = Box._trusted(new_lo, new_hi)
+        child = self._new(shrunk)
+        self.nodes[ident] = ("project", shrunk, child)
+        self.excluded_volume += box.volume() - shrunk.volume()
+        return (child,)
 
     def _process_box(self, ident: int, box: Box, promising: bool, smear: np.ndarray):
         j = self._root_containing(box)
@@ -397,6 +430,10 @@ class _Solver:
                 out.append(("split", node[1], node[2]))
                 stack.append(node[4])
                 stack.append(node[3])
+            elif kind == "project":
+                out.append(("project", PASSES, node[1]))
+                if node[2] is not None:
+                    stack.append(node[2])
             elif kind == "contract":
                 out.append(("contract", node[1], node[2], node[3]))
                 if node[4] is None:
@@ -409,10 +446,13 @@ class _Solver:
 
 
 def _centred_cover(box: Box, centre: Sequence[fmpq]) -> Box:
-    """A box centred on ``centre`` that contains ``box`` with a quarter of margin (a root hint)."""
+    """A box centred on ``centre`` that contains ``box`` with a quarter of margin (a root hint), and is
+    never narrower than 2^-39 relative in any component."""
     lo, hi = [], []
     for a, b, c in zip(box.lo, box.hi, centre):
-        d = max(abs(a - c), abs(b - c)) * fmpq(5, 4) + fmpq(1, 2 ** 60) * (abs(c) + 1)
+        # at least 2^-40 relative: a component contracted to a few ulps (e.g. r with r^2 = 3) leaves
+        # the Krawczyk image no room to fit strictly inside
+        d = max(max(abs(a - c), abs(b - c)) * fmpq(5, 4), fmpq(1, 2 ** 40) * (abs(c) + 1))
         lo.append(c - d)
         hi.append(c + d)
     return Box(tuple(lo), tuple(hi)).round_out(62)

@@ -272,7 +272,8 @@ def _constant(poly: fmpq_mpoly) -> fmpq:
 
 
 # a small safe parser (no eval) ----------------------------------------------------------------
-_TOKEN = re.compile(r"\s*(?:(\d+(?:\.\d+)?)|([A-Za-z_][A-Za-z0-9_]*)|(\*\*|[-+*^()/]))")
+# re.ASCII: "\d" must not read the digits of other scripts as numbers
+_TOKEN = re.compile(r"\s*(?:(\d+(?:\.\d+)?)|([A-Za-z_][A-Za-z0-9_]*)|(\*\*|[-+*^()/]))", re.ASCII)
 
 
 def parse_polynomial(text: str, ctx: fmpq_mpoly_ctx, field: str = "polynomial") -> fmpq_mpoly:

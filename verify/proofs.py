@@ -9,13 +9,17 @@ provenance and the assumptions that are not verified. Sealing and writing are do
 from __future__ import annotations
 
 from fractions import Fraction
+import copy
 from typing import Iterable, Sequence
 
 from kinecert import __version__
-from kinecert.certificates.canonical import polynomial_text, rational_text
+from kinecert.certificates.canonical import polynomial_text, rational_text, seal_digest
 
 from .box import Box
 from .branch_and_prune import SolveResult
+from .connectivity import CONNECTED, SEPARATED, ConnectivityResult
+from .exact_rank import RankResult
+from .identity import IdentityResult
 from .krawczyk import RootResult
 from .parametric import BranchResult
 from .polynomial import PolySystem
@@ -63,10 +67,14 @@ def provenance(inputs: dict[str, str] | None = None, assumptions: Sequence[str] 
             "unverified_assumptions": list(assumptions)}
 
 
-def _document(kind: str, claim: dict, verdict: str, system: PolySystem, method: dict, data: dict,
+def _document(kind: str, claim: dict, verdict: str, system: PolySystem | dict, method: dict, data: dict,
               prov: dict) -> dict:
+    problem = system if isinstance(system, dict) else _problem(system)
     return {"format": FORMAT, "kind": kind, "claim": claim, "verdict": verdict,
-            "problem": _problem(system), "method": method, "data": data, "provenance": prov}
+            "problem": problem, "method": method, "data": data, "provenance": prov}
+
+
+_NO_PROBLEM = {"variables": [], "parameters": [], "equations": []}
 
 
 def krawczyk_certificate(system: PolySystem, root: RootResult, claim: dict, verdict: str, prov: dict) -> dict:
@@ -101,6 +109,8 @@ def paving_certificate(system: PolySystem, result: SolveResult, claim: dict, ver
             tree.append(["exclude_centred", node[1], _point(node[2])])
         elif kind == "root":
             tree.append(["root", node[1]])
+        elif kind == "project":
+            tree.append(["project", node[1], None if node[2] is None else _box(node[2])])
         elif kind == "contract":
             tree.append(["contract", _point(node[1]), _matrix(node[2]), _box(node[3])])
         else:
@@ -108,7 +118,7 @@ def paving_certificate(system: PolySystem, result: SolveResult, claim: dict, ver
     data = {"prec": check_prec(result.prec), "domain": _box(result.domain), "parameters": _box(result.parameters),
             "roots": roots, "tree": tree}
     method = {"name": "branch-and-prune",
-              "steps": "natural and centred-form exclusion, Krawczyk contraction, Krawczyk certification, bisection"}
+              "steps": "natural and centred-form exclusion, projection and Krawczyk contraction, Krawczyk certification, bisection"}
     return _document("paving", claim, verdict, system, method, data, prov)
 
 
@@ -143,3 +153,54 @@ def range_certificate(system: PolySystem, result: RangeResult, box: Box, claim: 
     doc = _document("range-bound", claim, verdict, problem_system, {"name": "branch-and-bound"}, data, prov)
     doc["problem"]["equations"] = []
     return doc
+
+
+def identity_certificate(result: IdentityResult, claim: dict, verdict: str, prov: dict) -> dict:
+    """An exact identity (``verify.identity``): only one that holds exactly has a certificate."""
+    if not result.holds:
+        raise ValueError(f"the {result.form} identity does not hold exactly: no certificate")
+    problem = {"variables": list(result.variables), "parameters": list(result.parameters),
+               "equations": list(result.equations)}
+    names = {"equals": "exact expansion", "zero": "exact expansion",
+             "membership": "ideal membership with explicit multipliers", "nonzero": "exact evaluation"}
+    method = {"name": names[result.form], "arithmetic": "python-flint fmpq_mpoly (producer), Fraction (checker)"}
+    return _document("identity", claim, verdict, problem, method, copy.deepcopy(result.data), prov)
+
+
+def rank_certificate(result: RankResult, claim: dict, verdict: str, prov: dict) -> dict:
+    """rank(matrix) = r exactly: a non-zero r x r minor and n - r independent kernel vectors.
+
+    With ``claim["claimed_rank"]`` the verdict must be PROVED iff the claimed rank is the proven one.
+    """
+    if "claimed_rank" in claim and (claim["claimed_rank"] == result.rank) != (verdict == "PROVED"):
+        raise ValueError(f"verdict {verdict} does not follow: claimed rank {claim['claimed_rank']}, "
+                         f"proven {result.rank}")
+    data = {"matrix": _matrix(result.matrix), "rank": result.rank,
+            "witness": {"rows": list(result.rows), "cols": list(result.cols)},
+            "kernel": {"basis": _matrix(result.kernel), "cols": list(result.kernel_cols)}}
+    method = {"name": "exact rank", "steps": "fmpq_mat rref: pivot minor, kernel basis from the free columns"}
+    return _document("rank", claim, verdict, dict(_NO_PROBLEM), method, data, prov)
+
+
+def connectivity_certificate(result: ConnectivityResult, claim: dict, verdict: str, prov: dict) -> dict:
+    """A ``separation`` (outer paving) or ``merge`` (inner chain) certificate of ``verify.connectivity``."""
+    common = {"prec": check_prec(result.prec), "domain": _box(result.domain), "parameters": _box(result.parameters),
+              "seeds": [_point(s) for s in result.seeds]}
+    if result.outcome == SEPARATED:
+        tree = [["split", node[1], _q(node[2])] if node[0] == "split" else list(node) for node in result.tree]
+        method = {"name": "outer paving", "steps": "float screening, Arb confirmation, bisection"}
+        return _document("separation", claim, verdict, result.system, method, dict(common, tree=tree), prov)
+    if result.outcome == CONNECTED:
+        method = {"name": "inner chain", "steps": "float screening, Arb confirmation, bisection"}
+        chain = [_box(b) for b in result.chain]
+        return _document("merge", claim, verdict, result.system, method, dict(common, chain=chain), prov)
+    raise ValueError(f"an {result.outcome} connectivity search has no certificate ({result.reason})")
+
+
+def composite_certificate(parts: Sequence[dict], claim: dict, verdict: str, prov: dict) -> dict:
+    """The conjunction of sealed certificates (see ``verify.composite.combine``, which checks them)."""
+    for k, part in enumerate(parts):
+        if not isinstance(part, dict) or part.get("sha256") != seal_digest(part):
+            raise ValueError(f"parts[{k}] is not a sealed certificate")
+    data = {"parts": copy.deepcopy(list(parts)), "combine": "all"}
+    return _document("composite", claim, verdict, dict(_NO_PROBLEM), {"name": "conjunction"}, data, prov)

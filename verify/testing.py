@@ -408,6 +408,8 @@ def paving_leaves(result: Any) -> tuple[list[tuple[tuple, Box]], list[tuple[Box,
     """Replay the flat preorder tree of a solve_all result from its domain.
 
     Returns (leaves, contractions): every leaf node with its box, and every (box, contracted box) pair.
+    A contraction to the empty set (a ("project", passes, None) node) is returned as the leaf
+    ("exclude", -1, "project"): like Krawczyk's ("exclude", -1), it says the box holds no root.
     Raises AssertionError if the tree does not replay (a cut outside its box, a contraction that grows,
     nodes left over or missing).
     """
@@ -424,8 +426,14 @@ def paving_leaves(result: Any) -> tuple[list[tuple[tuple, Box]], list[tuple[Box,
                 raise AssertionError(f"tree node {k}: cut {at} not inside component {dim} of {box}")
             left, right = box.split(dim, at)
             stack.extend((right, left))
-        elif kind == "contract":
-            shrunk = node[3]
+        elif kind in ("contract", "project"):
+            # ("contract", y, Y, B'): Krawczyk; ("project", passes, B' or None): projection contraction.
+            # Either way every root of the box lies in B'; a Krawczyk-empty B' is followed by ("exclude", -1),
+            # a projection-empty one (None) is a leaf
+            shrunk = node[3] if kind == "contract" else node[2]
+            if shrunk is None:
+                leaves.append((("exclude", -1, kind), box))
+                continue
             if not box.contains(shrunk):
                 raise AssertionError(f"tree node {k}: contraction {shrunk} is not inside its box {box}")
             contractions.append((box, shrunk))

@@ -231,7 +231,123 @@ def paving_alias_centred() -> dict:
     return doc
 
 
+# ------------------------------------------------------------------ exact kinds, regions, composites
+
+def identity_square() -> dict:
+    """(x + y)^2 == x^2 + 2xy + y^2, the left side as an expression tree."""
+    return document("identity", "(x + y)^2 = x^2 + 2*x*y + y^2", problem(["x", "y"], [], []),
+                    {"name": "exact expansion"},
+                    {"polynomial": ["^", "x + y", 2], "equals": "x^2 + 2*x*y + y^2"})
+
+
+def identity_zero() -> dict:
+    """Brahmagupta-Fibonacci: (a^2+b^2)(c^2+d^2) - (ac-bd)^2 - (ad+bc)^2 = 0, and (x-1)(x+1) - (x^2-1) = 0."""
+    two_squares = ["-", ["*", "a^2 + b^2", "c^2 + d^2"],
+                   ["+", ["^", "a*c - b*d", 2], ["^", "a*d + b*c", 2]]]
+    return document("identity", "two polynomial identities", problem(["a", "b", "c", "d"], ["x"], []),
+                    {"name": "exact expansion"},
+                    {"zero": [two_squares, ["-", ["*", "x - 1", "x + 1"], "x^2 - 1"]]})
+
+
+def identity_membership() -> dict:
+    """On x^2 + y^2 = 1, x = y: 2y^2 - 1 = 1*(x^2 + y^2 - 1) + (-x - y)*(x - y) (relations = problem.equations)."""
+    return document("identity", "2*y^2 = 1 wherever x^2 + y^2 = 1 and x = y",
+                    problem(["x", "y"], [], [[((2, 0), 1), ((0, 2), 1), ((0, 0), -1)],
+                                             [((1, 0), 1), ((0, 1), -1)]]),
+                    {"name": "ideal membership with explicit multipliers"},
+                    {"target": "2*y^2 - 1", "multipliers": ["1", "-x - y"]})
+
+
+def identity_relations() -> dict:
+    """c^4 + 2c^2s^2 + s^4 - 1 = (c^2 + s^2 + 1)(c^2 + s^2 - 1): vanishes on the circle (explicit relation)."""
+    return document("identity", "(c^2 + s^2)^2 = 1 on the unit circle", problem(["c", "s"], [], []),
+                    {"name": "ideal membership with explicit multipliers"},
+                    {"target": "c^4 + 2*c^2*s^2 + s^4 - 1", "relations": ["c^2 + s^2 - 1"],
+                     "multipliers": ["c^2 + s^2 + 1"]})
+
+
+def identity_nonzero() -> dict:
+    """Refutes 'x^2 + y^2 - 1 - (x - y)(x + y) is identically zero': it is 2y^2 - 1, which is -1 at (0, 0)."""
+    return document("identity", "the claim that x^2 + y^2 - 1 = (x - y)(x + y) identically is false",
+                    problem(["x", "y"], [], []), {"name": "exact evaluation"},
+                    {"nonzero": ["-", "x^2 + y^2 - 1", ["*", "x - y", "x + y"]], "point": point(0, 0)},
+                    verdict="REFUTED")
+
+
+def rank_planar() -> dict:
+    """Twists (w; v) of three revolute joints with parallel z axes through (0,0), (1,0), (2,0):
+    (0,0,1; y, -x, 0) = rows below; rank 2 (a planar pencil). Minor rows 0,1 x cols 2,4 is
+    [[1, 0], [1, -1]], det -1; the kernel {v2 = v4 = 0} has basis e0, e1, e3, e5 (identity on cols 0,1,3,5)."""
+    matrix = [point(0, 0, 1, 0, 0, 0), point(0, 0, 1, 0, -1, 0), point(0, 0, 1, 0, -2, 0)]
+    basis = [point(*[1 if j == i else 0 for j in range(6)]) for i in (0, 1, 3, 5)]
+    return document("rank", "the twists of three coplanar parallel revolute joints span a 2-system",
+                    problem([], [], []), {"name": "exact rank"},
+                    {"matrix": matrix, "rank": 2, "witness": {"rows": [0, 1], "cols": [2, 4]},
+                     "kernel": {"basis": basis, "cols": [0, 1, 3, 5]}}, claim_extra={"claimed_rank": 2})
+
+
+def rank_refuted() -> dict:
+    """The same matrix, refuting a claimed rank of 3."""
+    doc = rank_planar()
+    doc.update(verdict="REFUTED")
+    doc["claim"] = {"statement": "the three joints' twists span a 3-system", "claimed_rank": 3}
+    return doc
+
+
+def separation_stripe() -> dict:
+    """S = {(x, y) in [-2, 2] x [-1, 1] : e - x^2 <= 0}, e in [1/8, 1/4]: |x| >= sqrt(e), two pieces.
+
+    Tree: split x at -1/4 -> [-2, -1/4] maybe; split x at 1/4 -> [-1/4, 1/4] out (e - x^2 >= 1/8 - 1/16 > 0),
+    [1/4, 2] maybe. The maybe leaves do not touch. Seeds (-1, 0), (1, 0): e - 1 <= -3/4.
+    """
+    return document("separation", "the stripe |x| < sqrt(e) separates (-1, 0) from (1, 0)",
+                    problem(["x", "y"], ["e"], [[((0, 0, 1), 1), ((2, 0, 0), -1)]]),
+                    {"name": "outer paving"},
+                    {"prec": 53, "domain": box((-2, 2), (-1, 1)), "parameters": box((Q(1, 8), Q(1, 4))),
+                     "tree": [["split", 0, "-1/4"], ["maybe"], ["split", 0, "1/4"], ["out", 0], ["maybe"]],
+                     "seeds": [point(-1, 0), point(1, 0)]})
+
+
+def merge_disk() -> dict:
+    """S = {x^2 + y^2 - r <= 0} in [-3, 3]^2, r in [3, 4]: the chain [-3/2, -1/2], [-1/2, 1/2], [1/2, 3/2]
+    (x) times [-1/2, 1/2] (y): x^2 + y^2 - r <= 9/4 + 1/4 - 3 = -1/2 on each; seeds (-1, 0), (1, 0)."""
+    chain = [box((a, a + 1), (Q(-1, 2), Q(1, 2))) for a in (Q(-3, 2), Q(-1, 2), Q(1, 2))]
+    return document("merge", "(-1, 0) and (1, 0) are connected in the disk",
+                    problem(["x", "y"], ["r"], [[((2, 0, 0), 1), ((0, 2, 0), 1), ((0, 0, 1), -1)]]),
+                    {"name": "inner chain"},
+                    {"prec": 53, "domain": box((-3, 3), (-3, 3)), "parameters": box((3, 4)),
+                     "chain": chain, "seeds": [point(-1, 0), point(1, 0)]})
+
+
+def composite_all() -> dict:
+    """A Krawczyk root, an exclusion and a rank, as one claim."""
+    parts = [seal(krawczyk_sqrt2()), seal(exclusion_sqrt2()), seal(rank_planar())]
+    return document("composite", "sqrt 2 is the only root of x^2 - 2 in [0, 3/2]; the twists have rank 2",
+                    problem([], [], []), {"name": "conjunction"}, {"parts": parts, "combine": "all"},
+                    assumptions=["the parts' problems are the design's"])
+
+
+def composite_nested(levels: int = 3) -> dict:
+    """A composite whose only part is a composite ... (``levels`` documents deep) of identity_square."""
+    doc = identity_square()
+    for _ in range(levels - 1):
+        doc = document("composite", "nested", problem([], [], []), {"name": "conjunction"},
+                       {"parts": [seal(doc)], "combine": "all"})
+    return doc
+
+
 VALID = {
+    "identity-square": identity_square,
+    "identity-zero": identity_zero,
+    "identity-membership": identity_membership,
+    "identity-relations": identity_relations,
+    "identity-nonzero-refuted": identity_nonzero,
+    "rank-planar-twists": rank_planar,
+    "rank-refuted": rank_refuted,
+    "separation-stripe": separation_stripe,
+    "merge-disk": merge_disk,
+    "composite-all": composite_all,
+    "composite-nested": composite_nested,
     "paving-alias-centred": paving_alias_centred,
     "krawczyk-sqrt2": krawczyk_sqrt2,
     "krawczyk-parametric": krawczyk_parametric,
@@ -281,8 +397,65 @@ def _paving_in_domain_false(doc):
     doc["claim"]["count"] = 1
 
 
+def _composite_bad_part(doc):
+    part = exclusion_sqrt2()
+    part["data"]["box"] = box((1, 2))
+    doc["data"]["parts"][1] = seal(part)
+
+
+def _composite_tampered_part(doc):
+    doc["data"]["parts"][0]["data"]["box"] = box((0, 3))     # not resealed: the part's seal breaks
+
+
 # file name -> (builder, substring expected in one of the reasons)
 INVALID = {
+    "identity-sides-differ": (_edit(identity_square, _set(["data", "equals"], "x^2 + x*y + y^2")),
+                              "the two sides differ"),
+    "identity-zero-not-zero": (_edit(identity_zero, _set(["data", "zero", 1, 2], "x^2 + 1")),
+                               "data.zero[1]: not identically zero"),
+    "identity-wrong-multiplier": (_edit(identity_membership, _set(["data", "multipliers", 1], "x + y")),
+                                  "target - sum of multipliers"),
+    "identity-multiplier-count": (_edit(identity_membership, _set(["data", "multipliers"], ["1"])),
+                                  "data.multipliers: expected 2 entries"),
+    "identity-relation-wrong": (_edit(identity_relations, _set(["data", "relations", 0], "c^2 + s^2 - 2")),
+                                "target - sum of multipliers"),
+    "identity-nonzero-vanishes": (_edit(identity_nonzero, _set(["data", "nonzero"], "x - y")),
+                                  "vanishes at the point"),
+    "identity-bad-operator": (_edit(identity_square, _set(["data", "polynomial"], ["/", "x", "y"])),
+                              "expected polynomial text"),
+    "rank-singular-witness": (_edit(rank_planar, _set(["data", "witness", "cols"], [2, 3])),
+                              "minor on these rows and columns is zero"),
+    "rank-kernel-vector-wrong": (_edit(rank_planar, _set(["data", "kernel", "basis", 0], point(0, 0, 1, 0, 0, 0))),
+                                 "data.kernel.basis[0]: not in the kernel"),
+    "rank-kernel-dependent": (_edit(rank_planar, _set(["data", "kernel", "cols"], [0, 1, 2, 3])),
+                              "not shown independent"),
+    "rank-too-low": (_edit(rank_planar, lambda d: d["data"].update(
+        rank=1, witness={"rows": [0], "cols": [2]},
+        kernel={"basis": d["data"]["kernel"]["basis"] + [point(0, 0, 0, 0, 1, 0)], "cols": [0, 1, 3, 4, 5]})),
+        "not in the kernel"),
+    "rank-refuted-but-equal": (_edit(rank_planar, _set(["verdict"], "REFUTED")), "REFUTED does not follow"),
+    "rank-witness-unsorted": (_edit(rank_planar, _set(["data", "witness", "rows"], [1, 0])), "strictly increasing"),
+    "separation-out-fails": (_edit(separation_stripe, _set(["data", "tree", 2], ["split", 0, "3/4"])),
+                             "not certainly > 0"),
+    "separation-connected": (_edit(separation_stripe, _set(["data", "tree", 3], ["maybe"])),
+                             "joined by a chain of touching maybe leaves"),
+    "separation-seed-not-in-set": (_edit(separation_stripe, _set(["data", "seeds", 0], point(0, 0))),
+                                   "data.seeds[0]: inequality 0 at the seed is not certainly <= 0"),
+    "separation-tree-truncated": (_edit(separation_stripe, lambda d: d["data"]["tree"].pop()), "not covered"),
+    "separation-bad-leaf": (_edit(separation_stripe, _set(["data", "tree", 1], ["in"])), "['out', j] or ['maybe']"),
+    "merge-gap": (_edit(merge_disk, _set(["data", "chain", 1], box((Q(-1, 4), Q(1, 4)), (Q(-1, 2), Q(1, 2))))),
+                  "box does not meet data.chain[1]"),
+    "merge-box-outside-set": (_edit(merge_disk, _set(["data", "chain", 2, 0], ["1/2", "3"])),
+                              "data.chain[2]: interval enclosure of inequality 0"),
+    "merge-seed-outside-chain": (_edit(merge_disk, _set(["data", "seeds", 1], point(2, 0))),
+                                 "seed not inside data.chain[2]"),
+    "merge-box-outside-domain": (_edit(merge_disk, _set(["data", "domain"], box((-1, 3), (-3, 3)))),
+                                 "box not inside the domain"),
+    "composite-bad-part": (_edit(composite_all, _composite_bad_part), "data.parts[1]: data.equation"),
+    "composite-tampered-part": (_edit(composite_all, _composite_tampered_part), "data.parts[0]: sha256"),
+    "composite-combine-any": (_edit(composite_all, _set(["data", "combine"], "any")), "expected 'all'"),
+    "composite-part-not-a-document": (_edit(composite_all, _set(["data", "parts", 2], {"kind": "rank"})),
+                                      "a part is a full"),
     "sha256-tampered": (None, "sha256"),
     "krawczyk-box-too-wide": (_edit(krawczyk_sqrt2, _set(["data", "box"], box((0, 3)))),
                               "Krawczyk image not strictly inside the box"),
@@ -396,8 +569,24 @@ def _limit_doc(change) -> bytes:
     return _sealed_bytes(doc)
 
 
+def _many_terms() -> str:
+    """All 1771 monomials of degree <= 20 in x, y, z (their product needs 1771^2 > 2,000,000 steps)."""
+    terms = [((i, j, k), 1) for i in range(21) for j in range(21 - i) for k in range(21 - i - j)]
+    return polynomial_text(terms, ["x", "y", "z"])
+
+
+def _total_terms() -> bytes:
+    big = _many_terms()
+    return _sealed_bytes(document("identity", "a large product", problem(["x", "y", "z"], [], []),
+                                  {"name": "exact expansion"}, {"zero": [["*", big, big]]}))
+
+
 # file name -> (bytes, substring expected in the reason)
 MALFORMED = {
+    "total-terms-over-limit": (_total_terms, "total polynomial terms"),
+    "composite-too-deep": (lambda: _sealed_bytes(composite_nested(5)), "composite nesting depth"),
+    "matrix-over-limit": (lambda: _sealed_bytes(_edit(rank_planar, _set(["data", "matrix"], [["0"] * 201]))()),
+                          "matrix rows or columns"),
     "truncated": (lambda: _sealed_bytes(exclusion_sqrt2())[:-20], "not JSON"),
     "empty": (lambda: b"", "not JSON"),
     "not-utf8": (lambda: b'{"format": "\xff\xfe"}', "not UTF-8"),

@@ -8,6 +8,7 @@ import json
 import subprocess
 import sys
 from fractions import Fraction
+from fractions import Fraction as Q
 from pathlib import Path
 
 import mpmath
@@ -489,3 +490,239 @@ def test_messages_survive_very_long_numbers():
     data = canonical_bytes(seal(B.exclusion_sqrt2())).replace(b'"prec":53', b'"prec":' + big.encode())
     report = check_document(parse_certificate(data))
     assert report.unreadable                      # no canonical encoding for such an integer
+
+
+# ---------------------------------------------------------------- identity
+
+@pytest.mark.parametrize("lhs, rhs, holds", [
+    (["^", "x + y", 3], "x^3 + 3*x^2*y + 3*x*y^2 + y^3", True),
+    (["*", "x - y", "x + y", "x^2 + y^2"], "x^4 - y^4", True),
+    (["-", "x", ["-", "y"]], "x + y", True),
+    (["+", "x", "y", "-x"], "y", True),
+    (["^", "x + y", 0], "1", True),
+    (["^", "0", 0], "1", True),
+    (["*", "x - y", "x + y"], "x^2 + y^2", False),
+    (["^", "x + y", 2], "x^2 + y^2", False),
+])
+def test_identity_expression_trees(lhs, rhs, holds):
+    doc = B.identity_square()
+    doc["data"] = {"polynomial": lhs, "equals": rhs}
+    report = checked(doc)
+    assert report.valid == holds, report.reasons
+    if not holds:
+        assert "the two sides differ" in report.reasons[0]
+
+
+@pytest.mark.parametrize("expr, fragment", [
+    (["^", "x", 65], "data.polynomial[2]: integer 65 out of range"),
+    (["^", "x", True], "expected an integer, got a boolean"),
+    (["^", "x"], "expected polynomial text"),
+    (["-", "x", "y", "x"], "expected polynomial text"),
+    (["+"], "expected polynomial text"),
+    ([], "data.polynomial[0]: expected a string"),
+    (["+", "x", 3], "data.polynomial[2]: expected a list"),
+    (["+", "x", "z"], "data.polynomial[2]: unknown name 'z'"),
+    ({"op": "+"}, "data.polynomial: expected a list"),
+])
+def test_identity_malformed_expressions_are_named(expr, fragment):
+    doc = B.identity_square()
+    doc["data"]["polynomial"] = expr
+    rejected_for(doc, fragment)
+
+
+def test_identity_products_over_the_degree_limit_are_refused():
+    doc = B.identity_square()
+    doc["data"] = {"polynomial": ["*", "x^40", "x^40"], "equals": "0"}
+    report = checked(doc)
+    assert report.unreadable and "total degree is 80" in report.reasons[0]
+    doc["data"] = {"polynomial": ["^", "x^2", 33], "equals": "0"}
+    assert "total degree" in checked(doc).reasons[0]
+
+
+def test_identity_forms_are_told_apart_by_their_fields():
+    doc = B.identity_square()
+    doc["data"] = {"zero": ["0"], "equals": "1"}
+    rejected_for(doc, "data: unknown field(s) 'equals'")
+    doc["data"] = {"target": "0", "relations": [], "multipliers": [], "extra": 1}
+    rejected_for(doc, "unknown field(s) 'extra'")
+    doc["data"] = {"target": "0", "relations": [], "multipliers": []}
+    assert checked(doc).valid                     # 0 = the empty sum
+    doc["data"] = {"nonzero": "x"}
+    rejected_for(doc, "data: missing field(s) point")
+    doc["data"] = []
+    rejected_for(doc, "data: expected an object")
+
+
+def test_identity_membership_uses_problem_equations_by_default():
+    doc = B.identity_membership()
+    assert "problem.equations" in checked(doc).established
+    doc["problem"]["equations"] = doc["problem"]["equations"][:1]
+    rejected_for(doc, "data.multipliers: expected 1 entries")
+    # a ladder's midpoint: (a, 0), (0, b) with a^2 + b^2 = 4, (x, y) = (a/2, b/2) lies on x^2 + y^2 = 1
+    ladder = B.document("identity", "the midpoint of a sliding ladder moves on a circle",
+                        {"variables": ["x", "y", "a", "b"], "parameters": [],
+                         "equations": ["a^2 + b^2 - 4", "2*x - a", "2*y - b"]},
+                        {"name": "ideal membership"},
+                        {"target": "x^2 + y^2 - 1",
+                         "multipliers": ["1/4", ["*", "1/4", "2*x + a"], ["*", "1/4", "2*y + b"]]})
+    assert checked(ladder).valid, checked(ladder).reasons
+    ladder["data"]["multipliers"][0] = "1/2"
+    rejected_for(ladder, "target - sum of multipliers")
+
+
+def test_identity_nonzero_is_exact():
+    doc = B.identity_nonzero()
+    report = checked(doc)
+    assert report.valid and "-1" in report.established
+    doc["data"]["point"] = ["1/2", "707/1000"]          # 2 y^2 - 1 = -1/500000... not 0
+    assert checked(doc).valid
+    doc["data"]["point"] = ["0"]
+    rejected_for(doc, "data.point: expected 2 entries")
+
+
+def test_total_terms_limit_counts_products_and_jacobians():
+    doc = B.identity_zero()
+    report = check_document(seal(doc), Limits(max_total_terms=30))
+    assert report.unreadable and "total polynomial terms" in report.reasons[0]
+    assert check_document(seal(doc), Limits(max_total_terms=10_000)).valid
+    # a paving's Jacobian is charged too (n * terms, before it is computed)
+    paving = B.paving_sqrt2()
+    assert "problem.equations (Jacobian)" in check_document(seal(paving), Limits(max_total_terms=3)).reasons[0]
+    assert check_document(seal(paving), Limits(max_total_terms=4)).valid
+
+
+# ---------------------------------------------------------------- rank
+
+def _rank_doc(matrix, rank, rows, cols, basis, kcols):
+    doc = B.rank_planar()
+    doc["claim"] = {"statement": "rank"}
+    doc["data"] = {"matrix": [[str(v) for v in row] for row in matrix], "rank": rank,
+                   "witness": {"rows": rows, "cols": cols},
+                   "kernel": {"basis": [[str(v) for v in row] for row in basis], "cols": kcols}}
+    return doc
+
+
+def test_rank_edge_cases():
+    assert checked(_rank_doc([[0, 0]], 0, [], [], [[1, 0], [0, 1]], [0, 1])).valid       # zero matrix
+    assert checked(_rank_doc([[1, 2], [3, 4]], 2, [0, 1], [0, 1], [], [])).valid         # full rank
+    assert checked(_rank_doc([[1, 2], [2, 4]], 1, [1], [1], [["-2", 1]], [0])).valid
+    rejected_for(_rank_doc([[1, 2], [2, 4]], 2, [0, 1], [0, 1], [], []), "minor on these rows")
+    rejected_for(_rank_doc([[1, 2], [2, 4]], 1, [1], [1], [[0, 0]], [0]), "not shown independent")
+    rejected_for(_rank_doc([[1, 2], [2, 4]], 3, [0, 1], [0, 1], [], []), "data.rank: integer 3 out of range")
+    rejected_for(_rank_doc([[1, 2], [2]], 1, [1], [1], [["-2", 1]], [0]), "data.matrix[1]: expected 2 entries")
+    rejected_for(_rank_doc([[1, 2]], 1, [1], [0], [["-2", 1]], [0]), "data.witness.rows[0]: integer 1 out of range")
+    doc = _rank_doc([[1, 2]], 1, [0], [0], [["-2", 1]], [0])
+    doc["data"]["matrix"] = []
+    rejected_for(doc, "a matrix needs at least one row")
+
+
+def test_rank_claimed_rank_decides_the_verdict():
+    assert checked(B.rank_refuted()).valid
+    doc = B.rank_refuted()
+    doc["claim"]["claimed_rank"] = 2
+    rejected_for(doc, "REFUTED does not follow: claimed rank 2, proven 2")
+    doc["claim"]["claimed_rank"] = "2"
+    rejected_for(doc, "claim.claimed_rank: expected an integer")
+
+
+def test_rank_matrix_limits():
+    report = check_document(seal(B.rank_planar()), Limits(max_matrix_dim=5))
+    assert report.unreadable and "matrix rows or columns is 6" in report.reasons[0]
+
+
+# ---------------------------------------------------------------- separation and merge
+
+def _quadrants():
+    """S = {u*v >= 1/10} in [-1, 1]^2: two hyperbola arms, truly separated, seeds (1, 1) and (-1, -1).
+    The coarse tree's maybe leaves [-1, 0]^2 and [0, 1]^2 touch at the corner (0, 0) only."""
+    return B.document("separation", "the two arms of u*v >= 1/10 are separate",
+                      B.problem(["u", "v"], [], [[((0, 0), Fraction(1, 10)), ((1, 1), -1)]]),
+                      {"name": "outer paving"},
+                      {"prec": 53, "domain": B.box((-1, 1), (-1, 1)), "parameters": [],
+                       "tree": [["split", 0, "0"], ["split", 1, "0"], ["maybe"], ["out", 0],
+                                ["split", 1, "0"], ["out", 0], ["maybe"]],
+                       "seeds": [B.point(1, 1), B.point(-1, -1)]})
+
+
+def test_separation_corner_contact_counts_as_connected():
+    rejected_for(_quadrants(), "joined by a chain of touching maybe leaves")
+
+
+def test_separation_out_leaf_index_and_seed_count():
+    doc = B.separation_stripe()
+    doc["data"]["tree"][3] = ["out", 1]
+    rejected_for(doc, "data.tree[3][1]: integer 1 out of range")
+    doc = B.separation_stripe()
+    doc["data"]["seeds"] = doc["data"]["seeds"][:1]
+    rejected_for(doc, "data.seeds: expected 2 entries")
+    doc = B.separation_stripe()
+    doc["data"]["seeds"][1] = ["3", "0"]
+    rejected_for(doc, "data.seeds[1]: seed not inside the domain")
+    doc = B.separation_stripe()
+    doc["data"]["parameters"] = [["0", "1/4"]]           # e = 0: the stripe closes
+    rejected_for(doc, "not certainly > 0")
+
+
+def test_separation_needs_variables_and_every_inequality():
+    doc = B.separation_stripe()
+    doc["problem"]["equations"].append("x^2 - 2")        # |x| <= sqrt 2 too: still separated
+    assert checked(doc).valid, checked(doc).reasons
+    doc["problem"]["equations"][1] = "x^2 - 1/2"          # |x| <= 1/sqrt 2: the seeds leave S
+    rejected_for(doc, "data.seeds[0]: inequality 1 at the seed")
+    doc = B.merge_disk()
+    doc["problem"] = {"variables": [], "parameters": [], "equations": []}
+    rejected_for(doc, "problem.variables: this kind needs at least one variable")
+
+
+def test_merge_single_box_and_empty_chain():
+    doc = B.merge_disk()
+    doc["data"]["chain"] = [B.box((-1, 1), (Q(-1, 2), Q(1, 2)))]     # x^2 + y^2 <= 5/4 < 3
+    assert checked(doc).valid
+    doc["data"]["chain"] = []
+    rejected_for(doc, "a merge needs at least one box")
+
+
+def test_merge_corner_contact_is_enough():
+    # closed boxes sharing one corner: their union is connected
+    doc = B.merge_disk()
+    doc["data"]["chain"] = [B.box((-1, 0), (-1, 0)), B.box((0, 1), (0, 1))]
+    doc["data"]["seeds"] = [B.point(Q(-1, 2), Q(-1, 2)), B.point(Q(1, 2), Q(1, 2))]
+    assert checked(doc).valid, checked(doc).reasons
+
+
+# ---------------------------------------------------------------- composite
+
+def test_composite_reports_parts_assumptions_and_statements():
+    doc = B.composite_all()
+    doc["data"]["parts"][0] = seal(B.branch_sqrt_t())
+    report = checked(doc)
+    assert report.valid, report.reasons
+    assert report.unverified_assumptions == [
+        "the parts' problems are the design's",
+        "data.parts[0]: the branch is identified by its first box, which contains the start"]
+    assert report.established.startswith("every part holds: [0] for every t in [1, 2]")
+
+
+def test_composite_depth_and_shared_budget():
+    assert checked(B.composite_nested(4)).valid
+    report = checked(B.composite_nested(5))
+    assert report.unreadable and "composite nesting depth is 5, over the limit 4" in report.reasons[0]
+    assert check_document(seal(B.composite_nested(2)), Limits(max_composite_depth=1)).unreadable
+    # the parts share the document's term budget: 3 copies of identity_zero need 3 x its terms
+    part = seal(B.identity_zero())
+    single = check_document(part, Limits(max_total_terms=60))
+    assert single.valid
+    doc = B.composite_all()
+    doc["data"]["parts"] = [part, part, part]
+    report = check_document(seal(doc), Limits(max_total_terms=60))
+    assert report.unreadable and "total polynomial terms" in report.reasons[0]
+
+
+def test_composite_structure():
+    doc = B.composite_all()
+    doc["data"]["parts"] = []
+    rejected_for(doc, "a composite needs at least one part")
+    doc["data"]["parts"] = [B.krawczyk_sqrt2()]                  # not sealed
+    rejected_for(doc, "data.parts[0]: $: missing field(s) sha256")
+    doc["data"]["parts"] = ["krawczyk"]
+    rejected_for(doc, "a part is a full")

@@ -31,7 +31,7 @@ _TYPES = {
 }
 KNOWN = {"$schema", "$id", "$defs", "$ref", "title", "description", "type", "const", "enum",
          "pattern", "properties", "required", "additionalProperties", "items", "prefixItems",
-         "minItems", "minimum", "maximum", "oneOf", "anyOf"}
+         "minItems", "maxItems", "minimum", "maximum", "oneOf", "anyOf"}
 
 
 def errors(value, schema, path="$") -> list:
@@ -44,8 +44,8 @@ def errors(value, schema, path="$") -> list:
     assert not unknown, f"validator does not implement {unknown}"
     out = []
     if "$ref" in schema:
-        name = schema["$ref"].removeprefix("#/$defs/")
-        out += errors(value, SCHEMA["$defs"][name], path)
+        ref = schema["$ref"]
+        out += errors(value, SCHEMA if ref == "#" else SCHEMA["$defs"][ref.removeprefix("#/$defs/")], path)
     if "type" in schema and not _TYPES[schema["type"]](value):
         return out + [f"{path}: not of type {schema['type']}"]
     if "const" in schema and value != schema["const"]:
@@ -72,6 +72,8 @@ def errors(value, schema, path="$") -> list:
     if isinstance(value, list):
         if len(value) < schema.get("minItems", 0):
             out.append(f"{path}: fewer than {schema['minItems']} items")
+        if len(value) > schema.get("maxItems", len(value)):
+            out.append(f"{path}: more than {schema['maxItems']} items")
         prefix = schema.get("prefixItems", [])
         for i, item in enumerate(value):
             sub = prefix[i] if i < len(prefix) else schema.get("items", True)
@@ -105,7 +107,8 @@ def test_valid_golden_certificates_conform(path):
 
 @pytest.mark.parametrize("name", ["unknown-kind", "unknown-verdict", "unknown-top-level-field",
                                   "unknown-data-field", "missing-provenance", "decimal-not-rational",
-                                  "polynomial-bad-syntax"])
+                                  "polynomial-bad-syntax", "identity-bad-operator", "separation-bad-leaf",
+                                  "composite-combine-any", "composite-part-not-a-document"])
 def test_structurally_invalid_golden_certificates_do_not_conform(name):
     doc = json.loads((GOLDEN / "invalid" / f"{name}.json").read_text(encoding="utf-8"))
     assert errors(doc, SCHEMA) != []
@@ -124,3 +127,19 @@ def test_schema_catches_a_bad_tree_node():
     bad = copy.deepcopy(doc)
     bad["data"]["tree"][0] = ["split", "0", "0"]
     assert errors(doc, SCHEMA) == [] and errors(bad, SCHEMA) != []
+
+
+def test_schema_follows_composite_parts_recursively():
+    doc = seal(_builders().composite_nested(3))
+    assert errors(doc, SCHEMA) == []
+    bad = copy.deepcopy(doc)
+    bad["data"]["parts"][0]["data"]["parts"][0]["data"]["equals"] = 3
+    assert errors(bad, SCHEMA) != []
+
+
+def test_schema_expression_grammar():
+    expression = {"$ref": "#/$defs/expression"}
+    for good in ["x + 1", ["+", "x", "y"], ["-", "x"], ["-", "x", ["*", "x", "y"]], ["^", "x", 3]]:
+        assert errors(good, expression) == [], good
+    for bad in [["/", "x", "y"], ["-", "x", "y", "z"], ["^", "x", 65], ["^", "x"], ["+"], 3]:
+        assert errors(bad, expression) != [], bad

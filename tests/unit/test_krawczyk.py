@@ -172,13 +172,11 @@ WILKINSON_SCRIPT = textwrap.dedent("""
 """)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: certify_root on the expanded Wilkinson polynomial at 53 bits "
-                                       "grows its epsilon-inflation radius without bound (each Krawczyk image "
-                                       "is ~rad**20 wide) until GMP aborts the process instead of UNDECIDED")
 def test_wilkinson_fails_at_53_bits_and_the_ladder_certifies_it():
     """prod_{k=1}^{20} (x - k), expanded: the root 15 is ill-conditioned (float Newton does not converge).
 
-    Run in a child process with a 2 GB address-space limit and a timeout: the bug kills its process.
+    Runs in a child process with a 2 GB address-space limit and a timeout: an earlier epsilon-inflation
+    grew its radius without bound (each image ~rad**20 wide) until GMP aborted the whole process.
     """
     try:
         proc = subprocess.run([sys.executable, "-c", WILKINSON_SCRIPT], capture_output=True, text=True,
@@ -214,9 +212,6 @@ def test_non_square_systems_are_refused():
         assert issubclass(error, InputError)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: certify_box on a non-square system returns UNDECIDED (the float "
-                                       "inverse of the non-square Jacobian fails quietly) instead of raising "
-                                       "InputError")
 def test_certify_box_refuses_a_non_square_system():
     with pytest.raises(InputError):
         certify_box(PolySystem.from_strings(["x - 1", "x + 1"], ["x"]), B((0, 2)))
@@ -256,8 +251,6 @@ def test_krawczyk_test_bad_input():
         certify_root(parametric, [1.4], parameters=B((1, 2), (1, 2)))
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a NaN (or any float) preconditioner entry given to krawczyk_test "
-                                       "raises TypeError from to_fmpq instead of an InputError")
 def test_nan_preconditioner_is_an_input_error():
     with pytest.raises(InputError):
         krawczyk_test(SQRT2, B((1, 2)), [fmpq(3, 2)], [[float("nan")]])
@@ -276,10 +269,8 @@ def test_non_finite_data_never_certify():
             krawczyk_test(SQRT2, B((1, 2)), [bad], [[fmpq(1, 3)]])
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a coefficient beyond the float range (10^400) makes the float "
-                                       "hints (hints.FloatProgram: float(coeff)) raise OverflowError, so "
-                                       "certify_root and certify_box crash instead of returning a result")
 def test_huge_coefficients_give_a_result_not_a_crash():
+    """10^400 is beyond the float range: the float hints must not crash (they once raised OverflowError)."""
     huge = PolySystem.from_strings(["10^400*x - 10^400"], ["x"])
     assert certify_box(huge, B((0, 2))).status is not Status.EXCLUDED
     result = certify_root(huge, [1.0])  # the ladder above 53 bits can use Arb midpoints instead of floats

@@ -53,7 +53,7 @@ def test_equation_text_round_trips_exactly(system):
 
 @pytest.mark.parametrize("text", [
     "2x", "x^-1", "x^y", "x^1.5", "x/(y)", "x/0", "x/(1-1)", "(x", "x)", "", "   ", "x^1001", "x $ y", "w + 1",
-    "x +", "* x", "1e-3*x", "x^", "()",
+    "x +", "* x", "1e-3*x", "x^", "()", "x - \u0661\u0662", "x^\u0662",
 ])
 def test_bad_polynomial_text_raises_naming_the_field(text):
     with pytest.raises(SystemError_) as err:

@@ -4,6 +4,7 @@ and tampering with its numbers makes the checker reject it."""
 from __future__ import annotations
 
 import copy
+from fractions import Fraction
 
 import pytest
 from flint import fmpq
@@ -86,3 +87,35 @@ def test_range_certificate_checks(sense):
     bad["data"]["bound"] = [str(truth + fmpq(1, 10 ** 6)), str(truth + fmpq(2, 10 ** 6))] if sense == "max" \
         else [str(truth - fmpq(2, 10 ** 6)), str(truth - fmpq(1, 10 ** 6))]
     assert not _check(bad).valid
+
+
+def _rpr_paving():
+    system = PolySystem.from_strings([
+        "x^2 + y^2 - 50",
+        "(x + 4*c - 10)^2 + (y + 4*s)^2 - 26",
+        "(x + 2*c - 2*s - 3)^2 + (y + 2*s + 2*c - 10)^2 - 25",
+        "c^2 + s^2 - 1"], ["x", "y", "c", "s"])
+    domain = Box.from_intervals([[-20, 20], [-20, 20], ["-9/8", "9/8"], ["-9/8", "9/8"]])
+    result = solve_all(system, domain)
+    assert result.complete and result.count == 2
+    return proofs.paving_certificate(system, result, {"statement": "two poses", "count": 2}, "PROVED",
+                                     proofs.provenance())
+
+
+def test_projection_nodes_are_rechecked():
+    doc = _rpr_paving()
+    assert _check(doc).valid
+    nodes = [i for i, node in enumerate(doc["data"]["tree"]) if node[0] == "project" and node[2] is not None]
+    assert nodes, "the 3-RPR paving uses projection contractions"
+    bad = copy.deepcopy(doc)
+    target = bad["data"]["tree"][nodes[0]][2]
+    lo, hi = (Fraction(v) for v in target[0])
+    target[0] = [str(lo + (hi - lo) / 3), str(hi)]  # cut away a third of the contracted box
+    report = _check(bad)
+    assert not report.valid
+    assert any("projection" in reason for reason in report.reasons)
+    forged = copy.deepcopy(doc)
+    forged["data"]["tree"] = [["project", 2, None]]  # claims the whole domain (two roots) is empty
+    report = _check(forged)
+    assert not report.valid
+    assert any("does not empty the box" in reason for reason in report.reasons)
