@@ -47,17 +47,38 @@ def pytest_configure(config):
         config.addinivalue_line("markers", "slow: long campaigns, deselected by default; run with `make test-slow`")
 
 
+def _leak_message(saved: int, leaked: int, where: str) -> str:
+    return (f"flint.ctx.prec was {saved} bits before {where} and {leaked} after it: "
+            f"set precision with workprec(...) only")
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_call(item):
+    """The test body itself fails (not only its teardown) when it leaves ``ctx.prec`` changed."""
+    saved = ctx.prec
+    try:
+        result = yield
+    except BaseException:  # the test failed anyway: restore quietly and report its own failure
+        ctx.prec = saved
+        raise
+    leaked = ctx.prec
+    if leaked != saved:
+        ctx.prec = saved
+        raise AssertionError(_leak_message(saved, leaked, "the test"))
+    return result
+
+
 @pytest.fixture(autouse=True)
 def _flint_precision_guard():
-    """Fail a test that leaves flint's process-global ``ctx.prec`` changed (and restore it).
+    """Save flint's process-global ``ctx.prec`` and restore it after the test; a change left by a fixture
+    errors the test (a change left by the test body fails it, see pytest_runtest_call).
 
     DESIGN.md: precision is explicit; ``ctx.prec`` may be set only inside a context manager
     (``kinecert.verify.precision.workprec``), so no test can leak a precision into the next one.
     """
     saved = ctx.prec
     yield
-    leaked = ctx.prec
+    leaked = ctx.prec  # a leak of the test body was already failed (and undone) by pytest_runtest_call
     if leaked != saved:
         ctx.prec = saved
-        pytest.fail(f"flint.ctx.prec was {saved} bits before the test and {leaked} after it: "
-                    f"set precision with workprec(...) only", pytrace=False)
+        pytest.fail(_leak_message(saved, leaked, "the test's fixtures ran"), pytrace=False)

@@ -109,6 +109,7 @@ class _Solver:
                  batch: int, bisection: str):
         self.system = system
         self.bisection = bisection
+        self.cuts = 2
         self.domain = domain
         self.parameters = parameters
         self.prec = prec
@@ -258,15 +259,16 @@ class _Solver:
             self.nodes[ident] = ("project", None, None)
             self.excluded_volume += box.volume()
             return ()
-        widths = hi - lo
-        new_widths = phi[:n] - plo[:n]
-        if not np.any(new_widths <= 0.8 * widths):
-            return None
-        new_lo = tuple(max(a, float_to_fmpq(float(f))) for a, f in zip(box.lo, plo[:n]))
-        new_hi = tuple(min(b, float_to_fmpq(float(f))) for b, f in zip(box.hi, phi[:n]))
+        # a little slack (2^-40 relative, inside the box): a component contracted to a few ulps
+        # would leave a later Krawczyk image no room to fit strictly inside
+        pad = 2.0 ** -40 * (1.0 + np.maximum(np.abs(plo[:n]), np.abs(phi[:n])))
+        new_lo = tuple(max(a, float_to_fmpq(float(f))) for a, f in zip(box.lo, plo[:n] - pad))
+        new_hi = tuple(min(b, float_to_fmpq(float(f))) for b, f in zip(box.hi, phi[:n] + pad))
         if any(a > b for a, b in zip(new_lo, new_hi)):  # cannot happen: the contraction is not empty
             return None
         shrunk = Box._trusted(new_lo, new_hi)
+        if not any(w2 <= w1 * fmpq(4, 5) for w1, w2 in zip(box.widths(), shrunk.widths())):
+            return None
         child = self._new(shrunk)
         self.nodes[ident] = ("project", shrunk, child)
         self.excluded_volume += box.volume() - shrunk.volume()
@@ -285,14 +287,36 @@ class _Solver:
             self.nodes[ident] = ("undecided",)
             self.undecided.append(ident)
             return ()
+        dims = self._split_dims(box, smear)
+        return self._multisect(ident, box, dims)
+
+    def _split_dims(self, box: Box, smear: np.ndarray) -> list[int]:
+        """The components to cut: the best two by smear (or width), so each level quadrisects a box.
+
+        Cutting twice per visit halves the depth of the search and doubles the boxes per batch, which
+        is what the vectorised screens are paid per call for.
+        """
+        widths = box.widths()
         use_smear = self.bisection == "smear" and np.all(np.isfinite(smear)) and smear.max() > 0
-        dim = int(np.argmax(smear)) if use_smear else box.widest()
-        if box.lo[dim] == box.hi[dim]:
-            dim = box.widest()
-        at = _dyadic_midpoint(box.lo[dim], box.hi[dim])
-        li, ri = self._split(ident, box, dim, at)
-        self.nodes[ident] = ("split", dim, at, li, ri)
-        return (li, ri)
+        order = np.argsort(-smear, kind="stable") if use_smear else \
+            sorted(range(box.dim), key=lambda i: (-widths[i], i))
+        dims = [int(d) for d in order if widths[int(d)] > 0][: self.cuts]
+        return dims or [box.widest()]
+
+    def _multisect(self, ident: int, box: Box, dims: list[int]) -> tuple[int, ...]:
+        """Cut ``box`` at the midpoints of ``dims`` in turn; the inner nodes are recorded as splits."""
+        frontier = [(ident, box)]
+        for dim in dims:
+            nxt = []
+            for node, part in frontier:
+                at = _dyadic_midpoint(part.lo[dim], part.hi[dim])
+                li, ri = self._split(node, part, dim, at)
+                self.nodes[node] = ("split", dim, at, li, ri)
+                if node != ident:
+                    del self.floats[node]  # an inner node is never screened itself
+                nxt += [(li, self.boxes[li]), (ri, self.boxes[ri])]
+            frontier = nxt
+        return tuple(node for node, _ in frontier)
 
     def _root_containing(self, box: Box) -> int | None:
         for j, root in enumerate(self.roots):
@@ -318,7 +342,6 @@ class _Solver:
             if j is not None:
                 self.nodes[ident] = ("root", j)
                 return ()
-            return None
         covered = self._cover_near_root(ident, box, y)
         if covered is not None:
             return covered
@@ -390,8 +413,7 @@ class _Solver:
             if test.status is Status.CERTIFIED:
                 enclosure = self._self_certified(root.enclosure, root.box, box, root.point, root.preconditioner)
                 return self._register(box, enclosure, root.point, root.preconditioner)
-        # fallback: the box is its own enclosure (it passes the test with the midpoint data)
-        return self._register(box, box, tuple(y), precond)
+        return None  # no tight enclosure inside this box: a centred cover is tried next
 
     def _register(self, box: Box, enclosure: Box, point, precond) -> int | None:
         """Add a certified root (or an alias of a known one); return its index, None if ambiguous.

@@ -108,7 +108,7 @@ def expand(e, ctx: fmpq_mpoly_ctx, where: str = "expression") -> fmpq_mpoly:
 
 
 def _text(p: fmpq_mpoly) -> str:
-    return polynomial_text(p.terms(), p.context().names())
+    return polynomial_text([(tuple(int(e) for e in m), c) for m, c in p.terms()], p.context().names())
 
 
 def to_json(e, ctx: fmpq_mpoly_ctx, where: str = "expression"):

@@ -12,7 +12,7 @@
 from __future__ import annotations
 
 import pytest
-from flint import fmpq
+from flint import fmpq, fmpq_mat
 from hypothesis import given, settings, strategies as st
 
 from kinecert.verify import strategies as kst
@@ -23,6 +23,27 @@ from kinecert.verify.polynomial import PolySystem
 from kinecert.verify.testing import assert_certified_root, assert_encloses, assert_tight
 
 FEW = settings(max_examples=max(5, settings.default.max_examples // 2))
+
+
+def jacobian_det(system, point):
+    n = system.nvars
+    return fmpq_mat(n, n, [d(*point) for row in system.jacobian for d in row]).det()
+
+
+@given(st.integers(1, 4).flatmap(kst.square_systems_with_planted_roots))
+def test_the_planted_root_is_an_exact_regular_root_inside_the_domain(planted):
+    system, (root,), domain = planted
+    assert system.is_square and system.evaluate_exact(root) == [0] * system.nvars
+    assert jacobian_det(system, root) != 0
+    assert domain.contains_interior(Box.point(root))
+
+
+@given(st.integers(1, 4).flatmap(kst.square_systems_with_singular_root))
+def test_the_singular_strategy_plants_an_exact_singular_root(planted):
+    system, (root,), domain = planted
+    assert system.evaluate_exact(root) == [0] * system.nvars
+    assert jacobian_det(system, root) == 0
+    assert domain.contains_interior(Box.point(root))
 
 
 def near(root, data, scale=fmpq(1, 10 ** 6)):

@@ -8,10 +8,11 @@ have one strict sign of the excluding equation at sampled points and contain no 
 
 from __future__ import annotations
 
-from flint import fmpq
+from flint import fmpq, fmpq_mat
 from hypothesis import given, settings, strategies as st
 
 from kinecert.verify import strategies as kst
+from kinecert.verify.box import Box
 from kinecert.verify.branch_and_prune import Budget, solve_all
 from kinecert.verify.testing import assert_all_roots, assert_certified_root, assert_paving
 
@@ -74,3 +75,20 @@ def test_singular_roots_leave_the_search_incomplete(planted):
     assert not result.complete and result.count is None
     assert not any(r.box.contains_point(root) for r in result.roots)
     assert_paving(system, result, [root])
+
+
+def jacobian_det(system, point):
+    n = system.nvars
+    return fmpq_mat(n, n, [d(*point) for row in system.jacobian for d in row]).det()
+
+
+@given(st.sampled_from([1, 2]).flatmap(lambda dim: kst.systems_with_all_roots_known(dim=dim)))
+def test_the_strategy_plants_exact_simple_roots(planted):
+    system, roots, domain = planted
+    assert len(set(roots)) == len(roots)
+    for root in roots:
+        assert system.evaluate_exact(root) == [0] * system.nvars
+        assert jacobian_det(system, root) != 0          # simple (regular) roots
+        assert domain.contains_interior(Box.point(root))
+    faces = set(domain.lo) | set(domain.hi)
+    assert not any(q in faces for root in roots for q in root)

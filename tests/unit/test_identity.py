@@ -80,7 +80,7 @@ def test_membership_scott_russell_branch():
     result = prove_membership("xa*xb", ["1", "-1", "xa"], relations, names)
     assert result.holds
     doc, report = certify(result, statement="B moves on the line x = 0 on the branch xa != 0")
-    assert doc["problem"]["equations"] == ["c^2 + s^2 - 1", "xa^2 - 2*xa*c + c^2 + s^2 - 1", "-2*c + xa + xb"]
+    assert doc["problem"]["equations"] == ["c^2 + s^2 - 1", "xa^2 - 2*xa*c + c^2 + s^2 - 1", "xa + xb - 2*c"]
     assert "relations" not in doc["data"]
     assert "problem.equations" in report.established
 

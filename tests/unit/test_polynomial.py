@@ -165,3 +165,22 @@ def test_arb_pow_encloses_every_power_and_keeps_even_powers_non_negative(centre,
 def test_arb_pow_refuses_negative_exponents():
     with pytest.raises(ValueError):
         arb_pow(arb(2), -1)
+
+
+def test_the_suite_fails_a_test_that_leaks_flint_precision(tmp_path):
+    """tests/conftest.py's autouse guard: a test that sets flint.ctx.prec and leaves it set is failed."""
+    import shutil
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    shutil.copy(Path(__file__).resolve().parents[1] / "conftest.py", tmp_path / "conftest.py")
+    (tmp_path / "test_leak.py").write_text(
+        "from flint import ctx\n"
+        "from kinecert.verify.precision import workprec\n\n"
+        "def test_leaks():\n    ctx.prec = 200\n\n"
+        "def test_scoped():\n    with workprec(200):\n        pass\n")
+    proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", str(tmp_path)],
+                          capture_output=True, text=True, cwd=tmp_path, timeout=120)
+    assert "1 failed, 1 passed" in proc.stdout, proc.stdout[-2000:]
+    assert "flint.ctx.prec was 53 bits before the test and 200 after it" in proc.stdout
