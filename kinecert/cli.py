@@ -24,6 +24,10 @@ class UsageError(Exception):
     """Wrong usage of the command line (exit 2)."""
 
 
+class BadInput(Exception):
+    """A design file that cannot be used by the verb (exit 2); the message names file and field."""
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # argparse exits with 2 already; keep its message on stderr
         self.print_usage(sys.stderr)
@@ -122,6 +126,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except UsageError as exc:
         print(f"kinecert: error: {exc}", file=sys.stderr)
         return EXIT_BAD
+    except BadInput as exc:
+        print(f"kinecert: {exc}", file=sys.stderr)
+        return EXIT_BAD
     except KeyboardInterrupt:
         print("kinecert: interrupted", file=sys.stderr)
         return 130
@@ -140,6 +147,20 @@ def design_files(paths: Sequence[str]) -> list[Path]:
         else:
             raise UsageError(f"{item}: no such file or folder")
     return files
+
+
+def robot_design(path: str, verb: str):
+    """Load a ``kinecert.robot/1`` design for ``verb`` (plot, search); BadInput otherwise."""
+    from kinecert.verify.designfile import load_design
+    from kinecert.verify.errors import InputError
+
+    try:
+        design = load_design(path)
+    except InputError as exc:
+        raise BadInput(str(exc)) from None
+    if design.format != "kinecert.robot/1":
+        raise BadInput(f"{path}: format: {verb} needs a kinecert.robot/1 file, got {design.format}")
+    return design
 
 
 def relative(path: str | os.PathLike) -> str:

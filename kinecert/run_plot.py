@@ -5,19 +5,13 @@ from __future__ import annotations
 from pathlib import Path
 
 from kinecert.verify.branch_and_prune import solve_all
-from kinecert.verify.designfile import load_design
-from kinecert.verify.errors import InputError
 from kinecert.verify.robot import forward_kinematics
 
-from .cli import EXIT_BAD, EXIT_OK
+from .cli import EXIT_OK, robot_design
 
 
 def run_plot(args) -> int:
-    try:
-        design = load_design(args.path)
-    except InputError as exc:
-        print(f"kinecert: {exc}")
-        return EXIT_BAD
+    design = robot_design(args.path, "plot")
     import matplotlib
 
     matplotlib.use("Agg")

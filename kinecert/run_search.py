@@ -5,22 +5,13 @@ from __future__ import annotations
 import math
 
 from kinecert.search.multistart import multistart
-from kinecert.verify.designfile import load_design
-from kinecert.verify.errors import InputError
 from kinecert.verify.robot import forward_kinematics
 
-from .cli import EXIT_BAD, EXIT_OK, emit_json
+from .cli import EXIT_OK, emit_json, robot_design
 
 
 def run_search(args) -> int:
-    try:
-        design = load_design(args.path)
-    except InputError as exc:
-        print(f"kinecert: {exc}")
-        return EXIT_BAD
-    if design.format != "kinecert.robot/1":
-        print(f"kinecert: {args.path}: search fk needs a kinecert.robot/1 file, got {design.format}")
-        return EXIT_BAD
+    design = robot_design(args.path, "search fk")
     fk = forward_kinematics(design.model)
     candidates = multistart(fk.system, fk.domain, starts=args.starts, seed=args.seed)
     for cand in candidates:

@@ -193,3 +193,11 @@ def test_plot_writes_a_png(tmp_path):
     proc = run("plot", EXAMPLE, "-o", tmp_path / "fk.png", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "fk.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_plot_and_search_refuse_bad_input_with_exit_2(tmp_path):
+    (tmp_path / "bad.toml").write_text('format = "kinecert.robot/1"\nname = 3\n')
+    for verb in (["plot"], ["search", "fk"]):
+        proc = run(*verb, "bad.toml", cwd=tmp_path)
+        assert proc.returncode == 2
+        assert "bad.toml" in proc.stderr
