@@ -54,6 +54,15 @@ def _positive_int(text: str) -> int:
     return value
 
 
+def _precision(text: str) -> int:
+    from kinecert.verify.precision import DEFAULT_PREC, MAX_PREC
+
+    value = _positive_int(text)
+    if not DEFAULT_PREC <= value <= MAX_PREC:
+        raise argparse.ArgumentTypeError(f"expected a precision in [{DEFAULT_PREC}, {MAX_PREC}] bits, got {value}")
+    return value
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="kinecert", description="Prove or refute claims about mechanism designs "
                      "with certified interval arithmetic.")
@@ -67,7 +76,7 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("--quiet", action="store_true", help="no progress bar")
     check.add_argument("--seconds", type=_positive_float, default=None, help="time budget per claim")
     check.add_argument("--max-boxes", type=_positive_int, default=None, help="box budget per claim")
-    check.add_argument("--max-prec", type=_positive_int, default=None, help="precision cap in bits per claim")
+    check.add_argument("--max-prec", type=_precision, default=None, help="precision cap in bits per claim (53..4096)")
 
     validate = verbs.add_parser("validate", help="parse and check design files only (no proofs)")
     validate.add_argument("paths", nargs="+", metavar="PATH")

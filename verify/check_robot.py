@@ -50,7 +50,7 @@ def _forward_kinematics(design: Design, robot: Robot, claim: Claim, opts: Option
     claimed = claim.fields["count"]
     fk = forward_kinematics(robot)
     result: SolveResult | None = None
-    for prec in precision_ladder(opts.prec, max(opts.prec, opts.max_prec)):
+    for prec in precision_ladder(opts.prec, opts.max_prec):
         budget = Budget(max_boxes=opts.max_boxes, seconds=opts.seconds)
         result = solve_all(fk.system, fk.domain, prec=prec, budget=budget)
         if result.complete or (result.reason or "").endswith("exhausted"):

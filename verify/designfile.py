@@ -16,6 +16,7 @@ from typing import Any, Callable, Iterable
 
 from .errors import DesignError, InputError
 from .numbers import Surd, parse_number, parse_rational
+from .precision import DEFAULT_PREC, MAX_PREC
 from .verdicts import Verdict
 
 MAX_FILE_BYTES = 4 * 1024 * 1024
@@ -178,7 +179,9 @@ def parse_claims(top: Fields, extra_fields: dict[str, tuple[str, ...]]) -> list[
                 raise DesignError(f"expected a positive number of seconds, got {s}", field=f.path("seconds"))
             seconds = float(s)
         max_boxes = f.integer("max_boxes", None, minimum=1) if f.has("max_boxes") else None
-        max_prec = f.integer("max_prec", None, minimum=20) if f.has("max_prec") else None
+        max_prec = f.integer("max_prec", None, minimum=DEFAULT_PREC) if f.has("max_prec") else None
+        if max_prec is not None and max_prec > MAX_PREC:
+            raise DesignError(f"expected at most {MAX_PREC} bits, got {max_prec}", field=f.path("max_prec"))
         rest = {k: v for k, v in table.items() if k not in CLAIM_COMMON}
         claims.append(Claim(i, kind, expect, rest, seconds, max_boxes, max_prec))
     if not claims:

@@ -19,6 +19,7 @@ from flint import arb, arb_mat, fmpq, fmpq_mpoly, fmpq_mpoly_ctx
 
 from .arbfun import arb_endpoints, arb_pow, to_fmpq
 from .errors import SystemError_
+from .precision import workprec
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
@@ -197,22 +198,35 @@ class PolySystem:
         self._check_len(values)
         return [eq(*values) if not eq.is_constant() else _constant(eq) for eq in self.equations]
 
-    def evaluate_arb(self, values: Sequence[arb]) -> list[arb]:
-        """Natural interval extension: balls enclosing F over the balls ``values`` (unknowns, then parameters)."""
+    def evaluate_arb(self, values: Sequence[arb], prec: int | None = None) -> list[arb]:
+        """Natural interval extension: balls enclosing F over the balls ``values`` (unknowns, then parameters).
+
+        At ``prec`` bits when given, else at the caller's working precision (verify.precision.workprec).
+        """
         self._check_len(values)
+        if prec is not None:
+            with workprec(prec):
+                return self._f_program(values)
         return self._f_program(values)
 
-    def jacobian_arb(self, values: Sequence[arb]) -> arb_mat:
-        """An ``arb_mat`` enclosing d F / d x over the balls ``values``."""
+    def jacobian_arb(self, values: Sequence[arb], prec: int | None = None) -> arb_mat:
+        """An ``arb_mat`` enclosing d F / d x over the balls ``values`` (at ``prec`` bits when given)."""
         self._check_len(values)
+        if prec is not None:
+            with workprec(prec):
+                return self.jacobian_arb(values)
         entries = self._j_program(values)
         return arb_mat(self.neqs, self.nvars, entries)
 
-    def evaluate_centred(self, values: Sequence[arb], centre: Sequence[fmpq]) -> list[arb]:
+    def evaluate_centred(self, values: Sequence[arb], centre: Sequence[fmpq], prec: int | None = None) -> list[arb]:
         """Mean-value (centred) form: F(c) + J(X)(X - c) encloses F over X (parameters as given).
 
-        ``centre`` gives the unknowns' centre (exact); the parameters are taken as in ``values``.
+        ``centre`` gives the unknowns' centre (exact, inside X); the parameters are taken as in
+        ``values``. At ``prec`` bits when given.
         """
+        if prec is not None:
+            with workprec(prec):
+                return self.evaluate_centred(values, centre)
         self._check_len(values)
         n = self.nvars
         if len(centre) != n:
