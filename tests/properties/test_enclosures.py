@@ -12,13 +12,13 @@ from fractions import Fraction
 
 import mpmath
 import numpy as np
-from flint import arb, fmpq
+from flint import fmpq
 from hypothesis import example, given, settings, strategies as st
 
 from kinecert.verify import strategies as kst
 from kinecert.verify.arbfun import arb_endpoints
 from kinecert.verify.box import Box
-from kinecert.verify.interval_np import FloatIntervalEvaluator, outward_float_bounds
+from kinecert.verify.interval_np import FloatIntervalEvaluator
 from kinecert.verify.numbers import Surd
 from kinecert.verify.polynomial import PolySystem
 from kinecert.verify.precision import workprec

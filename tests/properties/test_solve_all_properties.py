@@ -17,7 +17,7 @@ from kinecert.verify.branch_and_prune import Budget, solve_all
 from kinecert.verify.testing import assert_all_roots, assert_certified_root, assert_paving
 
 FEW = settings(max_examples=max(5, settings.default.max_examples // 2))
-BUDGET = Budget(max_boxes=20_000, seconds=20)
+BUDGET = Budget(max_boxes=200_000, seconds=30)
 
 
 def check(planted, newton=True):

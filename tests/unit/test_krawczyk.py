@@ -19,8 +19,7 @@ from flint import fmpq
 
 from kinecert.verify.box import Box
 from kinecert.verify.errors import BoxError, InputError, PrecisionError, SystemError_
-from kinecert.verify.krawczyk import (Status, certify_box, certify_root, float_preconditioner, krawczyk_image,
-                                      krawczyk_test)
+from kinecert.verify.krawczyk import Status, certify_box, certify_root, krawczyk_image, krawczyk_test
 from kinecert.verify.numbers import Surd, parse_number
 from kinecert.verify.polynomial import PolySystem
 from kinecert.verify.precision import MAX_PREC, MIN_PREC
@@ -156,8 +155,10 @@ def test_the_ladder_certifies_the_cluster_and_separates_its_roots():
     assert_encloses(result, inside[0])
     assert_tight(result, fmpq(1, 10 ** 40))
     assert_certified_root(CLUSTER, result)
-    near_other = certify_root(CLUSTER, [fmpq(1) + fmpq(1, 10 ** 20) + fmpq(1, 10 ** 24)], prec=212, max_prec=212)
-    assert near_other.certified and near_other.box.is_disjoint(result.box) or not near_other.certified
+    near_other = certify_root(CLUSTER, [other + fmpq(1, 10 ** 24)], prec=212, max_prec=212)
+    assert near_other.certified
+    assert_encloses(near_other, other)
+    assert not near_other.box.contains_point([fmpq(1)])
 
 
 WILKINSON_SCRIPT = textwrap.dedent("""
