@@ -29,6 +29,14 @@ _SPLIT = re.compile(r"(?<![eE])([+-])")
 _INNER_SPACE = re.compile(r"[0-9A-Za-z_.]\s+[0-9A-Za-z_.]")  # "1 2" or "3 .5" is not the number 12 or 3.5
 _MAX_DIGITS = 4000  # refuse absurdly long numbers before doing arithmetic with them
 _MAX_EXPONENT = 1000  # |decimal exponent|: "1e999999" would build a million-digit integer
+# The square-free part of a radicand needs its factorisation: a 60-digit semiprime takes seconds, a
+# 100-digit one hours. Radicands in input files are refused beyond this many digits in the numerator
+# or the denominator (exact; factoring 40 digits takes well under a second).
+_MAX_RADICAND_DIGITS = 40
+
+
+class _RadicandTooLarge(Exception):
+    pass
 
 
 def _decimal(text: str) -> Fraction:
@@ -83,8 +91,11 @@ class Surd:
             raise ValueError("negative radicand")
         if r == 0:
             return cls()
-        k, m = _squarefree(r.numerator * r.denominator)
-        return cls({m: Fraction(k, r.denominator)})
+        # sqrt(p/q) = sqrt(p q) / q; p, q coprime, so the square-free part of p q is that of p times that
+        # of q (factoring them apart is much cheaper than factoring the product)
+        k1, m1 = _squarefree(r.numerator)
+        k2, m2 = _squarefree(r.denominator)
+        return cls({m1 * m2: Fraction(k1 * k2, r.denominator)})
 
     # queries ------------------------------------------------------------------------------
     @property
@@ -276,6 +287,10 @@ def _parse_string(text: str, field: str) -> Surd:
             total = total + _parse_term(term) * sign
     except (ValueError, ZeroDivisionError, decimal.InvalidOperation):
         raise NumberError(f"expected a number, got {text!r}", field=field) from None
+    except _RadicandTooLarge:
+        raise NumberError(f"the radicand in {text!r} is too large: at most {_MAX_RADICAND_DIGITS} digits in its "
+                          f"numerator and its denominator (its square-free part needs a factorisation)",
+                          field=field) from None
     return total
 
 
@@ -289,6 +304,8 @@ def _parse_term(term: str) -> Surd:
     if root:
         q = _parse_rational(root.group(1)) if root.group(1) else Fraction(1)
         r = _parse_rational(root.group(2))
+        if max(r.numerator, r.denominator) >= 10 ** _MAX_RADICAND_DIGITS:
+            raise _RadicandTooLarge
         n = int(root.group(3)) if root.group(3) else 1
         if n == 0:
             raise ZeroDivisionError

@@ -93,7 +93,12 @@ def follow_branch(system: PolySystem, parameter: str, t_range: Sequence, start: 
     """
     _check_system(system, parameter)
     check_prec(prec)
-    t0, t1 = (to_fmpq(v) if not isinstance(v, float) else float_to_fmpq(v) for v in t_range)
+    if len(t_range) != 2:
+        raise InputError(f"the range must be a pair [t0, t1], got {t_range!r}", field="range")
+    try:
+        t0, t1 = (to_fmpq(v) for v in t_range)
+    except (TypeError, ValueError, OverflowError):
+        raise InputError(f"the range must hold two finite exact numbers, got {t_range!r}", field="range") from None
     if not t0 < t1:
         raise InputError(f"the range must be increasing, got [{t0}, {t1}]", field="range")
     began = time.monotonic()

@@ -87,7 +87,7 @@ def bound_range(poly: fmpq_mpoly, variables, box: Box, sense: str = "max", rtol:
         while heap:
             neg_up, k = heap[0]
             hi = -neg_up
-            if bound_of[k] is not None and hi - best_lo <= max(atol, rtol * abs(hi)):
+            if bound_of[k] is not None and hi - _outward(best_lo, prec) <= max(atol, rtol * abs(hi)):
                 converged = True
                 break
             if count >= max_boxes or time.monotonic() - began > seconds:
@@ -119,13 +119,17 @@ def bound_range(poly: fmpq_mpoly, variables, box: Box, sense: str = "max", rtol:
         if hi is None:
             hi = fmpq(10) ** 300
     tree = _preorder(nodes, leaf_of)
-    # the attained value is exact; move it outward by a few ulps at ``prec`` so that any interval
-    # re-evaluation at the witness (a checker's, at any precision >= prec) certainly clears it
-    from .box import _round_dyadic
-
-    attained = _round_dyadic(best_lo - fmpq(1, 2 ** max(prec - 4, 1)) * (abs(best_lo) + 1), prec, down=True)
+    attained = _outward(best_lo, prec)
     lo, top = (attained, hi) if sense == "max" else (-hi, -attained)
     return RangeResult(sense, lo, top, tuple(best_point), tree, count, converged, prec, time.monotonic() - began)
+
+
+def _outward(value: fmpq, prec: int) -> fmpq:
+    """The exact attained value moved down by ~2^-(prec+40) relative (a short dyadic), so that an
+    interval re-evaluation at the witness by a checker (at ``prec`` + 64 bits) certainly clears it."""
+    from .box import _round_dyadic
+
+    return _round_dyadic(value - fmpq(1, 2 ** (prec + 40)) * (abs(value) + 1), prec + 40, down=True)
 
 
 def _preorder(nodes: dict[int, tuple], leaves: dict[int, tuple]) -> list[tuple]:

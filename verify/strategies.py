@@ -56,6 +56,8 @@ __all__ = [
     "square_systems_with_planted_roots",
     "systems_with_all_roots_known",
     "square_systems_with_singular_root",
+    "PlantedBranch",
+    "square_systems_with_planted_branch",
 ]
 
 
@@ -69,6 +71,20 @@ class PlantedSystem(NamedTuple):
     system: PolySystem
     roots: list[tuple[fmpq, ...]]
     domain: Box
+
+
+class PlantedBranch(NamedTuple):
+    """A system F(x, t) = 0 (one parameter ``t``) whose root branch is known exactly on ``t_range``:
+    x(t) = base + t * velocity, a regular root for every t. Use :meth:`root` for the exact point."""
+
+    system: PolySystem
+    base: tuple[fmpq, ...]
+    velocity: tuple[fmpq, ...]
+    t_range: tuple[fmpq, fmpq]
+
+    def root(self, t) -> tuple[fmpq, ...]:
+        t = to_fmpq(t)
+        return tuple(b + t * v for b, v in zip(self.base, self.velocity))
 
 
 # helpers ------------------------------------------------------------------------------------------
@@ -512,3 +528,49 @@ def square_systems_with_singular_root(n: int, *, variables: Sequence[str] | None
     names = _names(variables, n)
     PolySystem.make_context(names)
     return _singular(n, names, _exact(bound, "bound"), max_denominator)
+
+
+@st.composite
+def _branch(draw, n, names, parameter, bound, max_denominator, max_quadratic_terms):
+    ctx = PolySystem.make_context(names, (parameter,))
+    gens = ctx.gens()
+    t = gens[n]
+    base = tuple(draw(rationals(max_denominator, bound)) for _ in range(n))
+    velocity = tuple(draw(rationals(max_denominator, 2)) for _ in range(n))
+    d = [gens[j] - base[j] - velocity[j] * t for j in range(n)]
+    small = rationals(4, 1)
+    pairs = [(j, k) for j in range(n) for k in range(j, n)]
+    equations = []
+    for i in range(n):
+        diag = draw(st.sampled_from([1, -1])) * fmpq(n + draw(st.integers(0, 2 * n)))
+        eq = diag * d[i]
+        for j in range(n):
+            if j != i:
+                c = draw(small)
+                if c:
+                    eq += c * d[j]
+        for (j, k), c in draw(st.dictionaries(st.sampled_from(pairs), small, max_size=max_quadratic_terms)).items():
+            if c:
+                eq += c * d[j] * d[k]
+        equations.append(eq)
+    t0 = draw(rationals(8, 1))
+    t1 = t0 + draw(_rational_between(fmpq(1, 8), fmpq(2), 8, False))
+    return PlantedBranch(PolySystem.from_polys(equations, names, (parameter,)), base, velocity, (t0, t1))
+
+
+def square_systems_with_planted_branch(n: int, *, variables: Sequence[str] | None = None, parameter: str = "t",
+                                       bound=3, max_denominator: int = 16,
+                                       max_quadratic_terms: int = 2) -> st.SearchStrategy[PlantedBranch]:
+    """Square systems F(x, t) = A d + Q(d), d = x - base - t * velocity, with the planted branch
+    x(t) = base + t * velocity over t_range.
+
+    A is strictly diagonally dominant (as in :func:`square_systems_with_planted_roots`) and Q is quadratic
+    in d, so F(x(t), t) = 0 and the Jacobian there is A: the branch is regular for every t, and a
+    certified continuation over t_range must be complete (budgets permitting). Other branches may exist
+    away from it (Q can create them), never crossing it.
+    """
+    if not (isinstance(n, int) and 1 <= n <= 16):
+        raise InvalidArgument(f"n must be an integer in [1, 16], got {n!r}")
+    names = _names(variables, n)
+    PolySystem.make_context(names, (parameter,))
+    return _branch(n, names, parameter, _exact(bound, "bound"), max_denominator, max_quadratic_terms)

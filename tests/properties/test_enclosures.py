@@ -199,3 +199,42 @@ def test_point_boxes_give_rounding_width_only(case):
     assert hi - lo <= (1 + s) / 2 ** 290
     f_lo, f_hi = as_interval(float_enclosure(system, box))
     assert f_hi - f_lo <= (1 + fr(s)) * Fraction(1, 10 ** 12)
+
+
+# the assertion helpers themselves (kinecert.verify.testing) ------------------------------------------
+def test_assertion_helpers_pass_and_fail_with_clear_messages():
+    import pytest
+    from flint import arb
+
+    from kinecert.verify.krawczyk import certify_root
+    from kinecert.verify.testing import assert_certified_root, assert_tight
+
+    ball = arb(fmpq(1, 3))
+    assert_encloses(ball, fmpq(1, 3))
+    assert_encloses(ball, Fraction(1, 3))
+    assert_encloses(ball, "1/3")
+    assert_encloses((0, 1), "sqrt(1/2)")
+    assert_encloses(IV.mpf([0, 1]), mpmath.mpf("0.5"))
+    assert_encloses(Box.from_intervals([(0, 1), (2, 3)]), (fmpq(1, 2), 3))
+    assert_encloses([arb(1), (0, 2)], (1, 2))
+    with pytest.raises(AssertionError, match=r"does not enclose 1/2 .*above the upper end"):
+        assert_encloses((0, fmpq(1, 3)), fmpq(1, 2))
+    with pytest.raises(AssertionError, match="component 1"):
+        assert_encloses(Box.from_intervals([(0, 1), (2, 3)]), (0, 4))
+    with pytest.raises(TypeError, match="refusing the float"):
+        assert_encloses(ball, 1 / 3)
+    with pytest.raises(AssertionError, match="not finite"):
+        assert_encloses(arb("inf"), 1)
+    assert_encloses(arb("inf"), 1, allow_infinite=True)
+    assert_tight((0, fmpq(1, 10)), 0.1)
+    with pytest.raises(AssertionError, match="too wide"):
+        assert_tight((0, 1), fmpq(1, 2))
+    assert_brackets((0, 1), IV.mpf(["0.25", "0.5"]))
+    with pytest.raises(AssertionError, match="strictly bracket"):
+        assert_brackets((0, 1), 0, fmpq(1, 2))  # touches the lower end: not strict
+    system = PolySystem.from_strings(["x^2 - 2"], ["x"])
+    assert_certified_root(system, certify_root(system, [1.4]))
+    with pytest.raises(AssertionError):
+        assert_certified_root(system, Box.from_intervals([(2, 3)]))  # no root in it
+    with pytest.raises(AssertionError, match="not a certified root"):
+        assert_certified_root(system, certify_root(PolySystem.from_strings(["x^2"], ["x"]), [0.0]))

@@ -145,3 +145,20 @@ def test_non_finite_approximations_are_bad_input(planted, data, bad):
     approx[data.draw(st.integers(0, len(approx) - 1))] = bad
     with pytest.raises(InputError):
         certify_root(system, approx)
+
+
+@FEW
+@given(st.integers(1, 3).flatmap(kst.square_systems_with_planted_branch), st.data())
+def test_parametric_krawczyk_holds_for_every_parameter_of_the_box(planted, data):
+    """certify_root with a parameter box T: one box that holds x(t) for every t in T."""
+    t0, t1 = planted.t_range
+    width = data.draw(kst.rationals(max_denominator=64, min_value=fmpq(1, 64), max_value=fmpq(1, 8)))
+    params = Box((t0,), (t0 + width,))
+    hint = [float(q) for q in planted.root(t0 + width / 2)]
+    result = certify_root(planted.system, hint, parameters=params)
+    if not result.certified:  # a wide T may be too much for one Krawczyk box: honest UNDECIDED is fine
+        assert result.box is None and result.reason
+        return
+    for t in (t0, t0 + width / 3, t0 + width):
+        assert_encloses(result.box, planted.root(t))
+        assert_encloses(result, planted.root(t))

@@ -171,3 +171,36 @@ def test_bad_input():
                 dict(seconds=float("inf")), dict(seconds=-1)):
         with pytest.raises(InputError):
             Budget(**bad)
+
+
+# parameters --------------------------------------------------------------------------------------
+PARAMETRIC = PolySystem.from_strings(["x^2 - t"], ["x"], ["t"])
+
+
+def test_a_parameter_box_holds_for_every_parameter():
+    """x^2 = t, t in [1, 2]: one root in [0, 3] and two in [-3, 3], for every t at once."""
+    params = B((1, 2))
+    result = solve_all(PARAMETRIC, B((0, 3)), parameters=params)
+    assert result.complete and result.count == 1
+    for t in (1, fmpq(3, 2), 2):
+        assert_encloses(result.distinct_roots[0], S(f"sqrt({t})"))
+    result = solve_all(PARAMETRIC, B((-3, 3)), parameters=params)
+    assert result.complete and result.count == 2
+    assert sorted(r.enclosure.lo[0] > 0 for r in result.distinct_roots) == [False, True]
+
+
+def test_a_fold_inside_the_parameter_box_is_never_counted():
+    """x^2 = t for t in [-1, 1]: 0, 1 or 2 roots depending on t: no count holds for every t."""
+    result = solve_all(PARAMETRIC, B((-2, 2)), parameters=B((-1, 1)), budget=Budget(max_boxes=300, seconds=10))
+    assert not result.complete and result.count is None
+
+
+@pytest.mark.xfail(strict=True, reason="bug: solve_all does not check the parameter box against the system's "
+                                       "parameters: a missing (or superfluous) parameter box fails inside the "
+                                       "float engine with 'lo, hi: lo and hi must both have shape (nboxes, 2)', "
+                                       "a message that names neither the parameters nor the expected box")
+def test_a_missing_or_superfluous_parameter_box_is_a_clear_input_error():
+    with pytest.raises(InputError, match="parameter"):
+        solve_all(PARAMETRIC, B((-2, 2)))
+    with pytest.raises(InputError, match="parameter"):
+        solve_all(PolySystem.from_strings(["x^2 - 2"], ["x"]), B((-2, 2)), parameters=B((1, 2)))

@@ -230,3 +230,22 @@ def test_surd_balls_enclose_and_bracket_reference(s):
     if not s.is_rational():
         assert_brackets(ball, iv_surd(s))
     assert_tight(ball, Fraction(1, 2 ** 60) * (1 + 4 * sum(abs(c) for c in s.terms.values())))
+
+
+def test_huge_radicands_are_refused_quickly_instead_of_factored_for_hours():
+    """The square-free part needs a factorisation: a 100-digit radicand could take hours."""
+    import time
+
+    p, q = 10 ** 49 + 9, 10 ** 50 + 151  # a 100-digit radicand (prime or not, it is never factored)
+    began = time.monotonic()
+    with pytest.raises(NumberError, match="too large") as err:
+        parse_number(f"sqrt({p * q})", "legs[1].length")
+    assert err.value.field == "legs[1].length"
+    with pytest.raises(NumberError, match="too large"):
+        parse_number(f"1 + sqrt(1/{p * q})", "f")
+    assert time.monotonic() - began < 1
+    forty = 10 ** 39 + 7  # 40 digits is accepted, and exact
+    s = parse_number(f"sqrt({forty * 4})", "f")
+    assert s * s == 4 * forty
+    root = parse_number("sqrt(0.12345678901234567890)", "f")
+    assert root * root == Fraction("0.12345678901234567890")

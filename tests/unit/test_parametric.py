@@ -7,7 +7,9 @@ from functools import lru_cache
 
 import pytest
 from flint import fmpq
+from hypothesis import given, settings, strategies as st
 
+from kinecert.verify import strategies as kst
 from kinecert.verify.errors import InputError, PrecisionError, SystemError_
 from kinecert.verify.numbers import Surd
 from kinecert.verify.parametric import follow_branch
@@ -74,6 +76,19 @@ def test_the_branch_stops_undecided_at_the_turning_point():
     assert_certified_branch(CIRCLE, branch, max_pieces=4)
 
 
+def test_two_branches_passing_close_are_never_confused():
+    """x = +-sqrt(t^2 + 10^-6) come within 2/1000 of each other at t = 0; each stays regular."""
+    system = PolySystem.from_strings(["x^2 - t^2 - 1/10^6"], ["x"], ["t"])
+    branch = follow_branch(system, "t", [fmpq(-1), fmpq(1)], [1.0])
+    assert branch.complete
+    for piece in branch.pieces:
+        for t in (piece.t_lo, piece.t_hi):
+            q = Fraction(int(t.p), int(t.q))
+            root = Surd.sqrt_of(q * q + Fraction(1, 10 ** 6))
+            assert_encloses(piece.box, root)
+        assert piece.box.lo[0] > 0  # never the other branch -root
+
+
 def test_a_singular_start_is_reported():
     branch = follow_branch(CIRCLE, "t", [fmpq(1), fmpq(3, 2)], [0.0, 1.0])
     assert not branch.complete and not branch.pieces
@@ -113,9 +128,25 @@ def test_bad_input():
         follow_branch(two, "t", [0, 1], [0.0])
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a NaN or infinite float in t_range raises ValueError/OverflowError "
-                                       "from Fraction (float_to_fmpq) instead of an InputError naming the range")
-@pytest.mark.parametrize("t_range", [[float("nan"), 1.0], [0.0, float("inf")]])
+@pytest.mark.parametrize("t_range", [[float("nan"), 1.0], [0.0, float("inf")], [float("-inf"), 0.0]])
 def test_non_finite_range_is_an_input_error(t_range):
+    """(It once raised ValueError / OverflowError from Fraction instead.)"""
     with pytest.raises(InputError):
         follow_branch(CIRCLE, "t", t_range, [1.0, 0.0])
+
+
+# random planted branches ---------------------------------------------------------------------------
+@settings(max_examples=max(5, settings.default.max_examples // 3))
+@given(st.integers(1, 3).flatmap(kst.square_systems_with_planted_branch))
+def test_a_regular_planted_branch_is_followed_completely_and_exactly(planted):
+    """x(t) = base + t * velocity is regular for every t: the chain covers the range, and every piece's
+    box holds the exact x(t) at its ends and midpoint."""
+    t0, t1 = planted.t_range
+    branch = follow_branch(planted.system, "t", [t0, t1], [float(q) for q in planted.root(t0)], seconds=20)
+    assert branch.complete, branch.reason
+    assert branch.pieces[0].t_lo == t0 and branch.reached == t1
+    for a, b in zip(branch.pieces, branch.pieces[1:]):
+        assert a.t_hi == b.t_lo
+    for piece in branch.pieces:
+        for t in (piece.t_lo, (piece.t_lo + piece.t_hi) / 2, piece.t_hi):
+            assert_encloses(piece.box, planted.root(t))

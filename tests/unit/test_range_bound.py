@@ -46,13 +46,9 @@ def check_witness(p, result):
         assert value <= result.hi
 
 
-@pytest.mark.parametrize("sense, exact", [
-    ("max", fmpq(1, 4)),
-    pytest.param("min", fmpq(0), marks=pytest.mark.xfail(strict=True, reason=(
-        "bug: bound_range decides convergence on the exact witness value, then moves that bound outward by "
-        "2^-(prec-4) * (|value| + 1) (~1.8e-15 at 53 bits): with converged=True the returned hi - lo "
-        "(2.4e-15 here) exceeds the requested max(atol, rtol*|hi|) = atol = 1e-15"))),
-])
+# min of x(1 - x) is 0 = |hi|: the tolerance is atol alone, so the outward move of the attained value
+# must stay below it (it once was 2^-(prec-4) * (|value| + 1) ~ 1.8e-15 > atol = 1e-15)
+@pytest.mark.parametrize("sense, exact", [("max", fmpq(1, 4)), ("min", fmpq(0))])
 def test_x_one_minus_x(sense, exact):
     p = poly("x*(1 - x)", ["x"])
     rtol, atol = fmpq(1, 10 ** 9), fmpq(1, 10 ** 15)
