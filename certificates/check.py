@@ -63,10 +63,9 @@ import re
 from fractions import Fraction
 from pathlib import Path
 
+from kinecert.certificates import canonical
 from mpmath import libmp
 from mpmath.ctx_iv import MPIntervalContext
-
-from kinecert.certificates import canonical
 
 __all__ = [
     "FORMAT",

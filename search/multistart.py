@@ -9,9 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
-from kinecert.verify.fpmode import in_round_to_nearest
 from kinecert.verify.box import Box
+from kinecert.verify.fpmode import in_round_to_nearest
 from kinecert.verify.hints import newton_float
 from kinecert.verify.polynomial import PolySystem
 

@@ -21,23 +21,23 @@ from __future__ import annotations
 
 import time
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
 from flint import fmpq
 
-from .fpmode import in_round_to_nearest
-from .box import Box
-from .errors import BoxError, InputError
 from .arbfun import float_to_fmpq
+from .box import Box
 from .centred_np import centred_enclosure, float_midpoints
-from .interval_np import FloatIntervalEvaluator, outward_float_bounds
-from .projection_np import PASSES, ProjectionContractor
-from .krawczyk import RootResult, Status, widen_within, certify_root, krawczyk_test
+from .errors import BoxError, InputError
+from .fpmode import in_round_to_nearest
 from .hints import float_systems, floats_to_fmpq_matrix, midpoint_inverse, newton_float
+from .interval_np import FloatIntervalEvaluator, outward_float_bounds
+from .krawczyk import Status, certify_root, krawczyk_test, widen_within
 from .polynomial import PolySystem
 from .precision import check_prec
+from .projection_np import PASSES, ProjectionContractor
 
 
 @dataclass(frozen=True)

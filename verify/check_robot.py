@@ -10,7 +10,6 @@ a root's angle cannot be placed inside or outside a θ range.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from fractions import Fraction
 
 from flint import arb, fmpq
 

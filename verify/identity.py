@@ -29,7 +29,6 @@ from dataclasses import dataclass, field
 from typing import Sequence
 
 from flint import fmpq, fmpq_mpoly, fmpq_mpoly_ctx, fmpz
-
 from kinecert.certificates.canonical import polynomial_text, rational_text
 
 from .arbfun import to_fmpq

@@ -21,12 +21,17 @@ from typing import Sequence
 import numpy as np
 from flint import arb, arb_mat, fmpq
 
-from .fpmode import in_round_to_nearest
 from .arbfun import arb_endpoints, float_to_fmpq, to_fmpq
 from .box import Box
 from .errors import BoxError, InputError
-from .hints import (arb_midpoint_inverse, floats_to_fmpq_matrix, midpoint_inverse, newton_float,
-                    newton_midpoint)
+from .fpmode import in_round_to_nearest
+from .hints import (
+    arb_midpoint_inverse,
+    floats_to_fmpq_matrix,
+    midpoint_inverse,
+    newton_float,
+    newton_midpoint,
+)
 from .polynomial import PolySystem
 from .precision import DEFAULT_MAX_PREC, check_prec, precision_ladder, workprec
 

@@ -13,16 +13,16 @@ where the Jacobian is (nearly) singular reported: a dead centre or branch point 
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
 from flint import fmpq
 
-from .fpmode import in_round_to_nearest
 from .arbfun import float_to_fmpq, to_fmpq
 from .box import Box, _round_dyadic
 from .errors import InputError
+from .fpmode import in_round_to_nearest
 from .hints import float_systems, floats_to_fmpq_matrix, midpoint_inverse, newton_float
 from .krawczyk import RootResult, Status, certify_root, krawczyk_image, krawczyk_test
 from .polynomial import PolySystem
@@ -114,8 +114,7 @@ def follow_branch(system: PolySystem, parameter: str, t_range: Sequence, start: 
     step = span / 16
     ta = t0
     xa = np.array([float(v) for v in first.enclosure.midpoint()])
-    previous = None  # (piece, image at its t_hi) of the last accepted piece
-    pin = first.enclosure
+    pin = first.enclosure  # encloses the branch's root at ta: the next piece's box must contain it
     while ta < t1:
         if len(result.pieces) >= max_pieces or time.monotonic() - began > seconds:
             result.reason = "piece budget exhausted" if len(result.pieces) >= max_pieces else "time budget exhausted"
@@ -146,7 +145,7 @@ def follow_branch(system: PolySystem, parameter: str, t_range: Sequence, start: 
 def _try_piece(system, fs, ta: fmpq, tb: fmpq, xa: np.ndarray, pin: Box, prec: int) -> BranchPiece | None:
     """One parametric Krawczyk piece over [ta, tb] that contains ``pin`` (the root at ta)."""
     tm = (ta + tb) / 2
-    fa, fm, fb = float(ta), float(tm), float(tb)
+    fm, fb = float(tm), float(tb)
     xm, ok_m = newton_float(system, xa, [fm])
     xb, ok_b = newton_float(system, xm if ok_m else xa, [fb])
     if not (ok_m and ok_b):

@@ -8,12 +8,13 @@ provenance and the assumptions that are not verified. Sealing and writing are do
 
 from __future__ import annotations
 
-from fractions import Fraction
 import copy
+from fractions import Fraction
 from typing import Iterable, Sequence
 
+from kinecert.certificates.canonical import rational_text, seal_digest
+
 from kinecert import __version__
-from kinecert.certificates.canonical import polynomial_text, rational_text, seal_digest
 
 from .box import Box
 from .branch_and_prune import SolveResult

@@ -14,7 +14,7 @@ import heapq
 import time
 from dataclasses import dataclass
 
-from flint import arb, fmpq, fmpq_mpoly
+from flint import fmpq, fmpq_mpoly
 
 from .arbfun import arb_endpoints
 from .box import Box

@@ -21,7 +21,13 @@ from typing import Sequence
 from flint import arb, fmpq, fmpq_mpoly
 
 from .box import Box
-from .designfile import Fields, increasing_interval, number_pair, parse_claims, register_format
+from .designfile import (
+    Fields,
+    increasing_interval,
+    number_pair,
+    parse_claims,
+    register_format,
+)
 from .errors import DesignError
 from .numbers import Surd
 from .polynomial import PolySystem
