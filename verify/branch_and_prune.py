@@ -545,4 +545,10 @@ def solve_all(system: PolySystem, domain: Box, parameters: Box | None = None, pr
     for i, (a, b) in enumerate(domain.intervals()):
         if a == b:
             raise BoxError(f"component {i} of the domain is a single point [{a}, {b}]", field=f"domain[{i}]")
+    if system.nparams and (not isinstance(parameters, Box) or parameters.dim != system.nparams):
+        raise InputError(f"the system has parameters {system.parameters}: give a Box of {system.nparams} "
+                         f"intervals, got {parameters!r}", field="parameters")
+    if not system.nparams and parameters is not None and parameters.dim:
+        raise InputError(f"the system has no parameters, but a parameter box of {parameters.dim} "
+                         "intervals was given", field="parameters")
     return _Solver(system, domain, parameters, prec, budget or Budget(), batch, bisection).run()

@@ -15,6 +15,7 @@ never pass (I - Y F'(X) cannot be contracting around it): it comes back UNDECIDE
 from __future__ import annotations
 
 import enum
+import math
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -103,8 +104,9 @@ def preconditioner_matrix(preconditioner, n: int) -> arb_mat:
     rows = preconditioner.tolist() if isinstance(preconditioner, np.ndarray) else preconditioner
     if len(rows) != n or any(len(row) != n for row in rows):
         raise InputError(f"the preconditioner must be {n} x {n}", field="preconditioner")
-    try:
-        return arb_mat(n, n, [arb(to_fmpq(v)) for row in rows for v in row])
+    try:  # a finite float converts to arb exactly; anything else through an exact rational
+        return arb_mat(n, n, [arb(v) if type(v) is float and math.isfinite(v) else arb(to_fmpq(v))
+                              for row in rows for v in row])
     except TypeError:
         raise InputError("preconditioner entries must be exact rationals or finite floats, got "
                          f"{[v for row in rows for v in row if not _is_exact(v)][:1]}",

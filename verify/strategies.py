@@ -14,10 +14,12 @@ Guarantees of the system strategies (they are what makes "finds every root and n
   returned domain, and the Jacobian is non-singular on the whole domain (strict diagonal dominance,
   see its docstring for the argument), so the root is regular and well conditioned.
 - :func:`systems_with_all_roots_known` -- in 1-D and 2-D, ``roots`` is the complete list of real roots
-  in the domain, every root is simple (regular), and no root lies within ``margin`` of the domain's
-  boundary.
+  in the domain, every root is simple (regular), and no face of the domain passes through a root
+  (faces keep a distance ``margin`` from the roots where their spacing allows).
 - :func:`square_systems_with_singular_root` -- the planted root is isolated and singular (the
   Jacobian there is exactly singular): a correct certifier must never call it CERTIFIED.
+- :func:`square_systems_with_planted_branch` -- F(x, t) with the exact regular branch
+  x(t) = base + t * velocity over a range of t (for parametric Krawczyk and continuation).
 
 Example::
 

@@ -90,5 +90,5 @@ def test_the_strategy_plants_exact_simple_roots(planted):
         assert system.evaluate_exact(root) == [0] * system.nvars
         assert jacobian_det(system, root) != 0          # simple (regular) roots
         assert domain.contains_interior(Box.point(root))
-    faces = set(domain.lo) | set(domain.hi)
-    assert not any(q in faces for root in roots for q in root)
+    for i, (lo, hi) in enumerate(domain.intervals()):  # no root on a face, so the count is well defined
+        assert all(root[i] not in (lo, hi) for root in roots)

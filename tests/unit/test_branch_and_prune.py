@@ -195,10 +195,6 @@ def test_a_fold_inside_the_parameter_box_is_never_counted():
     assert not result.complete and result.count is None
 
 
-@pytest.mark.xfail(strict=True, reason="bug: solve_all does not check the parameter box against the system's "
-                                       "parameters: a missing (or superfluous) parameter box fails inside the "
-                                       "float engine with 'lo, hi: lo and hi must both have shape (nboxes, 2)', "
-                                       "a message that names neither the parameters nor the expected box")
 def test_a_missing_or_superfluous_parameter_box_is_a_clear_input_error():
     with pytest.raises(InputError, match="parameter"):
         solve_all(PARAMETRIC, B((-2, 2)))
