@@ -20,7 +20,7 @@ import numpy as np
 
 from .interval_np import outward_float_bounds
 
-PASSES = 2
+PASSES = 1
 
 
 _NEG, _POS = -np.inf, np.inf
@@ -43,43 +43,40 @@ def _up(x):
 def _mul(alo, ahi, blo, bhi):
     """Outward-rounded interval product; 0 * inf products are skipped by fmin/fmax (sound: the
     other endpoint products bound the set), and an all-NaN result becomes the whole line."""
-    with np.errstate(all="ignore"):
-        p1, p2, p3, p4 = alo * blo, alo * bhi, ahi * blo, ahi * bhi
-        lo = np.fmin(np.fmin(p1, p2), np.fmin(p3, p4))
-        hi = np.fmax(np.fmax(p1, p2), np.fmax(p3, p4))
+    p1, p2, p3, p4 = alo * blo, alo * bhi, ahi * blo, ahi * bhi
+    lo = np.fmin(np.fmin(p1, p2), np.fmin(p3, p4))
+    hi = np.fmax(np.fmax(p1, p2), np.fmax(p3, p4))
     return _down(_nan_to(lo, _NEG)), _up(_nan_to(hi, _POS))
 
 
 def _add(alo, ahi, blo, bhi):
-    with np.errstate(all="ignore"):
-        lo, hi = np.add(alo, blo), np.add(ahi, bhi)  # inf - inf = nan: the whole line
+    lo, hi = np.add(alo, blo), np.add(ahi, bhi)  # inf - inf = nan: the whole line
     return _down(_nan_to(lo, _NEG)), _up(_nan_to(hi, _POS))
 
 
 def _pow(lo, hi, e):
+    """Outward enclosure of x**e over [lo, hi] (even powers from the end magnitudes, >= 0)."""
     if e == 1:
         return lo, hi
-    with np.errstate(all="ignore"):
-        if e % 2 == 0:
-            a, b = np.abs(lo), np.abs(hi)
-            small = np.where((lo <= 0) & (hi >= 0), 0.0, np.minimum(a, b))
-            big = np.maximum(a, b)
-            plo, phi = small, big
-            for _ in range(e - 1):
-                plo, phi = _down(plo * small), _up(phi * big)
-            return np.maximum(plo, 0.0), phi
-        plo, phi = lo, hi
+    if e % 2 == 0:
+        a, b = np.abs(lo), np.abs(hi)
+        small = np.where((lo <= 0) & (hi >= 0), 0.0, np.minimum(a, b))
+        big = np.maximum(a, b)
+        plo, phi = small, big
         for _ in range(e - 1):
-            plo, phi = _mul(plo, phi, lo, hi)
-        return plo, phi
+            plo, phi = _down(plo * small), _up(phi * big)
+        return np.maximum(plo, 0.0), phi
+    plo, phi = lo, hi
+    for _ in range(e - 1):
+        plo, phi = _mul(plo, phi, lo, hi)
+    return plo, phi
 
 
 def _div(alo, ahi, blo, bhi):
     """a / b for b not containing 0 (caller masks the others)."""
-    with np.errstate(all="ignore"):
-        q1, q2, q3, q4 = alo / blo, alo / bhi, ahi / blo, ahi / bhi
-        lo = np.fmin(np.fmin(q1, q2), np.fmin(q3, q4))
-        hi = np.fmax(np.fmax(q1, q2), np.fmax(q3, q4))
+    q1, q2, q3, q4 = alo / blo, alo / bhi, ahi / blo, ahi / bhi
+    lo = np.fmin(np.fmin(q1, q2), np.fmin(q3, q4))
+    hi = np.fmax(np.fmax(q1, q2), np.fmax(q3, q4))
     return _down(_nan_to(lo, _NEG)), _up(_nan_to(hi, _POS))
 
 
@@ -110,9 +107,10 @@ class ProjectionContractor:
         empty = np.zeros(len(lo), dtype=bool)
         if len(lo) == 0:
             return lo, hi, empty
-        for _ in range(passes):
-            for equation in self.equations:
-                self._equation(*equation, lo, hi, empty)
+        with np.errstate(all="ignore"):  # overflow, inf - inf and 0 * inf are handled as values
+            for _ in range(passes):
+                for equation in self.equations:
+                    self._equation(*equation, lo, hi, empty)
         return lo, hi, empty
 
     def _equation(self, exps, clo, chi, used, pairs, lo, hi, empty):
