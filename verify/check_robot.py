@@ -15,7 +15,7 @@ from flint import arb, fmpq
 
 from .branch_and_prune import Budget, SolveResult, solve_all
 from .designfile import Claim, Design
-from .figures import ball_enclosure, enclosure
+from .figures import ball_enclosure, decimal_down, enclosure
 from .precision import DEFAULT_PREC, precision_ladder, workprec
 from .proofs import paving_certificate, provenance
 from .robot import Robot, forward_kinematics
@@ -56,7 +56,8 @@ def _forward_kinematics(design: Design, robot: Robot, claim: Claim, opts: Option
             break
     poses, outside_theta, unplaced = _poses(fk, result)
     figures = {"fk_solutions": poses, "boxes": result.boxes,
-               "certified_roots": len(result.distinct_roots), "seconds": round(result.seconds, 3)}
+               "certified_roots": len(result.distinct_roots), "seconds": f"{result.seconds:.3f}",
+               "excluded_fraction": decimal_down(result.excluded_volume / fk.domain.volume(), 6)}
     if not result.complete:
         figures["undecided_boxes"] = len(result.undecided)
         return ClaimResult(claim.index, claim.kind, Verdict.UNDECIDED, claim.expect,
