@@ -9,8 +9,9 @@ What it trusts, and nothing else:
   ``prec``, its outward conversion of Python ints, and the exact dyadic representation of its
   endpoints (read back exactly as Fractions for every comparison; ``libmp.mpf_neg`` negates an
   endpoint exactly). A rational p/q enters as ``mpf(p) / mpf(q)``, never through a float.
-  Square roots and transcendental functions are not used; an integer power is a product of
-  endpoint intervals (x**e is monotone in x, or in |x| for even e);
+  Interval square roots are used by the projection contraction only (mpmath's ``sqrt`` of an
+  interval, one of the operations DESIGN.md trusts); transcendental functions are never used; an
+  integer power is a product of endpoint intervals (x**e is monotone in x, or in |x| for even e);
 * ``kinecert.certificates.canonical`` (standard library only) for canonical bytes and for parsing
   rationals and polynomial text.
 
@@ -25,10 +26,14 @@ What a valid certificate proves, per kind (F = ``problem.equations``, J = its Ja
 * ``krawczyk``: K = y - Y F(y, P) + (I - Y J(X, P))(X - y) lies strictly inside X, with y in X, so
   F(., p) has exactly one root in X for every p in P (Krawczyk 1969, Moore 1977).
 * ``exclusion``: the natural interval extension of F_i over X x P excludes 0: no root in X.
-* ``paving``: a subdivision tree of the domain D whose leaves are excluded, or emptied by a
-  Krawczyk contraction (a contract node's point must lie in its box, so every root of the box lies
-  in K), or inside a certified root box; the root boxes' enclosures are pairwise disjoint
-  and inside D (or disjoint from D): F has exactly ``claim.count`` roots in D.
+* ``paving``: a subdivision tree of the domain D whose leaves are excluded (natural form, or the
+  mean-value form at a point of the box), or emptied by a Krawczyk contraction (a contract node's
+  point must lie in its box, so every root of the box lies in K) or by the projection contraction
+  (re-run here), or inside a certified root box; inner nodes split, or contract to a sub-box that
+  holds every root. Each root's enclosure lies in its box and holds its root (it contains K of the
+  box, or passes the test itself); an alias's box holds an earlier root's enclosure (the same
+  root, counted once); the other enclosures are pairwise disjoint and inside D (or disjoint from
+  D): F has exactly ``claim.count`` roots in D (and ``claim.claimed_count`` decides the verdict).
 * ``branch``: a chain of parametric Krawczyk pieces over consecutive t intervals, glued by
   Krawczyk images at the junctions: one continuous branch x(t) of roots over the whole range.
 * ``range-bound``: a witness value and a subdivision tree of interval / mean-value enclosures:
