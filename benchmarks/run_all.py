@@ -4,10 +4,11 @@
     python benchmarks/run_all.py --quick    # smoke run, 2 repetitions, results/quick/
     python benchmarks/run_all.py --profile  # also a cProfile summary of certify_root at n = 15
 
-Writes ``<out>/<name>.json`` for krawczyk, fk_paving and scaling, and ``<out>/TABLE.md`` (the tables
-the README embeds). Exit status: 0 when every correctness check held (kinecert certified every root
-and its enclosures contain the exact planted roots; solve_all proved count == 2 on 3-RPR; the peers
-agree), 1 otherwise — the JSON and the tables are written either way. Timings are never asserted.
+Writes ``<out>/<name>.json`` for krawczyk, fk_paving, scaling and checker, and ``<out>/TABLE.md``
+(the tables the README embeds). Exit status: 0 when every correctness check held (kinecert certified
+every root and its enclosures contain the exact planted roots; solve_all proved count == 2 on 3-RPR;
+the peers agree; every certificate kind and the catalog check valid), 1 otherwise — the JSON and
+the tables are written either way. Timings are never asserted.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+import bench_checker  # noqa: E402
 import bench_fk_paving  # noqa: E402
 import bench_krawczyk  # noqa: E402
 import bench_scaling  # noqa: E402
@@ -28,6 +30,7 @@ BENCHMARKS = (
     (bench_krawczyk, "Krawczyk certification per root", 21),
     (bench_fk_paving, "All 3-RPR forward-kinematics poses (branch-and-prune vs codac)", 7),
     (bench_scaling, "Scaling with the number of unknowns", 21),
+    (bench_checker, "Certificate checker vs producer, per kind, and the catalog re-check", 7),
 )
 QUICK_REPS = 2
 
