@@ -90,3 +90,15 @@ def float_to_fmpq(x: float) -> fmpq:
     """The exact rational value of a finite float (ValueError/OverflowError for nan/inf)."""
     num, den = float(x).as_integer_ratio()
     return fmpq(num, den)
+
+
+def float_down(q: fmpq) -> float:
+    """The largest float <= q (q finite and within the float range)."""
+    f = float(q)
+    return f if fmpq(*f.as_integer_ratio()) <= q else math.nextafter(f, -math.inf)
+
+
+def float_up(q: fmpq) -> float:
+    """The smallest float >= q (q finite and within the float range)."""
+    f = float(q)
+    return f if fmpq(*f.as_integer_ratio()) >= q else math.nextafter(f, math.inf)

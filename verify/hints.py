@@ -43,17 +43,18 @@ class FloatProgram:
                 cols.append(k)
                 vals.append(_float_or_inf(coeff))
         self._exps = np.array(list(index), dtype=np.int64).reshape(-1, nnames)
-        self._used = [np.flatnonzero(self._exps[:, v]) for v in range(nnames)]
+        self._maxdeg = int(self._exps.max()) if self._exps.size else 0
+        self._cols = np.arange(nnames)
         self._coeffs = np.zeros((len(polys), len(index)))
         np.add.at(self._coeffs, (np.array(rows, dtype=np.int64), np.array(cols, dtype=np.int64)), vals)
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
         x = np.asarray(x, dtype=np.float64)
         with np.errstate(all="ignore"):
-            monomials = np.ones(len(self._exps))
-            for v, rows in enumerate(self._used):
-                if len(rows):
-                    monomials[rows] *= x[v] ** self._exps[rows, v]
+            # table[v, e] = x_v ** e, then every monomial is one gather and one product
+            table = np.cumprod(np.concatenate([np.ones((self.nnames, 1)),
+                                               np.repeat(x[:, None], self._maxdeg, axis=1)], axis=1), axis=1)
+            monomials = np.prod(table[self._cols, self._exps], axis=1)
             return self._coeffs @ monomials
 
 

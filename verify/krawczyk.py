@@ -15,6 +15,7 @@ never pass (I - Y F'(X) cannot be contracting around it): it comes back UNDECIDE
 from __future__ import annotations
 
 import enum
+import functools
 import math
 from dataclasses import dataclass
 from typing import Sequence
@@ -22,7 +23,7 @@ from typing import Sequence
 import numpy as np
 from flint import arb, arb_mat, fmpq
 
-from .arbfun import arb_endpoints, float_to_fmpq, to_fmpq
+from .arbfun import arb_endpoints, float_down, float_to_fmpq, float_up, to_fmpq
 from .box import Box
 from .errors import BoxError, InputError
 from .fpmode import in_round_to_nearest
@@ -146,6 +147,7 @@ def krawczyk_image(system: PolySystem, box: Box, point: Sequence[fmpq], precondi
         return [image[i, 0] for i in range(n)]
 
 
+@functools.lru_cache(maxsize=64)
 def _identity(n: int) -> arb_mat:
     return arb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
 
@@ -226,6 +228,7 @@ def certify_root(system: PolySystem, approx: Sequence, parameters: Box | None = 
     check_prec(prec)
     check_prec(max_prec, "max_prec")
     start = _validate_point(approx, system.nvars, "approx")
+    _parameter_balls(system, parameters)  # raises InputError when the box does not fit the parameters
     pmid = list(parameters.midpoint()) if parameters is not None and parameters.dim else []
     last_reason = "no precision tried"
     hint = start
@@ -251,23 +254,17 @@ def _inflate_and_test(system, y, precond, parameters, prec, inflations) -> RootR
     """Epsilon-inflation: X = y ± r with r from the Newton correction, grown towards K(X) until it passes."""
     n = system.nvars
     ymat = preconditioner_matrix(precond, n)
-    # the first radius: a few times the Newton correction |Y F(y)|, with a floor relative to |y|
-    with workprec(prec):
-        fy = system.evaluate_arb([arb(v) for v in y] + _parameter_balls(system, parameters))
-        corr = ymat * arb_mat(n, 1, fy)
+    # the first radius (a hint): a few times the Newton correction |Y F(y)|, with a floor relative to |y|
     floor_scale = fmpq(1, 2 ** max(prec - 12, 1))
-    rad = []
-    for i in range(n):
-        c = corr[i, 0]
-        mag = max(abs(e) for e in arb_endpoints(c)) if c.is_finite() else fmpq(1)
-        rad.append(max(4 * mag, floor_scale * (abs(y[i]) + 1)))
+    rad = [max(4 * mag, floor_scale * (abs(y[i]) + 1)) for i, mag in enumerate(_newton_correction(
+        system, y, precond, ymat, parameters, prec))]
     # inflation never goes beyond a box of the size of the point itself: a test that keeps failing
     # there is ill-conditioned or singular (and huge boxes only cost time and memory)
     cap = [max(fmpq(1, 2 ** 10) * (abs(y[i]) + 1), 2 ** 20 * rad[i]) for i in range(n)]
     for _ in range(inflations):
         if any(r > c for r, c in zip(rad, cap)):
             return None
-        box = Box(tuple(y[i] - rad[i] for i in range(n)), tuple(y[i] + rad[i] for i in range(n))).round_out(prec + 8)
+        box = _box_around(y, rad, prec)
         outcome = krawczyk_test(system, box, y, ymat, parameters, prec)
         if outcome.status is Status.CERTIFIED:
             return _finish(system, box, outcome, y, precond, ymat, parameters, prec)
@@ -279,6 +276,26 @@ def _inflate_and_test(system, y, precond, parameters, prec, inflations) -> RootR
             dist = max(abs(outcome.image.lo[i] - y[i]), abs(outcome.image.hi[i] - y[i]))
             rad[i] = max(rad[i] * 2, dist * fmpq(3, 2) + floor_scale * (abs(y[i]) + 1))
     return None
+
+
+def _newton_correction(system, y, precond, ymat, parameters, prec) -> list[fmpq]:
+    """|Y F(y, P)| componentwise, a hint for the inflation radius: floats at 53 bits with point
+    parameters; else Arb, so that the spread of the roots over a parameter box P widens the radius."""
+    n = system.nvars
+    point_parameters = parameters is None or all(a == b for a, b in zip(parameters.lo, parameters.hi))
+    if prec <= 53 and isinstance(precond, np.ndarray) and point_parameters:
+        from .hints import float_systems
+
+        pmid = [float(v) for v in parameters.midpoint()] if parameters is not None and parameters.dim else []
+        with np.errstate(all="ignore"):
+            corr = np.abs(precond @ float_systems(system).residual(np.array([float(v) for v in y]), np.array(pmid)))
+        if np.all(np.isfinite(corr)):
+            return [fmpq(*float(c).as_integer_ratio()) for c in corr]
+    with workprec(prec):
+        fy = system.evaluate_arb([arb(v) for v in y] + _parameter_balls(system, parameters))
+        corr = ymat * arb_mat(n, 1, fy)
+    return [max(abs(e) for e in arb_endpoints(corr[i, 0])) if corr[i, 0].is_finite() else fmpq(1)
+            for i in range(n)]
 
 
 def _finish(system, box, outcome, y, precond, ymat, parameters, prec) -> RootResult:
@@ -309,16 +326,49 @@ def _finish(system, box, outcome, y, precond, ymat, parameters, prec) -> RootRes
 def _exact_rows(precond) -> tuple[tuple, ...]:
     """Rows of exact numbers: Python floats (exact dyadics, converted when a certificate is written)."""
     if isinstance(precond, np.ndarray):
-        return tuple(tuple(float(v) for v in row) for row in precond)
+        return tuple(map(tuple, precond.tolist()))
     return tuple(tuple(row) for row in precond)
+
+
+def _box_around(y, rad, prec: int) -> Box:
+    """A box containing [y - rad, y + rad] with short dyadic endpoints (float ends at <= 53 bits)."""
+    if prec <= 53:
+        try:
+            lo = tuple(fmpq(*math.nextafter(float_down(c) - float_up(r), -math.inf).as_integer_ratio())
+                       for c, r in zip(y, rad))
+            hi = tuple(fmpq(*math.nextafter(float_up(c) + float_up(r), math.inf).as_integer_ratio())
+                       for c, r in zip(y, rad))
+            return Box(lo, hi)
+        except (OverflowError, ValueError):  # beyond the float range: the exact path below
+            pass
+    return Box(tuple(c - r for c, r in zip(y, rad)), tuple(c + r for c, r in zip(y, rad))).round_out(prec + 8)
 
 
 def widen_within(image: Box, outer: Box, prec: int) -> Box:
     """``image`` widened by 1/16 of its width plus a few ulps, clipped to ``outer`` (still contains the root)."""
+    if prec <= 53:
+        try:
+            return _widen_within_float(image, outer, prec)
+        except (OverflowError, ValueError):
+            pass
     ulps = fmpq(1, 2 ** max(prec - 4, 1))
     lo = tuple(max(a - (b - a) / 16 - ulps * (abs(a) + 1), o) for a, b, o in zip(image.lo, image.hi, outer.lo))
     hi = tuple(min(b + (b - a) / 16 + ulps * (abs(b) + 1), o) for a, b, o in zip(image.lo, image.hi, outer.hi))
     return Box(lo, hi).round_out(prec + 8).intersection(outer)
+
+
+def _widen_within_float(image: Box, outer: Box, prec: int) -> Box | None:
+    """widen_within with float endpoints, each rounded outward (at most 53-bit endpoints anyway)."""
+    ulps = 2.0 ** -max(prec - 4, 1)
+    lo, hi = [], []
+    for a, b, o_lo, o_hi in zip(image.lo, image.hi, outer.lo, outer.hi):
+        fa, fb = float_down(a), float_up(b)
+        pad = math.nextafter((fb - fa) / 16 + ulps * (max(abs(fa), abs(fb)) + 1), math.inf)
+        lo.append(max(fmpq(*math.nextafter(fa - pad, -math.inf).as_integer_ratio()), o_lo))
+        hi.append(min(fmpq(*math.nextafter(fb + pad, math.inf).as_integer_ratio()), o_hi))
+    if any(x > z for x, z in zip(lo, hi)):
+        return None
+    return Box._trusted(tuple(lo), tuple(hi))
 
 
 def certify_box(system: PolySystem, box: Box, parameters: Box | None = None, prec: int = 53,
