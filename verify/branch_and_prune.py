@@ -419,15 +419,20 @@ class _Solver:
         """Add a certified root (or an alias of a known one); return its index, None if ambiguous.
 
         ``enclosure`` lies in ``box`` and either contains K(box) or passes the Krawczyk test itself
-        with the same data; a root is an alias of an earlier one when either box holds the other's
-        enclosure.
+        with the same data. A box that holds a known root's enclosure is registered as its alias (the
+        checker verifies exactly that); an enclosure inside a known root's box is that root (its
+        index is returned, nothing is added).
         """
         alias = None
         for j, known in enumerate(self.roots):
-            if known.alias_of is None and (box.contains(known.enclosure) or known.box.contains(enclosure)):
+            if known.alias_of is not None:
+                continue
+            if box.contains(known.enclosure):  # the known root lies in this box: the same root
                 alias = j
                 break
-            if known.alias_of is None and known.enclosure.overlaps(enclosure):
+            if known.box.contains(enclosure):  # this root lies in the known box: nothing new
+                return j
+            if known.enclosure.overlaps(enclosure):
                 return None
         if self.domain.contains(enclosure):
             inside = True

@@ -76,7 +76,9 @@ def _forward_kinematics(design: Design, robot: Robot, claim: Claim, opts: Option
         assumptions.append(f"the roots counted lie in the θ range [{fk.theta[0]}, {fk.theta[1]}] "
                            "(placed by the producer with Arb atan2; the paving proves the count in the (c, s) box)")
     cert_claim = {"statement": statement, "kind": claim.kind, "file": design.path, "id": claim.index,
-                  "count": len(result.distinct_roots), "claimed_count": claimed}
+                  "count": len(result.distinct_roots)}
+    if fk.theta is None:  # the paving's count is the claim's count: the checker ties the verdict to it
+        cert_claim["claimed_count"] = claimed
     doc = paving_certificate(fk.system, result, cert_claim, verdict.value,
                              provenance({design.path: design.sha256}, assumptions))
     return ClaimResult(claim.index, claim.kind, verdict, claim.expect, figures=figures, certificate=doc)
