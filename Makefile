@@ -20,7 +20,7 @@ test: $(STAMP)
 	HYPOTHESIS_PROFILE=ci $(BIN)/python -m pytest -q
 
 test-slow: $(STAMP)
-	HYPOTHESIS_PROFILE=ci $(BIN)/python -m pytest -q -m slow
+	HYPOTHESIS_PROFILE=thorough $(BIN)/python -m pytest -q -m "slow or not slow" tests/properties
 
 bench: $(STAMP)
 	$(BIN)/python -m pip install -q -e '.[test,bench]'
