@@ -104,6 +104,11 @@ class Box:
     def midpoint(self) -> tuple[fmpq, ...]:
         return tuple((a + b) / 2 for a, b in zip(self.lo, self.hi))
 
+    def dyadic_midpoint(self) -> tuple[fmpq, ...]:
+        """A point of the box with short dyadic coordinates near the midpoint (strictly inside every
+        component of positive width; the endpoint itself in a component of width 0)."""
+        return tuple(dyadic_between(a, b) if a < b else a for a, b in zip(self.lo, self.hi))
+
     def volume(self) -> fmpq:
         v = fmpq(1)
         for w in self.widths():
@@ -230,3 +235,20 @@ def _round_dyadic(q: fmpq, bits: int, down: bool) -> fmpq:
     scaled_den = den if s >= 0 else den * (1 << -s)
     n = scaled_num // scaled_den if down else -((-scaled_num) // scaled_den)
     return fmpq(n, 1 << s) if s >= 0 else fmpq(n * (1 << -s))
+
+
+def dyadic_between(a: fmpq, b: fmpq) -> fmpq:
+    """A dyadic rational near the midpoint of [a, b] and strictly inside it (a < b): the float
+    midpoint when it qualifies, else the shortest of 24, 53, 106-bit roundings, else the midpoint."""
+    fa, fb = float(a), float(b)
+    fm = (fa + fb) / 2
+    if fa < fm < fb:
+        cand = fmpq(*fm.as_integer_ratio())
+        if a < cand < b:
+            return cand
+    mid = (a + b) / 2
+    for bits in (24, 53, 106):
+        cand = _round_dyadic(mid, bits, down=True)
+        if a < cand < b:
+            return cand
+    return mid

@@ -28,7 +28,7 @@ import numpy as np
 from flint import fmpq
 
 from .arbfun import float_to_fmpq
-from .box import Box
+from .box import Box, dyadic_between
 from .centred_np import centred_enclosure, float_midpoints
 from .errors import BoxError, InputError
 from .fpmode import in_round_to_nearest
@@ -309,7 +309,7 @@ class _Solver:
         for dim in dims:
             nxt = []
             for node, part in frontier:
-                at = _dyadic_midpoint(part.lo[dim], part.hi[dim])
+                at = dyadic_between(part.lo[dim], part.hi[dim])
                 li, ri = self._split(node, part, dim, at)
                 self.nodes[node] = ("split", dim, at, li, ri)
                 if node != ident:
@@ -326,7 +326,7 @@ class _Solver:
 
     def _try_krawczyk(self, ident: int, box: Box):
         system = self.system
-        y = list(_dyadic_box_midpoint(box))
+        y = list(box.dyadic_midpoint())
         jmid = float_systems(system).jacobian(np.array([float(v) for v in y]), np.array(self.pmid))
         inv = midpoint_inverse(jmid)
         if inv is None:
@@ -339,7 +339,7 @@ class _Solver:
             return ()
         if outcome.status is Status.CERTIFIED:
             j = self._register_certified_box(box, y, precond)
-            if j is not None:
+            if j is not None and self.roots[j].box.contains(box):  # (a known root may come back)
                 self.nodes[ident] = ("root", j)
                 return ()
         covered = self._cover_near_root(ident, box, y)
@@ -488,28 +488,6 @@ def _centred_cover(box: Box, centre: Sequence[fmpq]) -> Box:
 def _shrinks(box: Box, shrunk: Box) -> bool:
     """Worth a contraction node: some component lost at least a fifth of its width."""
     return any(w2 <= w1 * fmpq(4, 5) for w1, w2 in zip(box.widths(), shrunk.widths()))
-
-
-def _dyadic_midpoint(a: fmpq, b: fmpq) -> fmpq:
-    """A dyadic rational near the midpoint of [a, b], strictly inside (keeps endpoints short)."""
-    from .box import _round_dyadic
-
-    fa, fb = float(a), float(b)
-    fm = (fa + fb) / 2
-    if fa < fm < fb:
-        cand = float_to_fmpq(fm)
-        if a < cand < b:
-            return cand
-    mid = (a + b) / 2
-    for bits in (24, 53, 106):
-        cand = _round_dyadic(mid, bits, down=True)
-        if a < cand < b:
-            return cand
-    return mid
-
-
-def _dyadic_box_midpoint(box: Box) -> tuple[fmpq, ...]:
-    return tuple(_dyadic_midpoint(a, b) if a < b else a for a, b in zip(box.lo, box.hi))
 
 
 def _krawczyk_promising(jlo: np.ndarray, jhi: np.ndarray) -> np.ndarray:

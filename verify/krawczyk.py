@@ -377,7 +377,7 @@ def certify_box(system: PolySystem, box: Box, parameters: Box | None = None, pre
     system.require_square("certify_box")
     if box.dim != system.nvars:
         raise BoxError(f"box has {box.dim} components, the system {system.nvars} unknowns", field="box")
-    y = list(point) if point is not None else [v for v in box.round_out(prec + 8).midpoint()]
+    y = list(point) if point is not None else list(box.dyadic_midpoint())
     precond = float_preconditioner(system, box, parameters)
     if precond is None:
         return KrawczykOutcome(Status.UNDECIDED, None, None)
