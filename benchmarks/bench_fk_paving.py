@@ -18,7 +18,6 @@ true roots). Run ``python benchmarks/bench_fk_paving.py [--quick]``.
 
 from __future__ import annotations
 
-import argparse
 import sys
 import time
 from pathlib import Path
@@ -164,17 +163,7 @@ def table(payload: dict) -> str:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=DESCRIPTION)
-    parser.add_argument("--quick", action="store_true", help="2 repetitions (smoke run)")
-    parser.add_argument("--reps", type=int, default=None)
-    parser.add_argument("--out", type=Path, default=None, help="results folder")
-    args = parser.parse_args(argv)
-    reps = args.reps or (2 if args.quick else 7)
-    payload = run(reps, args.quick)
-    out = args.out or (harness.RESULTS / "quick" if args.quick else harness.RESULTS)
-    print(table(payload))
-    print(f"wrote {harness.write_json(NAME, payload, out)}")
-    return 0 if payload["checks_passed"] else 1
+    return harness.standalone_main(NAME, DESCRIPTION, run, table, 7, argv)
 
 
 if __name__ == "__main__":

@@ -19,7 +19,6 @@ Run ``python benchmarks/bench_krawczyk.py [--quick] [--profile]``.
 
 from __future__ import annotations
 
-import argparse
 import cProfile
 import io
 import pstats
@@ -222,22 +221,16 @@ def profile_certify(n: int = 15, calls: int = 20, top: int = 14) -> str:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=DESCRIPTION)
-    parser.add_argument("--quick", action="store_true", help="2 repetitions (smoke run)")
-    parser.add_argument("--reps", type=int, default=None)
-    parser.add_argument("--out", type=Path, default=None, help="results folder")
-    parser.add_argument("--profile", action="store_true", help="also print a cProfile of certify_root at n=15")
-    args = parser.parse_args(argv)
-    reps = args.reps or (2 if args.quick else 21)
-    payload = run(reps, args.quick)
-    if args.profile:
-        text = profile_certify()
-        payload["profile_certify_n15"] = text.splitlines()
-        print(text)
-    out = args.out or (harness.RESULTS / "quick" if args.quick else harness.RESULTS)
-    print(table(payload))
-    print(f"wrote {harness.write_json(NAME, payload, out)}")
-    return 0 if payload["checks_passed"] else 1
+    def add_profile(parser):
+        parser.add_argument("--profile", action="store_true", help="also print a cProfile of certify_root at n=15")
+
+    def maybe_profile(args, payload):
+        if args.profile:
+            text = profile_certify()
+            payload["profile_certify_n15"] = text.splitlines()
+            print(text)
+
+    return harness.standalone_main(NAME, DESCRIPTION, run, table, 21, argv, add_profile, maybe_profile)
 
 
 if __name__ == "__main__":

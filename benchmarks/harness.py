@@ -184,3 +184,30 @@ def base_payload(name: str, description: str, reps: int, quick: bool) -> dict:
                      "interleaved": True},
         "cases": [],
     }
+
+
+def standalone_main(name: str, description: str, run, table, default_reps: int, argv=None,
+                    add_arguments=None, after_run=None) -> int:
+    """The command line every bench_*.py shares: --quick, --reps, --out; prints the table, writes
+    the JSON; exit 1 when a correctness check failed (timings never decide it).
+
+    ``add_arguments(parser)`` adds options of the benchmark's own; ``after_run(args, payload)`` may
+    extend the payload before it is written (e.g. a profile).
+    """
+    import argparse
+
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--quick", action="store_true", help="2 repetitions (smoke run)")
+    parser.add_argument("--reps", type=int, default=None)
+    parser.add_argument("--out", type=Path, default=None, help="results folder")
+    if add_arguments is not None:
+        add_arguments(parser)
+    args = parser.parse_args(argv)
+    reps = args.reps or (2 if args.quick else default_reps)
+    payload = run(reps, args.quick)
+    if after_run is not None:
+        after_run(args, payload)
+    out = args.out or (RESULTS / "quick" if args.quick else RESULTS)
+    print(table(payload))
+    print(f"wrote {write_json(name, payload, out)}")
+    return 0 if payload["checks_passed"] else 1

@@ -23,10 +23,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Sequence
 
-from flint import fmpq, fmpq_mat, fmpz
+from flint import fmpq, fmpq_mat
 
 from .errors import InputError
-from .numbers import parse_rational
+from .numbers import exact_rational
 
 __all__ = ["RankResult", "exact_rank", "reciprocal_screws", "as_matrix"]
 
@@ -48,18 +48,9 @@ class RankResult:
         return len(self.matrix), len(self.matrix[0])
 
 
-def _entry(v, where: str) -> fmpq:
-    if isinstance(v, fmpq):
-        return v
-    if isinstance(v, fmpz):
-        return fmpq(v)
-    q = parse_rational(v, where)
-    return fmpq(q.numerator, q.denominator)
-
-
 def as_matrix(rows: Sequence[Sequence], field: str = "matrix") -> tuple[tuple[fmpq, ...], ...]:
     """Exact rows (int, Fraction, fmpq, fmpz or number strings of DESIGN.md's grammar)."""
-    out = tuple(tuple(_entry(v, f"{field}[{i}][{j}]") for j, v in enumerate(row)) for i, row in enumerate(rows))
+    out = tuple(tuple(exact_rational(v, f"{field}[{i}][{j}]") for j, v in enumerate(row)) for i, row in enumerate(rows))
     if not out or not out[0]:
         raise InputError("a matrix needs at least one row and one column", field=field)
     if any(len(row) != len(out[0]) for row in out):

@@ -33,7 +33,7 @@ from kinecert.certificates.canonical import polynomial_text, rational_text
 
 from .arbfun import to_fmpq
 from .errors import InputError
-from .numbers import parse_rational
+from .numbers import exact_rational
 from .polynomial import parse_polynomial
 
 __all__ = ["IdentityResult", "expand", "to_json", "prove_equal", "prove_zero", "prove_membership",
@@ -168,15 +168,6 @@ def prove_membership(target, multipliers: Sequence, relations: Sequence, variabl
                           equations, (rest,))
 
 
-def _exact(v, where: str) -> fmpq:
-    if isinstance(v, fmpq):
-        return v
-    if isinstance(v, fmpz):
-        return fmpq(v)
-    q = parse_rational(v, where)
-    return fmpq(q.numerator, q.denominator)
-
-
 def _value(p: fmpq_mpoly, point: Sequence[fmpq]) -> fmpq:
     total = fmpq(0)
     for exps, c in p.terms():
@@ -210,7 +201,7 @@ def refute_zero(expression, variables: Sequence[str], parameters: Sequence[str] 
         point = found if found is not None else (0,) * names
     if len(point) != names:
         raise InputError(f"a point of {len(point)} coordinates for {names} names", field="point")
-    exact = [_exact(v, f"point[{i}]") for i, v in enumerate(point)]
+    exact = [exact_rational(v, f"point[{i}]") for i, v in enumerate(point)]
     value = _value(p, exact)
     data = {"nonzero": to_json(expression, ctx, "expression"), "point": [rational_text(v) for v in exact]}
     return IdentityResult("nonzero", value != 0, tuple(variables), tuple(parameters), data, (), (value,))

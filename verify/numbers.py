@@ -311,3 +311,13 @@ def _parse_term(term: str) -> Surd:
             raise ZeroDivisionError
         return Surd.sqrt_of(r) * Surd.rational(q / n)
     raise ValueError(term)
+
+
+def exact_rational(value: Any, field: str) -> fmpq:
+    """An exact rational (fmpq, fmpz, or any number of the grammar that is rational) as fmpq."""
+    if isinstance(value, fmpq):
+        return value
+    if isinstance(value, fmpz):
+        return fmpq(value)
+    q = parse_rational(value, field)
+    return fmpq(q.numerator, q.denominator)
