@@ -242,9 +242,10 @@ class _Solver:
                 self.excluded_volume += box.volume()
                 out.append(())
                 continue
-            if excluded_centred[k].any():
+            point = tuple(float_to_fmpq(float(v)) for v in centre[k, :n]) if excluded_centred[k].any() else None
+            # the float box holds the exact one; the certificate needs the centre in the exact box
+            if point is not None and box.contains_point(point):
                 eq = int(np.argmax(excluded_centred[k]))
-                point = tuple(float_to_fmpq(float(v)) for v in centre[k, :n])
                 self.nodes[ident] = ("exclude_centred", eq, point)
                 self.excluded_volume += box.volume()
                 out.append(())
