@@ -54,6 +54,8 @@ from .hints import FloatProgram, newton_float
 from .numbers import Surd, parse_number
 from .parametric import BranchResult, follow_branch
 from .polynomial import PolySystem, TermList
+from .radicals import lift as lift_surd
+from .radicals import radical_equation, radical_name, radicands
 from .precision import workprec
 
 FORMAT = "kinecert.linkage/1"
@@ -421,13 +423,6 @@ class LinkageModel:
         return self.system.context
 
 
-def _radicands(values) -> list[int]:
-    found = set()
-    for v in values:
-        found.update(m for m in v.terms if m != 1)
-    return sorted(found)
-
-
 def build_model(linkage: Linkage) -> LinkageModel:
     """The exact polynomial model (DESIGN.md; module docstring). DesignError if dof != 1."""
     dof = linkage.dof()
@@ -443,8 +438,8 @@ def build_model(linkage: Linkage) -> LinkageModel:
     surds += [drv.length]
     surds += [x for e in linkage.attached.values() if e.name not in ground for x in (e.u, e.v)]
     surds += [c for s in linkage.slides if s.point not in ground for c in s.line]
-    rads = _radicands(surds)
-    rad_names = [f"sqrt{m}" for m in rads]
+    rads = radicands(surds)
+    rad_names = [radical_name(m) for m in rads]
     variables = [f"{c}_{n}" for n in unknown_joints for c in ("x", "y")] + rad_names
     ctx = PolySystem.make_context(variables, [TAU])
     gens = ctx.gens()
@@ -453,11 +448,7 @@ def build_model(linkage: Linkage) -> LinkageModel:
     root_of = {m: gens[2 * len(unknown_joints) + k] for k, m in enumerate(rads)}
 
     def lift(v: Surd) -> fmpq_mpoly:
-        total = ctx.constant(0)
-        for m, q in v.terms.items():
-            coeff = ctx.constant(fmpq(q.numerator, q.denominator))
-            total += coeff if m == 1 else coeff * root_of[m]
-        return total
+        return lift_surd(v, ctx, root_of)
 
     def lift_point(P: PointPoly, k: int) -> tuple[fmpq_mpoly, fmpq_mpoly]:
         scale = w ** (k - P.k)
@@ -504,8 +495,8 @@ def build_model(linkage: Linkage) -> LinkageModel:
         equations += [ex - kx, ey - ky]
         origin += ["driver.crank", "driver.crank"]
     for m in rads:
-        equations.append(root_of[m] ** 2 - m)
-        origin.append(f"sqrt{m}")
+        equations.append(radical_equation(m, root_of[m]))
+        origin.append(radical_name(m))
     system = PolySystem.from_polys(equations, variables, [TAU])
     if not system.is_square:   # cannot happen when dof = 1; kept as a guard
         raise DesignError(f"{system.neqs} equations in {system.nvars} unknowns (expected a square system)",

@@ -13,10 +13,8 @@ rational coefficients and a count of its roots is a count of poses.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Sequence
 
 from flint import arb, fmpq, fmpq_mpoly
 
@@ -31,6 +29,8 @@ from .designfile import (
 from .errors import DesignError
 from .numbers import Surd
 from .polynomial import PolySystem
+from .radicals import lift as lift_surd
+from .radicals import radical_equation, radical_interval, radical_name, radicands
 
 ARCHITECTURES = ("3-PRR", "3-RPR", "3-RRR")
 THETA_ALL_BOUND = Fraction(9, 8)  # c, s in [-9/8, 9/8]: every root of c² + s² = 1 is interior
@@ -129,19 +129,12 @@ def parse_robot(doc: dict, path: str):
 
 
 # the polynomial system -----------------------------------------------------------------------
-def _radicands(values: Sequence[Surd]) -> list[int]:
-    found = set()
-    for v in values:
-        found.update(m for m in v.terms if m != 1)
-    return sorted(found)
-
-
 def forward_kinematics(robot: Robot) -> ForwardKinematics:
     """The exact FK system of the robot in unknowns (x, y, c, s, r_m...) and its search domain."""
     coords = [v for p in robot.platform for v in p] + [v for leg in robot.legs for v in leg.base]
     squares = [leg.length * leg.length for leg in robot.legs]
-    rads = _radicands(coords + squares)
-    rad_names = [f"sqrt{m}" for m in rads]
+    rads = radicands(coords + squares)
+    rad_names = [radical_name(m) for m in rads]
     variables = ["x", "y", "c", "s"] + rad_names
     ctx = PolySystem.make_context(variables)
     gens = ctx.gens()
@@ -149,11 +142,7 @@ def forward_kinematics(robot: Robot) -> ForwardKinematics:
     root_of = {m: gens[4 + k] for k, m in enumerate(rads)}
 
     def lift(v: Surd) -> fmpq_mpoly:
-        total = ctx.constant(0)
-        for m, q in v.terms.items():
-            coeff = ctx.constant(fmpq(q.numerator, q.denominator))
-            total += coeff if m == 1 else coeff * root_of[m]
-        return total
+        return lift_surd(v, ctx, root_of)
 
     equations = []
     for (px, py), leg in zip(robot.platform, robot.legs):
@@ -163,13 +152,12 @@ def forward_kinematics(robot: Robot) -> ForwardKinematics:
         equations.append(ex * ex + ey * ey - lift(leg.length * leg.length))
     equations.append(c * c + s * s - 1)
     for m in rads:
-        equations.append(root_of[m] ** 2 - m)
+        equations.append(radical_equation(m, root_of[m]))
     system = PolySystem.from_polys(equations, variables)
     intervals = [robot.x_range, robot.y_range]
     intervals += list(_theta_box(robot.theta))
     for m in rads:
-        k = math.isqrt(m)
-        intervals.append((Fraction(k), Fraction(k + 1)))
+        intervals.append(radical_interval(m))
     domain = Box.from_intervals(intervals)
     return ForwardKinematics(system, domain, dict(zip(rad_names, rads)), robot.theta)
 
