@@ -20,7 +20,8 @@ def _summary(claim: dict) -> str:
 
 def claim_table(rows) -> None:
     """Print one row per claim (and one per bad file) on stdout."""
-    console = Console(file=sys.stdout, soft_wrap=False, width=max(100, Console().width))
+    # on a terminal, its width; otherwise (a pipe, a log) wide enough for paths not to wrap
+    console = Console(file=sys.stdout, soft_wrap=False, width=None if sys.stdout.isatty() else 180)
     table = Table(title="kinecert check", show_lines=False)
     for col in ("file", "claim", "kind", "verdict", "expected", "details", "certificate"):
         table.add_column(col, overflow="fold")
