@@ -88,6 +88,16 @@ def krawczyk_certificate(system: PolySystem, root: RootResult, claim: dict, verd
     return _document("krawczyk", claim, verdict, system, method, data, prov)
 
 
+def exclusion_certificate(system: PolySystem, result, claim: dict, verdict: str, prov: dict) -> dict:
+    """No root in the box: equation ``result.equation``'s natural enclosure misses 0 (verify/exclusion.py)."""
+    if not result.excluded:
+        raise ValueError("only an EXCLUDED box has a certificate")
+    data = {"prec": check_prec(result.prec), "box": _box(result.box), "equation": result.equation,
+            "parameters": _box(result.parameters)}
+    method = {"name": "exclusion", "form": "natural interval extension"}
+    return _document("exclusion", claim, verdict, system, method, data, prov)
+
+
 def paving_certificate(system: PolySystem, result: SolveResult, claim: dict, verdict: str, prov: dict) -> dict:
     """All roots in the domain: the preorder paving, the certified roots and their enclosures."""
     if not result.complete:
