@@ -50,16 +50,7 @@ def scipy_solve(bs: systems.BenchSystem, start):
 
 
 def numpy_newton(bs: systems.BenchSystem, start, iterations: int = 30):
-    x = np.array(start, dtype=np.float64)
-    last = np.inf
-    for _ in range(iterations):
-        step = np.linalg.solve(bs.jac(x), bs.f(x))
-        size = float(np.max(np.abs(step)))
-        x = x - step
-        if size <= 1e-15 * (1.0 + float(np.max(np.abs(x)))) or size >= 0.5 * last:
-            break
-        last = size
-    return x
+    return systems.float_newton(bs.f, bs.jac, start, iterations)
 
 
 def _fraction(v) -> Fraction:

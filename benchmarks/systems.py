@@ -136,6 +136,21 @@ def poly_eval(poly: Poly, point: Sequence) -> object:
     return total
 
 
+def float_newton(f, jac, x0, iterations: int = 30) -> np.ndarray:
+    """Plain float Newton x <- x - J(x)^-1 F(x), stopping when the step is tiny or stops shrinking
+    (the float noise floor). No guarantee of anything: the peers' float solve and polish."""
+    x = np.array(x0, dtype=np.float64)
+    last = np.inf
+    for _ in range(iterations):
+        step = np.linalg.solve(jac(x), f(x))
+        size = float(np.max(np.abs(step)))
+        x = x - step
+        if size <= 1e-15 * (1.0 + float(np.max(np.abs(x)))) or size >= 0.5 * last:
+            break
+        last = size
+    return x
+
+
 def poly_derivative(poly: Poly, k: int) -> Poly:
     out: Poly = {}
     for exps, coeff in poly.items():

@@ -26,11 +26,11 @@ A root whose Jacobian is singular cannot pass step 4; the peer then returns ``ce
 from __future__ import annotations
 
 from dataclasses import dataclass
-from fractions import Fraction
 from typing import Sequence
 
 import numpy as np
 from mpmath import iv, mpf
+from systems import float_newton, poly_derivative  # benchmark-local (benchmarks/ is on sys.path)
 
 Poly = dict  # {tuple[int, ...]: Fraction}
 
@@ -52,23 +52,13 @@ class PeerResult:
         return float(max(b - a for a, b in boxes)) if boxes else float("inf")
 
 
-def _derivative(poly: Poly, k: int) -> Poly:
-    out: Poly = {}
-    for exps, coeff in poly.items():
-        e = exps[k]
-        if e:
-            new = exps[:k] + (e - 1,) + exps[k + 1:]
-            out[new] = out.get(new, Fraction(0)) + coeff * e
-    return {e: c for e, c in out.items() if c != 0}
-
-
 class IntervalSystem:
     """F and F' of a square polynomial system, compiled for mpmath.iv and for float64 (hints)."""
 
     def __init__(self, polys: Sequence[Poly]):
         self.n = len(polys)
         self.polys = [dict(p) for p in polys]
-        self.jac_polys = [[_derivative(p, k) for k in range(self.n)] for p in self.polys]
+        self.jac_polys = [[poly_derivative(p, k) for k in range(self.n)] for p in self.polys]
         self._iv_f = [self._compile_iv(p) for p in self.polys]
         self._iv_j = [[self._compile_iv(d) for d in row] for row in self.jac_polys]
         self._fl_f = [self._compile_float(p) for p in self.polys]
@@ -128,17 +118,8 @@ class IntervalSystem:
 
 
 def newton_polish(system: IntervalSystem, x0: Sequence[float], iterations: int = 30) -> np.ndarray:
-    """Float Newton; stops when the step no longer shrinks (the float noise floor) or is tiny."""
-    x = np.array(x0, dtype=np.float64)
-    last = np.inf
-    for _ in range(iterations):
-        step = np.linalg.solve(system.jac_float(x), system.f_float(x))
-        size = float(np.max(np.abs(step)))
-        x = x - step
-        if size <= 1e-15 * (1.0 + float(np.max(np.abs(x)))) or size >= 0.5 * last:
-            break
-        last = size
-    return x
+    """Float Newton (benchmarks/systems.py), the hint the peer starts from."""
+    return float_newton(system.f_float, system.jac_float, x0, iterations)
 
 
 def krawczyk_image(system: IntervalSystem, box, y: np.ndarray, ymat: np.ndarray):

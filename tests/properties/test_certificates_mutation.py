@@ -17,7 +17,6 @@ only if every part's seal holds and every part's statement is true.
 from __future__ import annotations
 
 import copy
-import importlib.util
 import math
 import re
 from fractions import Fraction
@@ -34,14 +33,7 @@ GOLDEN = Path(__file__).resolve().parents[1] / "golden"
 RAT = re.compile(r"-?[0-9]+(/[0-9]+)?")
 
 
-def _builders():
-    spec = importlib.util.spec_from_file_location("kinecert_golden_builders", GOLDEN / "make_golden.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-B = _builders()
+from golden_builders import B  # noqa: E402
 F = Fraction
 
 

@@ -10,7 +10,6 @@
 from __future__ import annotations
 
 import copy
-import importlib.util
 from fractions import Fraction
 from pathlib import Path
 
@@ -25,14 +24,7 @@ GOLDEN = Path(__file__).resolve().parents[1] / "golden"
 FUZZ = settings(max_examples=50, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
-def _builders():
-    spec = importlib.util.spec_from_file_location("kinecert_golden_builders", GOLDEN / "make_golden.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-B = _builders()
+from golden_builders import B  # noqa: E402
 DOCS = [seal(builder()) for builder in B.VALID.values()]
 
 

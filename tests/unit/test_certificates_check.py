@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import copy
-import importlib.util
 import json
 import subprocess
 import sys
@@ -23,14 +22,7 @@ from kinecert.certificates.check import (DEFAULT_LIMITS, LimitExceeded, Limits, 
 GOLDEN = Path(__file__).resolve().parents[1] / "golden"
 
 
-def _builders():
-    spec = importlib.util.spec_from_file_location("kinecert_golden_builders", GOLDEN / "make_golden.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-B = _builders()
+from golden_builders import B  # noqa: E402
 
 
 def checked(doc) -> Report:

@@ -4,7 +4,6 @@ tests/golden/make_golden.py writes (so the same proof always gives the same byte
 
 from __future__ import annotations
 
-import importlib.util
 import json
 from pathlib import Path
 
@@ -54,10 +53,9 @@ def test_malformed_certificates_are_unreadable(path):
 
 
 def test_corpus_is_reproducible_byte_for_byte(tmp_path):
-    spec = importlib.util.spec_from_file_location("kinecert_golden_builders", GOLDEN / "make_golden.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    written = module.write_corpus(tmp_path)
+    from golden_builders import B
+
+    written = B.write_corpus(tmp_path)
     for sub in ("valid", "invalid", "malformed"):
         fresh = sorted(p.name for p in (tmp_path / sub).iterdir())
         committed = sorted(p.name for p in (GOLDEN / sub).iterdir() if p.suffix == ".json")

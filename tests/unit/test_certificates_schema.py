@@ -8,12 +8,12 @@ No schema library is used (none enters the trusted base, and none is needed for 
 from __future__ import annotations
 
 import copy
-import importlib.util
 import json
 import re
 from pathlib import Path
 
 import pytest
+from golden_builders import B
 
 from kinecert.certificates.canonical import seal
 
@@ -87,11 +87,6 @@ def errors(value, schema, path="$") -> list:
     return out
 
 
-def _builders():
-    spec = importlib.util.spec_from_file_location("kinecert_golden_builders", GOLDEN / "make_golden.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 def test_schema_declares_draft_2020_12():
@@ -123,14 +118,14 @@ def test_schema_polynomial_pattern_agrees_with_the_parser():
 
 
 def test_schema_catches_a_bad_tree_node():
-    doc = seal(_builders().paving_sqrt2())
+    doc = seal(B.paving_sqrt2())
     bad = copy.deepcopy(doc)
     bad["data"]["tree"][0] = ["split", "0", "0"]
     assert errors(doc, SCHEMA) == [] and errors(bad, SCHEMA) != []
 
 
 def test_schema_follows_composite_parts_recursively():
-    doc = seal(_builders().composite_nested(3))
+    doc = seal(B.composite_nested(3))
     assert errors(doc, SCHEMA) == []
     bad = copy.deepcopy(doc)
     bad["data"]["parts"][0]["data"]["parts"][0]["data"]["equals"] = 3
