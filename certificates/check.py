@@ -94,12 +94,13 @@ from __future__ import annotations
 import dataclasses
 import heapq
 import json
+import math
 import os
 import re
 from fractions import Fraction
 from pathlib import Path
 
-from kinecert.certificates import canonical, tower
+from kinecert.certificates import canonical, models, tower, trig
 from mpmath import libmp
 from mpmath.ctx_iv import MPIntervalContext
 
@@ -703,6 +704,8 @@ class _Check:
         self.extra_failures = 0
         self.established: str | None = None
         self.part_assumptions: list = []   # unverified assumptions of composite parts
+        self.assumptions: list = []        # what the checker knows it did not verify (its own words)
+        self.conclusion = None             # (derived claim, verdicts that follow) set by each kind
 
     def fail(self, path: str, message: str) -> None:
         if len(self.reasons) < MAX_REASONS:
@@ -714,7 +717,7 @@ class _Check:
 
     def run(self) -> None:
         doc = self.doc
-        _object(doc, "$", TOP_LEVEL)
+        _object(doc, "$", TOP_LEVEL, ("design",))
         sha = _str(doc["sha256"], "sha256")
         if sha != canonical.seal_digest(doc):
             self.fail("sha256", "seal mismatch: the document is not the one that was sealed "
@@ -731,6 +734,7 @@ class _Check:
         _str(method["name"], "method.name")
         self._provenance(doc["provenance"])
         self._problem(doc["problem"])
+        self.model = self._design(doc.get("design"))
         dispatch = {"krawczyk": self._kind_krawczyk, "exclusion": self._kind_exclusion,
                     "paving": self._kind_paving, "branch": self._kind_branch,
                     "range-bound": self._kind_range_bound, "identity": self._kind_identity,
@@ -738,10 +742,74 @@ class _Check:
                     "merge": self._kind_merge, "composite": self._kind_composite,
                     "branch-max": self._kind_branch_max, "tower-norm": self._kind_tower_norm}
         dispatch[kind](doc["data"])
+        self._compare_claim()
+
+    def conclude(self, claim: dict, verdicts, sentence: str) -> None:
+        """What the verified data establish: the claim they support (compared field by field with the
+        certificate's), the verdicts that follow for it, and the checker's own sentence."""
+        self.conclusion = (claim, set(verdicts))
+        self.established = sentence
+
+    def _compare_claim(self) -> None:
+        if self.conclusion is None:   # the kind stopped early (it has already failed)
+            if not self.reasons:
+                self.fail("claim", "the data establish no claim")
+            return
+        derived, verdicts = self.conclusion
+        given = self.doc["claim"]
+        for key in sorted(set(derived) | set(given)):
+            if key not in given:
+                self.fail(f"claim.{key}", f"missing: the data establish {_brief(derived[key])}")
+            elif key not in derived:
+                self.fail(f"claim.{key}", "is not a field of this kind's claim (nothing in the data supports it)")
+            elif given[key] != derived[key]:
+                self.fail(f"claim.{key}", f"is {_brief(given[key])}, the data establish {_brief(derived[key])}")
+        verdict = self.doc["verdict"]
+        if verdict not in verdicts:
+            follows = " or ".join(sorted(verdicts)) if verdicts else "no verdict"
+            self.fail("verdict", f"{verdict} does not follow from the data ({follows} does)")
+
+    def _design(self, design):
+        """The checker's own model of the embedded design (certificates/models.py), compared with the
+        problem's equations; None for a certificate without a design."""
+        if design is None:
+            return None
+        fmt = design.get("format") if isinstance(design, dict) else None
+        number = lambda text, path: self.read.polynomial(text, path, self.names)  # noqa: E731
+        try:
+            if fmt == "kinecert.linkage/1":
+                model = models.linkage_model(design, self.names, self.variables, self.parameters, number,
+                                             self.read.charge)
+            elif fmt == "kinecert.robot/1":
+                model = models.robot_model(design, self.names, self.variables, number, self.read.rational,
+                                           self.read.charge)
+            else:
+                raise _Invalid("design.format", f"unknown design format {str(fmt)[:40]!r} "
+                                                "(known: kinecert.linkage/1, kinecert.robot/1)")
+        except models.ModelError as exc:
+            raise _Invalid(exc.path, exc.message) from None
+        if not isinstance(design.get("name"), str):
+            raise _Invalid("design.name", "expected a string")
+        message = models.same_system(model.polys, self.equations, model.equations, model.radicals)
+        if message:
+            self.fail("problem.equations", message)
+        model.format = fmt
+        self.assumptions.append(
+            f"the design data embedded in this certificate (the {fmt} design {_quote(design['name'])}) are those "
+            f"of the design file {self._source()} as kinecert read it: the checker rebuilt the model from the "
+            "embedded data, not from the file")
+        return model
+
+    def _source(self) -> str:
+        prov = self.doc["provenance"]
+        source = prov.get("source") if isinstance(prov, dict) else None
+        if isinstance(source, dict) and isinstance(source.get("file"), str):
+            return _quote(source["file"])
+        return "(not named)"
 
     def _claim(self, claim) -> dict:
-        claim = _object(claim, "claim", ("statement",), tuple(claim) if isinstance(claim, dict) else ())
-        _str(claim["statement"], "claim.statement")
+        claim = _object(claim, "claim", ("kind",), tuple(claim) if isinstance(claim, dict) else ())
+        _str(claim["kind"], "claim.kind")
         for key, value in claim.items():
             stack = [value]
             while stack:
@@ -754,8 +822,12 @@ class _Check:
         return claim
 
     def _provenance(self, prov) -> None:
-        prov = _object(prov, "provenance", ("tool", "inputs", "unverified_assumptions"))
+        prov = _object(prov, "provenance", ("tool", "inputs", "unverified_assumptions"), ("source",))
         _str(prov["tool"], "provenance.tool")
+        if "source" in prov:
+            source = _object(prov["source"], "provenance.source", ("file", "claim"))
+            _str(source["file"], "provenance.source.file")
+            _int(source["claim"], "provenance.source.claim", 0)
         inputs = prov["inputs"]
         if not isinstance(inputs, dict):
             raise _Invalid("provenance.inputs", f"expected an object, got {_type(inputs)}")
@@ -806,6 +878,14 @@ class _Check:
     def _name(self, i: int) -> str:
         return f"component {i} = {self.variables[i]}"
 
+    def _system_text(self) -> str:
+        eqs = len(self.equations)
+        return (f"the system problem.equations ({eqs} equation{'s' if eqs != 1 else ''} in "
+                f"{', '.join(self.variables) or 'no unknowns'})")
+
+    def _for_params(self) -> str:
+        return f", for every value of {', '.join(self.parameters)} in data.parameters" if self.parameters else ""
+
     def _krawczyk_strict(self, path: str, box, point, precond, params) -> list | None:
         """Check y in X and K strictly inside X; returns K (None if y is outside X)."""
         outside = _point_in(point, box)
@@ -830,8 +910,9 @@ class _Check:
         precond = self.read.matrix(data["preconditioner"], "data.preconditioner", self.n)
         params = arith.intervals(self.read.box(data["parameters"], "data.parameters", len(self.parameters)))
         self._krawczyk_strict("data", box, point, precond, params)
-        self.established = ("the system has exactly one root in data.box"
-                            + (" for every parameter value in data.parameters" if self.parameters else ""))
+        self.conclude({"kind": "unique-root"}, {"PROVED"},
+                      f"{self._system_text()} has exactly one root in data.box ({_box_text(box, self.variables)})"
+                      + self._for_params())
 
     def _kind_exclusion(self, data) -> None:
         data = _object(data, "data", ("prec", "box", "equation", "parameters"))
@@ -845,8 +926,9 @@ class _Check:
         if not _excludes_zero(value):
             self.fail("data.equation", f"interval enclosure of equation {i} over the box does not "
                                        f"exclude 0: {arith.fmt(value)}")
-        self.established = ("the system has no root in data.box"
-                            + (" for any parameter value in data.parameters" if self.parameters else ""))
+        self.conclude({"kind": "no-root"}, {"PROVED"},
+                      f"{self._system_text()} has no root in data.box ({_box_text(box, self.variables)})"
+                      + self._for_params())
 
     def _kind_paving(self, data) -> None:
         data = _object(data, "data", ("prec", "domain", "parameters", "roots", "tree"))
@@ -874,9 +956,6 @@ class _Check:
                           self.read.matrix(entry["preconditioner"], f"{path}.preconditioner", n),
                           self.read.box(entry["enclosure"], f"{path}.enclosure", n),
                           entry["in_domain"], alias))
-        count = self.claim.get("count")
-        if isinstance(count, bool) or not isinstance(count, int):
-            raise _Invalid("claim.count", "a paving's claim needs an integer count")
         self._paving_tree(self.read.count(data["tree"], "data.tree", "tree nodes"), domain, roots, params)
         for j, (box, point, precond, enclosure, in_domain, alias) in enumerate(roots):
             # X = box holds exactly one root; E = enclosure (inside X) passes the same test, so that
@@ -903,19 +982,62 @@ class _Check:
         for j, k in _overlapping_pairs(inside):
             self.fail(f"data.roots[{k}].enclosure", f"not disjoint from data.roots[{j}].enclosure "
                                                     "(the two roots may coincide)")
-        if count != len(inside):
-            self.fail("claim.count", f"claims {_show(count)} roots, the certificate has {len(inside)} "
-                                     "root(s) with in_domain true")
-        if "claimed_count" in self.claim:
-            # a design's claim compared with the proven count: PROVED iff equal, REFUTED iff not
-            claimed = self.claim["claimed_count"]
-            if isinstance(claimed, bool) or not isinstance(claimed, int):
-                raise _Invalid("claim.claimed_count", "expected an integer")
-            if (claimed == len(inside)) != (self.doc["verdict"] == "PROVED"):
-                self.fail("verdict", f"{self.doc['verdict']} does not follow: claimed {claimed} roots, "
-                                     f"proven {len(inside)}")
-        self.established = (f"the system has exactly {len(inside)} root(s) in data.domain"
-                            + (" for every parameter value in data.parameters" if self.parameters else ""))
+        if self.model is not None:
+            self._forward_kinematics(domain, [roots[j] for _, j in inside])
+            return
+        self.conclude({"kind": "root-count", "count": len(inside)}, {"PROVED"},
+                      f"{self._system_text()} has exactly {len(inside)} root(s) in data.domain "
+                      f"({_box_text(domain, self.variables)})" + self._for_params())
+
+    def _forward_kinematics(self, domain, roots) -> None:
+        """A robot design's forward-kinematics claim: the domain is the design's workspace (x, y exactly;
+        c and s over the whole circle; each radical unknown on a box holding +sqrt(m) and excluding -sqrt(m)),
+        and the poses counted are the roots whose angle lies on the workspace's θ arc (certainly)."""
+        model = self.model
+        if model.format != "kinecert.robot/1":
+            raise _Invalid("design.format", "a paving certificate's design is a kinecert.robot/1 design")
+        claim = self.claim
+        if claim.get("kind") != "forward-kinematics" or set(claim) != {"kind", "count"}:
+            raise _Invalid("claim", "a robot design's paving claim is {kind: 'forward-kinematics', count}")
+        claimed = claim["count"]
+        if isinstance(claimed, bool) or not isinstance(claimed, int) or claimed < 0:
+            raise _Invalid("claim.count", "expected a non-negative integer")
+        for i, want in ((0, model.x), (1, model.y)):
+            if tuple(domain[i]) != tuple(want):
+                self.fail(f"data.domain[{i}]", f"is not the design's workspace {self.variables[i]} range divided "
+                                               f"by design.scale: [{_show(want[0])}, {_show(want[1])}]")
+        for i in (2, 3):
+            if not (domain[i][0] <= -1 and domain[i][1] >= 1):
+                self.fail(f"data.domain[{i}]", f"{self.variables[i]} must range over [-1, 1] at least (the whole "
+                                               "circle of angles is paved)")
+        for i, m in model.radicals.items():
+            lo, hi = domain[i]
+            if not (lo > 0 and lo * lo < m < hi * hi):
+                self.fail(f"data.domain[{i}]", f"the radical unknown {self.names[i]} must range over an interval "
+                                               f"[lo, hi] with 0 < lo and lo^2 < {m} < hi^2")
+        count, where = 0, "at every angle"
+        if model.theta != "all":
+            lo, hi = model.theta
+            if not hi - lo < 2 * trig.pi_bounds()[0]:
+                raise _Invalid("design.workspace.theta", "the θ range must be shorter than 2π (or 'all')")
+            where = f"with θ in [{_show(lo)}, {_show(hi)}] rad (mod 2π)"
+        for j, (_, _, _, enclosure, _, _) in enumerate(roots):
+            if model.theta == "all":
+                count += 1
+                continue
+            place = trig.arc_position(enclosure[2], enclosure[3], model.theta[0], model.theta[1])
+            if place == 0:
+                self.fail(f"data.roots[{j}].enclosure", "the root's angle cannot be placed certainly on or off "
+                                                        "the workspace's θ range")
+            count += place > 0
+        verdict = "PROVED" if count == claimed else "REFUTED"
+        L = model.scale
+        xr = f"[{_show(model.x[0] * L)}, {_show(model.x[1] * L)}]"
+        yr = f"[{_show(model.y[0] * L)}, {_show(model.y[1] * L)}]"
+        self.conclude({"kind": "forward-kinematics", "count": claimed}, {verdict},
+                      f"the robot {_quote(self.doc['design']['name'])} (legs and platform of the embedded design) "
+                      f"has exactly {count} forward-kinematics pose(s) (x, y, θ) with x in {xr}, y in {yr}, {where}: "
+                      f"the claim 'exactly {claimed}' is {verdict}")
 
     def _paving_tree(self, nodes: list, domain, roots, params) -> None:
         n, arith = self.n, self.arith
@@ -1035,7 +1157,12 @@ class _Check:
             self.fail("data.tree", f"{len(nodes) - pos} node(s) left over after {what} is covered")
 
     def _kind_branch(self, data) -> None:
-        self._branch(data, "data")
+        t_name = self._branch(data, "data")[0]
+        t0, t1 = self.branch_range
+        self.conclude({"kind": "branch"}, {"PROVED"},
+                      f"for every {t_name} in [{_approx(t0)}, {_approx(t1)}] (data.range) {self._system_text()} has "
+                      "exactly one root in each piece's box, and consecutive pieces share it at their junction: "
+                      "one continuous branch of roots over the whole range")
 
     def _branch(self, data, path: str) -> tuple:
         """Check a "branch" data object found at ``path`` ("data" for kind branch) by the rules of kind
@@ -1095,8 +1222,7 @@ class _Check:
                     self.fail(f"{path}.pieces[{k + 1}].box",
                               f"Krawczyk image of piece {k} at t = {_show(tb)} not inside this box "
                               f"({self._name(i)}): K = {arith.fmt(kv)}")
-        self.established = (f"for every {t_name} in [{_show(t0)}, {_show(t1)}] the root in each piece's box is unique, "
-                            "and consecutive pieces share it at their junction: one continuous branch")
+        self.branch_range = (t0, t1)
         return t_name, params, pieces
 
     def _kind_range_bound(self, data) -> None:
@@ -1150,7 +1276,9 @@ class _Check:
                 self.fail(path, f"enclosure {arith.fmt(value)} not certainly <= {_show(hi)}")
             if sense == "min" and not (a is not None and a >= lo):
                 self.fail(path, f"enclosure {arith.fmt(value)} not certainly >= {_show(lo)}")
-        self.established = f"the {sense} of data.polynomial over data.box lies in [{_show(lo)}, {_show(hi)}]"
+        self.conclude({"kind": "range-bound"}, {"PROVED"},
+                      f"the {sense} of {_poly_brief(poly, self.variables)} over data.box "
+                      f"({_box_text(box, self.variables)}) lies in [{_show(lo)}, {_show(hi)}]")
 
     def _kind_branch_max(self, data) -> None:
         data = _object(data, "data", ("prec", "branch", "range", "tracer", "line", "bound", "pieces", "witnesses"))
@@ -1169,7 +1297,8 @@ class _Check:
         ti = self.n + self.parameters.index(t_name)
         X, Y, W = (self.read.polynomial(v, f"data.tracer[{i}]", self.names)
                    for i, v in enumerate(_list(data["tracer"], "data.tracer", 3)))
-        witnesses = []
+        setting = self._straight_line_setting(pieces, (X, Y, W))
+        witnesses, witness_ts = [], []
         for j, w in enumerate(self.read.count(data["witnesses"], "data.witnesses", "witnesses")):
             path = f"data.witnesses[{j}]"
             w = _object(w, path, ("t", "piece", "box", "point", "preconditioner"))
@@ -1180,6 +1309,7 @@ class _Check:
                 self.fail(f"{path}.t", f"{_show(t)} is not in data.range")
             self._on_branch(path, pieces[k], (t, t), box, w["point"], w["preconditioner"], at)
             witnesses.append((at(arith.intervals(box), arith.num(t)), path))
+            witness_ts.append(t)
         if data["line"] is None:   # three configurations whose tracer points are not collinear
             if data["bound"] is not None or _list(data["pieces"], "data.pieces"):
                 raise _Invalid("data", "without a line, bound is null and pieces is empty")
@@ -1194,8 +1324,18 @@ class _Check:
             det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
             if not _excludes_zero(det):
                 self.fail("data.witnesses", f"the tracer determinant does not exclude 0: {arith.fmt(det)}")
-            self.established = (f"the branch's tracer points at three configurations (data.witnesses) are not "
-                                f"collinear: over {t_name} in data.range it moves on no straight line")
+            sentence = ("the tracer points (X/W, Y/W) of data.tracer at three configurations of the branch "
+                        "(data.witnesses) are not collinear")
+            if setting is None:
+                self.conclude({"kind": "not-collinear"}, {"PROVED"},
+                              f"{sentence}: over {t_name} in data.range it moves on no straight line")
+                return
+            inside = self._witnesses_inside(setting, witness_ts)
+            claim = dict(setting["claim"], line=None, tolerance=None)
+            self.conclude(claim, {"REFUTED"} if inside else set(),
+                          f"the tracer {setting['tracer']} of the linkage {setting['name']} is on no straight line "
+                          f"over θ in {setting['range_text']}: three certified positions in that range, on the "
+                          f"branch {setting['through']}, are not collinear (the claim is REFUTED)")
             return
         a, b, c = self.read.point(data["line"], "data.line", 3)
         if a == 0 and b == 0:
@@ -1247,16 +1387,37 @@ class _Check:
                                     f"{'undefined' if q is None else arith.fmt(q)}")
             if t_end != r1:
                 self.fail("data.pieces", f"cover data.range only up to {_show(t_end)}")
-        tol = self.claim.get("tolerance")
-        if tol is not None:   # PROVED iff the certified maximum is <= tolerance; REFUTED iff > it
-            tol = self.read.rational(tol, "claim.tolerance")
-            if self.doc["verdict"] == "PROVED" and (hi is None or hi > tol):
-                self.fail("verdict", f"PROVED does not follow: the upper bound {_show(hi)} is not <= {_show(tol)}")
-            if self.doc["verdict"] == "REFUTED" and not lo > tol:
-                self.fail("verdict", f"REFUTED does not follow: the lower bound {_show(lo)} is not > {_show(tol)}")
-        self.established = (f"over {t_name} in data.range [{_show(r0)}, {_show(r1)}] (along data.branch), the maximum "
-                            f"distance of the tracer (X/W, Y/W) to "
-                            f"the line data.line is >= {_show(lo)}" + ("" if hi is None else f" and <= {_show(hi)}"))
+        line_text = _line_text(a, b, c)
+        bounds = f"the maximum distance of the tracer to {line_text} is >= {_bound_text(lo, False)}" + \
+            ("" if hi is None else f" and <= {_bound_text(hi, True)}")
+        if setting is None:
+            self.conclude({"kind": "max-distance"}, {"PROVED"},
+                          f"over {t_name} in data.range [{_approx(r0)}, {_approx(r1)}] along data.branch, {bounds}")
+            return
+        claim, tol = setting["claim"], setting["tolerance"]
+        tol = Fraction(0) if tol is None else tol
+        given_line = [canonical.rational_text(v) for v in (a, b, c)]
+        if claim["line"] is not None and claim["line"] != given_line:
+            claim = dict(claim, line=given_line)   # the line the data bound the distance to
+        verdicts, name, tracer = set(), setting["name"], setting["tracer"]
+        covered = r0 <= setting["tau"][0][0] and r1 >= setting["tau"][1][1]
+        if hi is not None and hi <= tol and covered and (claim["line"] is not None or setting["tolerance"] is not None):
+            verdicts.add("PROVED")
+            sentence = (f"the tracer {tracer} of the linkage {name} stays within {_show(tol)} of {line_text} for every "
+                        f"θ in {setting['range_text']} along the branch {setting['through']} (certified maximum "
+                        f"distance <= {_bound_text(hi, True)}; >= {_bound_text(lo, False)} at a certified "
+                        "configuration): the claim is PROVED")
+        elif lo > tol and claim["line"] is not None and self._witnesses_inside(setting, witness_ts):
+            verdicts.add("REFUTED")
+            sentence = (f"the tracer {tracer} of the linkage {name} is farther than {_show(tol)} from {line_text} at a "
+                        f"certified configuration with θ in {setting['range_text']} on the branch {setting['through']} "
+                        f"(distance >= {_bound_text(lo, False)}): the claim is REFUTED")
+        else:
+            sentence = (f"over θ in data.range along the branch {setting['through']}, {bounds}; no verdict on the "
+                        "claim follows (bounds straddle the tolerance, the range is not covered, or a witness lies "
+                        "outside the claim's θ range)")
+        self.conclude(claim, verdicts, sentence)
+
 
     def _on_branch(self, path, piece, t, box, point, precond, at) -> list:
         """Check that ``box`` holds the branch's root x(t) for every t in [t[0], t[1]]: inside the branch
@@ -1439,9 +1600,93 @@ class _Check:
             values = self.arith.intervals(pbox) + [self.arith.span(pa, pb)]
             if not _excludes_zero(self.arith.enclose(terms, values, {})):
                 self.fail("data.tracer[2]", f"W does not exclude 0 over data.branch.pieces[{j}]")
-        self.established = (f"the tracer (X/W, Y/W) of data.tracer lies on the line {_show(a)} x + {_show(b)} y + "
-                            f"{_show(c)} = 0 for every {t_name} in [{_show(pieces[0][0][0])}, "
-                            f"{_show(pieces[-1][0][1])}] along the branch data.branch")
+        line_text = _line_text(a, b, c)
+        setting = self._straight_line_setting(pieces, (X, Y, W))
+        if setting is None:
+            self.conclude({"kind": "on-line"}, {"PROVED"},
+                          f"the tracer (X/W, Y/W) of data.tracer lies on {line_text} for every {t_name} in "
+                          f"[{_approx(pieces[0][0][0])}, {_approx(pieces[-1][0][1])}] along the branch data.branch")
+            return
+        claim = setting["claim"]
+        given_line = [canonical.rational_text(v) for v in (a, b, c)]
+        if claim["line"] is not None and claim["line"] != given_line:
+            claim = dict(claim, line=given_line)
+        covered = pieces[0][0][0] <= setting["tau"][0][0] and pieces[-1][0][1] >= setting["tau"][1][1]
+        self.conclude(claim, {"PROVED"} if covered else set(),
+                      f"the tracer {setting['tracer']} of the linkage {setting['name']} lies on {line_text} for every θ "
+                      f"in {setting['range_text']} along the branch {setting['through']}: the claim is PROVED"
+                      + ("" if covered else " — except that data.branch does not cover the claim's θ range"))
+
+    def _straight_line_setting(self, pieces, tracer) -> dict | None:
+        """For a linkage design (None without one): the validated straight-line claim, the checker's own
+        bounds of τ = tan(θ/2) at the claim's ends (certificates/trig.py), the branch's passage through the
+        design's start (the driver range's first angle, inside a piece), and the tracer checked against the
+        design's point."""
+        model = self.model
+        if model is None:
+            return None
+        if model.format != "kinecert.linkage/1":
+            raise _Invalid("design.format", "a straight-line certificate's design is a kinecert.linkage/1 design")
+        claim = _object(self.claim, "claim", ("kind", "tracer", "line", "tolerance", "range", "unit"))
+        if claim["kind"] != "straight-line":
+            raise _Invalid("claim.kind", "expected 'straight-line'")
+        name = _str(claim["tracer"], "claim.tracer")
+        if name not in model.points:
+            raise _Invalid("claim.tracer", f"{name[:40]!r} is not a point of the design")
+        if claim["unit"] != model.unit:
+            raise _Invalid("claim.unit", f"expected the driver's unit {model.unit!r}")
+        c0, c1 = self.read.point(claim["range"], "claim.range", 2)
+        if not c0 < c1:
+            raise _Invalid("claim.range", "the θ range must be increasing")
+        if claim["line"] is not None:
+            la, lb, _ = self.read.point(claim["line"], "claim.line", 3)
+            if la == 0 and lb == 0:
+                raise _Invalid("claim.line", "a and b cannot both be 0")
+        tol = None if claim["tolerance"] is None else self.read.rational(claim["tolerance"], "claim.tolerance")
+        if tol is not None and tol < 0:
+            raise _Invalid("claim.tolerance", "a tolerance is >= 0")
+        P = model.polys
+        X, Y, k = model.points[name]
+        for i, (theirs, ours) in enumerate(zip(tracer, (X, Y, P.power(model.w, k)))):
+            if P.reduce(P.sub(theirs, ours), model.radicals):
+                self.fail(f"data.tracer[{i}]", f"is not the design's point {name} (rebuilt from the design data)")
+        start = self.read.rational(model.range[0], "design.driver.range[0]")
+        unit = model.unit
+        shift = trig.range_shift(min(start, c0), max(start, c1), unit)
+        if shift is None:
+            raise _Invalid("claim.range", "the claim's and the driver's θ ranges reach θ = π (mod 2π), where "
+                                          "τ = tan(θ/2) is infinite: not supported by this certificate format")
+        ts, t0, t1 = (trig.tan_half_bounds(v, unit, shift) for v in (start, c0, c1))
+        at = next((k for k, ((ta, tb), *_) in enumerate(pieces) if ta <= ts[0] and ts[1] <= tb), None)
+        if at is None:
+            self.fail("data.branch", f"no piece holds the design's start θ = {_show(start)} {unit} "
+                                     "(the branch is not shown to be the one through the assembly there)")
+            through = "data.branch"
+        else:
+            box = pieces[at][1]
+            joints = []
+            for j in model.unknowns[:6]:
+                ix, iy = self.variables.index(f"x_{j}"), self.variables.index(f"y_{j}")
+                mid = [(lo + hi) / 2 for lo, hi in (box[ix], box[iy])]
+                joints.append(f"{j} ~ ({float(mid[0]):.6g}, {float(mid[1]):.6g})")
+            more = ", ..." if len(model.unknowns) > 6 else ""
+            through = (f"through the assembly at θ = {_show(start)} {unit} in data.branch.pieces[{at}].box"
+                       + (f" ({', '.join(joints)}{more})" if joints else ""))
+        self.assumptions.append(
+            f"the assembly at θ = {_show(start)} {unit} (data.branch's start) is the one the design file means "
+            "(kinecert chose it from the file's near positions; the checker verifies the branch from it)")
+        return {"claim": dict(claim), "tracer": name, "name": _quote(self.doc["design"]["name"]),
+                "tolerance": tol, "tau": (t0, t1), "through": through,
+                "range_text": f"[{_show(c0)}, {_show(c1)}] {unit}"}
+
+    def _witnesses_inside(self, setting, ts) -> bool:
+        """Every witness τ lies certainly inside the claim's θ range (τ = tan(θ/2) increasing)."""
+        (_, lo), (hi, _) = setting["tau"]
+        bad = [j for j, t in enumerate(ts) if not lo <= t <= hi]
+        for j in bad:
+            self.fail(f"data.witnesses[{j}].t", "is not certainly inside the claim's θ range (checked with the "
+                                                "checker's bounds of tan(θ/2))")
+        return not bad
 
     # ---------------------------------------------------------------- exact kinds
 
@@ -1497,7 +1742,7 @@ class _Check:
                 p = self._expr(e, f"data.zero[{k}]")
                 if p:
                     self.fail(f"data.zero[{k}]", f"not identically zero: it has the term {self._term(p)}")
-            self.established = "every expression of data.zero is identically zero"
+            self.conclude({"kind": "identity"}, {"PROVED"}, "every expression of data.zero is identically zero")
         elif "target" in data:
             _object(data, "data", ("target", "multipliers"), ("relations",))
             target = self._expr(data["target"], "data.target")
@@ -1515,8 +1760,9 @@ class _Check:
                 self.fail("data.target", "target - sum of multipliers[i] * relations[i] is not zero: "
                                          f"it has the term {self._term(rest)}")
             where = "data.relations" if "relations" in data else "problem.equations"
-            self.established = (f"data.target = sum of data.multipliers[i] * {where}[i] identically: the target "
-                                f"vanishes wherever every polynomial of {where} vanishes")
+            self.conclude({"kind": "identity"}, {"PROVED"},
+                          f"data.target ({_poly_brief(target, self.names)}) = sum of data.multipliers[i] * {where}[i] "
+                          f"identically: the target vanishes wherever every polynomial of {where} vanishes")
         elif "nonzero" in data:
             _object(data, "data", ("nonzero", "point"))
             p = self._expr(data["nonzero"], "data.nonzero")
@@ -1524,13 +1770,15 @@ class _Check:
             value = sum((c * _monomial(point, e) for e, c in p.items()), Fraction(0))
             if value == 0:
                 self.fail("data.point", "the polynomial vanishes at the point: non-zero not shown")
-            self.established = f"data.nonzero is not the zero polynomial: its value at data.point is {_show(value)}"
+            self.conclude({"kind": "identity"}, {"PROVED"},
+                          f"data.nonzero ({_poly_brief(p, self.names)}) is not the zero polynomial: its value at "
+                          f"data.point is {_show(value)}")
         else:
             _object(data, "data", ("polynomial", "equals"))
             rest = _add(self._expr(data["polynomial"], "data.polynomial"), self._expr(data["equals"], "data.equals"), -1)
             if rest:
                 self.fail("data.equals", f"the two sides differ: the difference has the term {self._term(rest)}")
-            self.established = "data.polynomial and data.equals are the same polynomial"
+            self.conclude({"kind": "identity"}, {"PROVED"}, "data.polynomial and data.equals are the same polynomial")
 
     def _det(self, a: list, path: str) -> Fraction:
         """Exact determinant by Gaussian elimination over Fractions (1 for a 0 x 0 matrix)."""
@@ -1579,13 +1827,16 @@ class _Check:
         if self._det([[v[j] for j in kc] for v in basis], "data.kernel") == 0:
             self.fail("data.kernel.cols", f"the basis minor on these coordinates is zero: the {n - r} kernel "
                                           f"vectors are not shown independent (rank <= {r} not shown)")
-        if "claimed_rank" in self.claim:   # PROVED iff the design's claimed rank is the proven one
-            claimed = self.claim["claimed_rank"]
+        sentence = f"data.matrix ({m} x {n}) has rank exactly {r} (kernel dimension {n - r})"
+        claimed = self.claim.get("claimed_rank")
+        if claimed is None:
+            self.conclude({"kind": "rank", "rank": r}, {"PROVED"}, sentence)
+        else:   # a claimed rank: PROVED iff it is the proven one, REFUTED iff not
             if isinstance(claimed, bool) or not isinstance(claimed, int):
                 raise _Invalid("claim.claimed_rank", "expected an integer")
-            if (claimed == r) != (self.doc["verdict"] == "PROVED"):
-                self.fail("verdict", f"{self.doc['verdict']} does not follow: claimed rank {_show(claimed)}, proven {r}")
-        self.established = f"data.matrix ({m} x {n}) has rank exactly {r} (kernel dimension {n - r})"
+            verdict = "PROVED" if claimed == r else "REFUTED"
+            self.conclude({"kind": "rank", "rank": r, "claimed_rank": claimed}, {verdict},
+                          f"{sentence}: the claimed rank {claimed} is {verdict}")
 
     # ---------------------------------------------------------------- regions and composites
 
@@ -1649,9 +1900,9 @@ class _Check:
         if holders[0] & holders[1]:
             self.fail("data.seeds", "the maybe leaves holding the two seeds are joined by a chain of touching "
                                     "maybe leaves: separation not shown")
-        self.established = ("data.seeds lie in S = {x in data.domain : every problem.equations[j] <= 0} and in "
-                            "different connected components of S"
-                            + (" for every parameter value in data.parameters" if self.parameters else ""))
+        self.conclude({"kind": "separated"}, {"PROVED"},
+                      f"data.seeds lie in S = {{x in data.domain ({_box_text(domain, self.variables)}) : every "
+                      "problem.equations[j] <= 0}} and in different connected components of S" + self._for_params())
 
     def _kind_merge(self, data) -> None:
         data = _object(data, "data", ("prec", "domain", "parameters", "chain", "seeds"))
@@ -1673,9 +1924,10 @@ class _Check:
         for i, k in ((0, 0), (1, len(chain) - 1)):
             if _point_in(seeds[i], chain[k]) is not None:
                 self.fail(f"data.seeds[{i}]", f"seed not inside data.chain[{k}]")
-        self.established = ("data.seeds lie in one connected component of S = {x in data.domain : every "
-                            "problem.equations[j] <= 0}: the chain of boxes joins them inside S"
-                            + (" for every parameter value in data.parameters" if self.parameters else ""))
+        self.conclude({"kind": "merged"}, {"PROVED"},
+                      f"data.seeds lie in one connected component of S = {{x in data.domain "
+                      f"({_box_text(domain, self.variables)}) : every problem.equations[j] <= 0}}: the chain of "
+                      "boxes joins them inside S" + self._for_params())
 
     def _kind_composite(self, data) -> None:
         data = _object(data, "data", ("parts", "combine"))
@@ -1702,7 +1954,8 @@ class _Check:
             header = _header(part)
             self.part_assumptions += [f"{path}: {a}" for a in header["unverified_assumptions"] + child.part_assumptions]
             established.append(f"[{k}] {child.established}")
-        self.established = "every part holds: " + "; ".join(established)
+            self.part_assumptions += [f"{path}: {a}" for a in child.assumptions]
+        self.conclude({"kind": "all"}, {"PROVED"}, "every part holds: " + "; ".join(established))
 
 
 def _monomial(point: list, exps: tuple) -> Fraction:
@@ -1730,6 +1983,69 @@ def _overlapping_pairs(boxes: list) -> list:
 
 
 # ============================================================== public entry points
+
+def _line_text(a: Fraction, b: Fraction, c: Fraction) -> str:
+    """The line a x + b y + c = 0 as a person writes it: x = 27/8, y = 4, 3 x - 4 y - 12 = 0."""
+    if b == 0:
+        return f"the line x = {_show(-c / a)}"
+    if a == 0:
+        return f"the line y = {_show(-c / b)}"
+    terms = f"{_show(a)} x {'-' if b < 0 else '+'} {_show(abs(b))} y"
+    if c:
+        terms += f" {'-' if c < 0 else '+'} {_show(abs(c))}"
+    return f"the line {terms} = 0"
+
+
+def _bound_text(q: Fraction, up: bool, digits: int = 12) -> str:
+    """An exact bound for a sentence: itself when short, else a decimal with ``digits`` significant digits
+    rounded outward (up for an upper bound, down for a lower one), so that the sentence stays true."""
+    text = canonical.rational_text(q)
+    if len(text) <= 16 or q == 0:
+        return text
+    k = digits - 1 - (len(str(abs(q.numerator) // q.denominator)) - 1 if abs(q) >= 1 else
+                      -len(str(q.denominator // abs(q.numerator))))
+    n = math.ceil(q * Fraction(10) ** k) if up else math.floor(q * Fraction(10) ** k)
+    if k <= 0:
+        return canonical.rational_text(n * 10 ** -k)
+    sign, body = ("-" if n < 0 else ""), str(abs(n)).rjust(k + 1, "0")
+    return f"{sign}{body[:-k]}.{body[-k:]}".rstrip("0").rstrip(".")
+
+
+def _approx(q: Fraction, digits: int = 8) -> str:
+    """A short decimal of an exact rational for a sentence (marked approximate where it is not exact)."""
+    if q.denominator == 1 and abs(q.numerator) < 10 ** digits:
+        return str(q.numerator)
+    if abs(q) < Fraction(1, 10 ** 300) or abs(q) > 10 ** 300:
+        return f"~{float(q):.{digits}g}" if q else "0"
+    text = f"{float(q):.{digits}g}"
+    return text if Fraction(text) == q else "~" + text
+
+
+def _box_text(box, names) -> str:
+    parts = [f"{v} in [{_approx(lo)}, {_approx(hi)}]" for v, (lo, hi) in zip(names, box)]
+    return ", ".join(parts) if len(parts) <= 8 else ", ".join(parts[:8]) + f", ... ({len(parts)} in all)"
+
+
+def _poly_brief(poly: dict, names) -> str:
+    text = canonical.polynomial_text(sorted(poly.items(), reverse=True), names) if poly else "0"
+    return text if len(text) <= 80 else text[:60] + "..."
+
+
+def _brief(value) -> str:
+    """Short JSON-like text of a claim value, for a message."""
+    text = json.dumps(value, ensure_ascii=True)
+    return text if len(text) <= 80 else text[:60] + "...(" + str(len(text)) + " characters)"
+
+
+def _quote(text: str) -> str:
+    """A text from the certificate, quoted with every control or non-ASCII character escaped (a name
+    cannot inject lines into the checker's output)."""
+    shown = text if len(text) <= 80 else text[:80] + "..."
+    return json.dumps(shown, ensure_ascii=False).translate(_CONTROL)
+
+
+_CONTROL = {c: f"\\u{c:04x}" for c in list(range(32)) + list(range(127, 160)) + [0x2028, 0x2029]}
+
 
 def _header(doc) -> dict:
     """Best-effort kind, claim, verdict and assumptions of a (possibly invalid) document."""
@@ -1776,7 +2092,8 @@ def check_document(doc, limits: Limits = DEFAULT_LIMITS, path: str | None = None
         reasons.append(f"... and {check.extra_failures} more failure(s)")
     valid = not reasons
     header = _header(doc)
-    header["unverified_assumptions"] += check.part_assumptions
+    header["unverified_assumptions"] = (check.assumptions + check.part_assumptions
+                                        + [f"(stated by the producer) {a}" for a in header["unverified_assumptions"]])
     return Report(path=path, valid=valid, reasons=reasons,
                   established=check.established if valid else None, **header)
 

@@ -14,12 +14,13 @@ def run_recheck(args) -> int:
     for r in reports:
         if args.json:
             emit_json({"file": r.path, "valid": r.valid, "unreadable": r.unreadable, "kind": r.kind,
-                       "verdict": r.verdict, "claim": r.claim, "reasons": r.reasons,
+                       "verdict": r.verdict, "claim": r.claim, "established": r.established, "reasons": r.reasons,
                        "unverified_assumptions": r.unverified_assumptions})
         else:
             status = "VALID" if r.valid else "UNREADABLE" if r.unreadable else "INVALID"
-            statement = (r.claim or {}).get("statement", "") if isinstance(r.claim, dict) else ""
-            print(f"{status:10} {r.path}  {r.kind or '-'} {r.verdict or '-'}  {statement}")
+            print(f"{status:10} {r.path}  {r.kind or '-'} {r.verdict or '-'}")
+            if r.established:   # the checker's own sentence, derived from the verified data
+                print(f"    established: {r.established}")
             for reason in r.reasons:
                 print(f"    reason: {reason}")
             for assumption in r.unverified_assumptions:

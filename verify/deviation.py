@@ -560,7 +560,7 @@ def noncollinear_witnesses(system: PolySystem, parameter: str, branch: BranchRes
 
 
 # the certificate -----------------------------------------------------------------------------
-def branch_max_certificate(result: DeviationResult, claim: dict, verdict: str, prov: dict,
+def branch_max_certificate(result: DeviationResult, claim: dict | None, verdict: str, prov: dict,
                            whole: BranchResult | None = None) -> dict:
     """Kind ``branch-max``: the branch (kind branch's data), the tracer, the line, the bound, the leaves
     and the witnesses (certificates/check.py re-verifies every one). With ``line`` None: the three
@@ -573,7 +573,7 @@ def branch_max_certificate(result: DeviationResult, claim: dict, verdict: str, p
     from .proofs import _box, _document, _matrix, _point, _q, branch_certificate
     from .proofs import check_prec as cert_prec
 
-    if result.line is not None and "tolerance" in claim:
+    if result.line is not None and (claim or {}).get("tolerance") is not None:
         tol = to_fmpq(_fraction(claim["tolerance"]))
         if (verdict == "PROVED" and (result.hi is None or result.hi > tol)) or \
                 (verdict == "REFUTED" and not result.lo > tol):
@@ -587,7 +587,7 @@ def branch_max_certificate(result: DeviationResult, claim: dict, verdict: str, p
             q = whole.pieces[offset + k]
             if not (q.t_lo <= p.t_lo and p.t_hi <= q.t_hi and q.box == p.box):
                 raise ValueError("result.branch is not a clipping of ``whole``")
-    branch_data = branch_certificate(chain, {"statement": ""}, "PROVED", prov)["data"]
+    branch_data = branch_certificate(chain, None, "PROVED", prov)["data"]
     system = chain.system
     texts = [poly_text(p, system.names) for p in result.tracer]
 

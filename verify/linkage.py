@@ -45,6 +45,7 @@ from typing import Any
 
 import numpy as np
 from flint import arb, fmpq, fmpq_mpoly
+from kinecert.certificates.canonical import rational_text
 
 from .arbfun import arb_endpoints, to_fmpq
 from .box import _round_dyadic
@@ -53,7 +54,7 @@ from .errors import DesignError
 from .hints import FloatProgram, newton_float
 from .numbers import Surd, parse_number
 from .parametric import BranchResult, follow_branch
-from .polynomial import PolySystem, TermList
+from .polynomial import PolySystem, TermList, poly_text
 from .radicals import lift as lift_surd
 from .radicals import radical_equation, radical_name, radicands
 from .precision import workprec
@@ -513,6 +514,34 @@ def build_model(linkage: Linkage) -> LinkageModel:
                           field="bars")
     unknowns = {n: (2 * i, 2 * i + 1) for i, n in enumerate(unknown_joints)}
     return LinkageModel(system, points, unknowns, dict(zip(rad_names, rads)), origin)
+
+
+def certificate_design(linkage: Linkage) -> dict:
+    """The design data a certificate embeds (``design``; docs/formats.md): every number exact, as polynomial
+    text over the model's radical unknowns, so that the independent checker rebuilds ``build_model``'s
+    system from it (kinecert.certificates.models). Bars and slides between ground points, which are not
+    constraints, are left out."""
+    model = linkage.model
+    names = list(model.system.variables) + [TAU]
+    ctx = model.context
+    gens = ctx.gens()
+    root_of = {m: gens[names.index(name)] for name, m in model.radicals.items()}
+
+    def text(v: Surd) -> str:
+        return poly_text(lift_surd(v, ctx, root_of), names)
+
+    ground, drv = linkage.ground, linkage.driver
+    fixed = {n: [text(c) for c in j.fixed] for n, j in linkage.joints.items() if j.is_fixed}
+    bars = [[b.a, b.b, text(b.length * b.length)] for b in linkage.bars
+            if not (b.a in ground and b.b in ground)]
+    return {
+        "format": FORMAT, "name": linkage.name, "radicals": dict(model.radicals), "fixed": fixed,
+        "free": linkage.free_joints, "bars": bars,
+        "attached": [[e.name, e.on[0], e.on[1], text(e.u), text(e.v)] for e in linkage.attached.values()],
+        "slides": [[sl.point, *(text(c) for c in sl.line)] for sl in linkage.slides if sl.point not in ground],
+        "driver": {"pivot": drv.pivot, "point": drv.point, "length": text(drv.length),
+                   "range": [rational_text(drv.range[0]), rational_text(drv.range[1])], "unit": drv.unit},
+    }
 
 
 def tracer_position(linkage: Linkage, point_name: str) -> PointPoly:

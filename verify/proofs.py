@@ -68,9 +68,31 @@ def provenance(inputs: dict[str, str] | None = None, assumptions: Sequence[str] 
             "unverified_assumptions": list(assumptions)}
 
 
-def _document(kind: str, claim: dict, verdict: str, system: PolySystem | dict, method: dict, data: dict,
+# What a certificate of each kind establishes when it is not about a design claim: the independent
+# checker derives exactly this claim from the data and requires it (kinecert.certificates.check).
+_GENERIC_CLAIMS = {"krawczyk": "unique-root", "exclusion": "no-root", "paving": "root-count", "branch": "branch",
+                   "range-bound": "range-bound", "identity": "identity", "rank": "rank", "separation": "separated",
+                   "merge": "merged", "composite": "all", "branch-max": "max-distance", "tower-norm": "on-line"}
+
+
+def generic_claim(kind: str, data: dict) -> dict:
+    """The claim a certificate of ``kind`` with ``data`` establishes by itself (no design claim)."""
+    claim = {"kind": _GENERIC_CLAIMS[kind]}
+    if kind == "paving":
+        claim["count"] = sum(1 for r in data["roots"] if r["in_domain"] and "alias_of" not in r)
+    elif kind == "rank":
+        claim["rank"] = data["rank"]
+    elif kind == "branch-max" and data["line"] is None:
+        claim["kind"] = "not-collinear"
+    return claim
+
+
+def _document(kind: str, claim: dict | None, verdict: str, system: PolySystem | dict, method: dict, data: dict,
               prov: dict) -> dict:
+    """A certificate document; ``claim`` None stands for the kind's generic claim (``generic_claim``)."""
     problem = system if isinstance(system, dict) else _problem(system)
+    if claim is None:
+        claim = generic_claim(kind, data)
     return {"format": FORMAT, "kind": kind, "claim": claim, "verdict": verdict,
             "problem": problem, "method": method, "data": data, "provenance": prov}
 
@@ -78,7 +100,7 @@ def _document(kind: str, claim: dict, verdict: str, system: PolySystem | dict, m
 _NO_PROBLEM = {"variables": [], "parameters": [], "equations": []}
 
 
-def krawczyk_certificate(system: PolySystem, root: RootResult, claim: dict, verdict: str, prov: dict) -> dict:
+def krawczyk_certificate(system: PolySystem, root: RootResult, claim: dict | None, verdict: str, prov: dict) -> dict:
     """One root: F has exactly one root in root.box (for every parameter in root.parameters)."""
     if not root.certified:
         raise ValueError("only a CERTIFIED root has a certificate")
@@ -88,7 +110,7 @@ def krawczyk_certificate(system: PolySystem, root: RootResult, claim: dict, verd
     return _document("krawczyk", claim, verdict, system, method, data, prov)
 
 
-def exclusion_certificate(system: PolySystem, result, claim: dict, verdict: str, prov: dict) -> dict:
+def exclusion_certificate(system: PolySystem, result, claim: dict | None, verdict: str, prov: dict) -> dict:
     """No root in the box: equation ``result.equation``'s natural enclosure misses 0 (verify/exclusion.py)."""
     if not result.excluded:
         raise ValueError("only an EXCLUDED box has a certificate")
@@ -98,7 +120,7 @@ def exclusion_certificate(system: PolySystem, result, claim: dict, verdict: str,
     return _document("exclusion", claim, verdict, system, method, data, prov)
 
 
-def paving_certificate(system: PolySystem, result: SolveResult, claim: dict, verdict: str, prov: dict) -> dict:
+def paving_certificate(system: PolySystem, result: SolveResult, claim: dict | None, verdict: str, prov: dict) -> dict:
     """All roots in the domain: the preorder paving, the certified roots and their enclosures."""
     if not result.complete:
         raise ValueError("only a complete search has a certificate")
@@ -133,7 +155,7 @@ def paving_certificate(system: PolySystem, result: SolveResult, claim: dict, ver
     return _document("paving", claim, verdict, system, method, data, prov)
 
 
-def branch_certificate(result: BranchResult, claim: dict, verdict: str, prov: dict,
+def branch_certificate(result: BranchResult, claim: dict | None, verdict: str, prov: dict,
                        parameter_values: dict | None = None) -> dict:
     """A certified branch over [t0, reached] as chained parametric Krawczyk pieces."""
     pieces = [{"t": [_q(p.t_lo), _q(p.t_hi)], "box": _box(p.box), "point": _point(p.point),
@@ -146,7 +168,7 @@ def branch_certificate(result: BranchResult, claim: dict, verdict: str, prov: di
     return _document("branch", claim, verdict, result.system, method, data, prov)
 
 
-def range_certificate(system: PolySystem, result: RangeResult, box: Box, claim: dict, verdict: str,
+def range_certificate(system: PolySystem, result: RangeResult, box: Box, claim: dict | None, verdict: str,
                       prov: dict) -> dict:
     """max (or min) of the system's first equation over ``box`` lies in [lo, hi]."""
     tree = []
@@ -166,7 +188,7 @@ def range_certificate(system: PolySystem, result: RangeResult, box: Box, claim: 
     return doc
 
 
-def identity_certificate(result: IdentityResult, claim: dict, verdict: str, prov: dict) -> dict:
+def identity_certificate(result: IdentityResult, claim: dict | None, verdict: str, prov: dict) -> dict:
     """An exact identity (``verify.identity``): only one that holds exactly has a certificate."""
     if not result.holds:
         raise ValueError(f"the {result.form} identity does not hold exactly: no certificate")
@@ -178,7 +200,7 @@ def identity_certificate(result: IdentityResult, claim: dict, verdict: str, prov
     return _document("identity", claim, verdict, problem, method, copy.deepcopy(result.data), prov)
 
 
-def rank_certificate(result: RankResult, claim: dict, verdict: str, prov: dict) -> dict:
+def rank_certificate(result: RankResult, claim: dict | None, verdict: str, prov: dict) -> dict:
     """rank(matrix) = r exactly: a non-zero r x r minor and n - r independent kernel vectors.
 
     With ``claim["claimed_rank"]`` the verdict must be PROVED iff the claimed rank is the proven one.
@@ -193,7 +215,7 @@ def rank_certificate(result: RankResult, claim: dict, verdict: str, prov: dict) 
     return _document("rank", claim, verdict, dict(_NO_PROBLEM), method, data, prov)
 
 
-def connectivity_certificate(result: ConnectivityResult, claim: dict, verdict: str, prov: dict) -> dict:
+def connectivity_certificate(result: ConnectivityResult, claim: dict | None, verdict: str, prov: dict) -> dict:
     """A ``separation`` (outer paving) or ``merge`` (inner chain) certificate of ``verify.connectivity``."""
     common = {"prec": check_prec(result.prec), "domain": _box(result.domain), "parameters": _box(result.parameters),
               "seeds": [_point(s) for s in result.seeds]}
@@ -208,7 +230,7 @@ def connectivity_certificate(result: ConnectivityResult, claim: dict, verdict: s
     raise ValueError(f"an {result.outcome} connectivity search has no certificate ({result.reason})")
 
 
-def composite_certificate(parts: Sequence[dict], claim: dict, verdict: str, prov: dict) -> dict:
+def composite_certificate(parts: Sequence[dict], claim: dict | None, verdict: str, prov: dict) -> dict:
     """The conjunction of sealed certificates (see ``verify.composite.combine``, which checks them)."""
     for k, part in enumerate(parts):
         if not isinstance(part, dict) or part.get("sha256") != seal_digest(part):

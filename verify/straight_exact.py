@@ -212,7 +212,7 @@ def certificate(result: ExactResult, branch: BranchResult, tracer: PointPoly, li
     if result.status != "proved":
         raise ValueError("only a proved result has a tower-norm certificate")
     system = branch.system
-    branch_data = branch_certificate(branch, {"statement": ""}, "PROVED", prov)["data"]
+    branch_data = branch_certificate(branch, None, "PROVED", prov)["data"]
     assign = {var: [point, "xy"[coord]] for var, (point, coord) in result.assign.items()}
     X, Y, W = (poly_text(p, system.names) for p in tracer.homogeneous)
     data = {"prec": PIN_PREC, "branch": branch_data, "steps": [s.to_json() for s in result.steps],

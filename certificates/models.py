@@ -1,0 +1,371 @@
+"""The checker's own rebuild of a design's polynomial model from a certificate's ``design`` object.
+
+A certificate about a design (a planar linkage, a planar parallel robot) embeds the design's data
+exactly. The checker does not take the producer's word that ``problem.equations`` model that design: it
+builds the model again here, from the data alone, and ``same_system`` requires the two systems to be
+equal equation by equation — each up to a non-zero rational factor, modulo r_m² = m for every radical
+unknown r_m (the system itself holds r_m² - m = 0, and the checker separately requires r_m > 0 on
+every box it relies on, so r_m = +√m there) — as multisets. Two such systems have the same real
+solutions, so what the certificate proves of its system holds for the design.
+
+Models (written independently of verify/, from the formats' specification):
+
+* linkage (``kinecert.linkage/1``): unknowns x_J, y_J for every free joint other than the crank
+  point; the crank point K(τ) = pivot + r ((1 - τ²), 2τ)/(1 + τ²) (τ = tan(θ/2)); points carried as
+  (X, Y, k) meaning (X, Y)/(1 + τ²)^k; attached E = U + u (V - U) + v rot90(V - U); one equation
+  |P - Q|² (1 + τ²)^(2k) - L² (1 + τ²)^(2k) per bar (given by its squared length L²) not between two
+  ground points and not the crank bar; a x + b y + c (1 + τ²)^k per slide; E - K (two equations) for an attached crank point.
+  Bars between ground points must hold exactly; the crank bar's length must be the driver's.
+* robot (``kinecert.robot/1``, Bamberger, Shoham & Wolf eq. (1) at zero clearance): with every length
+  divided by the certificate's ``scale`` L, |(x, y) + R(c, s) p_i/L - b_i/L|² - (l_i/L)² = 0
+  (i = 1, 2, 3), R(c, s) = [[c, -s], [s, c]], and c² + s² - 1 = 0.
+Numbers in ``design`` are polynomial texts over the radical unknowns listed in ``design.radicals``.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from fractions import Fraction
+
+__all__ = ["ModelError", "Polys", "same_system", "linkage_model", "robot_model"]
+
+
+class ModelError(Exception):
+    """The design data are malformed or inconsistent (``path`` names the field)."""
+
+    def __init__(self, path: str, message: str):
+        super().__init__(f"{path}: {message}")
+        self.path, self.message = path, message
+
+
+class Polys:
+    """Exact polynomial arithmetic on {exponent tuple: Fraction} over ``n`` names; ``charge(k, path)``
+    counts work (terms multiplied) against the checker's budget."""
+
+    def __init__(self, n: int, charge):
+        self.n, self.charge = n, charge
+
+    def const(self, q) -> dict:
+        q = Fraction(q)
+        return {(0,) * self.n: q} if q else {}
+
+    def var(self, i: int) -> dict:
+        e = [0] * self.n
+        e[i] = 1
+        return {tuple(e): Fraction(1)}
+
+    def add(self, *ps) -> dict:
+        out: dict = {}
+        for p in ps:
+            for e, c in p.items():
+                out[e] = out.get(e, Fraction(0)) + c
+        return {e: c for e, c in out.items() if c}
+
+    def sub(self, a: dict, b: dict) -> dict:
+        return self.add(a, self.scale(b, -1))
+
+    def scale(self, p: dict, q) -> dict:
+        q = Fraction(q)
+        return {e: c * q for e, c in p.items()} if q else {}
+
+    def mul(self, a: dict, b: dict, path: str = "design") -> dict:
+        self.charge(len(a) * len(b), path)
+        out: dict = {}
+        for ea, ca in a.items():
+            for eb, cb in b.items():
+                e = tuple(x + y for x, y in zip(ea, eb))
+                out[e] = out.get(e, Fraction(0)) + ca * cb
+        return {e: c for e, c in out.items() if c}
+
+    def power(self, p: dict, k: int) -> dict:
+        out = self.const(1)
+        for _ in range(k):
+            out = self.mul(out, p)
+        return out
+
+    def reduce(self, p: dict, radicals: dict) -> dict:
+        """Normal form modulo r_i² - m_i (``radicals``: name index -> m)."""
+        out: dict = {}
+        for e, c in p.items():
+            e = list(e)
+            for i, m in radicals.items():
+                if e[i] >= 2:
+                    c = c * Fraction(m) ** (e[i] // 2)
+                    e[i] %= 2
+            key = tuple(e)
+            out[key] = out.get(key, Fraction(0)) + c
+        return {e: c for e, c in out.items() if c}
+
+
+def _normalised(p: dict) -> tuple:
+    """The polynomial divided by its leading coefficient, as a hashable sorted tuple."""
+    if not p:
+        return ()
+    lead = p[max(p)]
+    return tuple(sorted((e, c / lead) for e, c in p.items()))
+
+
+def same_system(polys: Polys, certificate: list, rebuilt: list, radicals: dict) -> str | None:
+    """None if the two lists of equations agree (see the module docstring); else a message."""
+    if len(certificate) != len(rebuilt):
+        return (f"problem.equations has {len(certificate)} equation(s), the design's model has "
+                f"{len(rebuilt)}")
+    ours = Counter(_normalised(polys.reduce(p, radicals)) for p in rebuilt)
+    theirs = Counter(_normalised(polys.reduce(p, radicals)) for p in certificate)
+    if ours != theirs:
+        missing = sum((ours - theirs).values())
+        return (f"problem.equations is not the design's model: {missing} equation(s) of the model "
+                "(rebuilt by the checker from the design data) are not in the certificate's system")
+    return None
+
+
+# ---------------------------------------------------------------- reading the design object
+
+def _obj(value, path: str, required, optional=()) -> dict:
+    if not isinstance(value, dict):
+        raise ModelError(path, f"expected an object, got {type(value).__name__}")
+    missing = [k for k in required if k not in value]
+    extra = [k for k in value if k not in required and k not in optional]
+    if missing:
+        raise ModelError(path, f"missing field(s) {', '.join(missing)}")
+    if extra:
+        raise ModelError(path, f"unknown field(s) {', '.join(str(k)[:40] for k in extra)}")
+    return value
+
+
+def _list(value, path: str, length: int | None = None) -> list:
+    if not isinstance(value, list) or (length is not None and len(value) != length):
+        raise ModelError(path, f"expected a list{'' if length is None else f' of {length}'}")
+    return value
+
+
+def _name(value, path: str) -> str:
+    if not isinstance(value, str) or not value or len(value) > 64 or not (value[0].isascii() and value[0].isalpha()) \
+            or not all(ch.isascii() and (ch.isalnum() or ch == "_") for ch in value):
+        raise ModelError(path, f"not a point name: {str(value)[:40]!r}")
+    return value
+
+
+class _Reader:
+    """Numbers of a design object: polynomial texts over the radical unknowns only."""
+
+    def __init__(self, design: dict, names: list, variables: list, number, polys: Polys):
+        self.names, self.polys, self._number = names, polys, number
+        raw = design.get("radicals", {})
+        if not isinstance(raw, dict):
+            raise ModelError("design.radicals", "expected an object {name: radicand}")
+        self.radicals = {}   # name index -> m
+        for name, m in raw.items():
+            if name not in variables:
+                raise ModelError(f"design.radicals.{name[:40]}", "not one of problem.variables")
+            if isinstance(m, bool) or not isinstance(m, int) or m < 2:
+                raise ModelError(f"design.radicals.{name[:40]}", "a radicand is an integer >= 2")
+            self.radicals[names.index(name)] = m
+
+    def number(self, value, path: str) -> dict:
+        p = self._number(value, path)
+        for e in p:
+            if any(k and i not in self.radicals for i, k in enumerate(e)):
+                raise ModelError(path, "a design number may use the radical unknowns of design.radicals only")
+        return p
+
+    def pair(self, value, path: str) -> tuple:
+        a, b = _list(value, path, 2)
+        return self.number(a, f"{path}[0]"), self.number(b, f"{path}[1]")
+
+    def radical_equations(self) -> list:
+        P = self.polys
+        return [P.sub(P.power(P.var(i), 2), P.const(m)) for i, m in self.radicals.items()]
+
+
+# ---------------------------------------------------------------- linkages
+
+class LinkageModel:
+    """The rebuilt linkage: ``equations``, ``points`` {name: (X, Y, k)}, ``radicals`` {index: m},
+    ``unknowns`` (free joints other than the crank point), the driver and its range."""
+
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
+
+
+def linkage_model(design: dict, names: list, variables: list, parameters: list, number, charge) -> LinkageModel:
+    """Rebuild a ``kinecert.linkage/1`` model (see the module docstring); ModelError if malformed."""
+    d = _obj(design, "design", ("format", "name", "radicals", "fixed", "free", "bars", "attached", "slides",
+                                "driver"))
+    if parameters != ["tau"]:
+        raise ModelError("problem.parameters", "a linkage's system has the one parameter tau")
+    P = Polys(len(names), charge)
+    rd = _Reader(d, names, variables, number, P)
+    tau = P.var(names.index("tau"))
+    w = P.add(P.const(1), P.mul(tau, tau))
+    points: dict = {}
+    ground: set = set()
+    fixed = d["fixed"]
+    if not isinstance(fixed, dict):
+        raise ModelError("design.fixed", "expected an object {joint: [x, y]}")
+    for j, xy in fixed.items():
+        _name(j, f"design.fixed.{j[:40]}")
+        x, y = rd.pair(xy, f"design.fixed.{j}")
+        points[j] = (x, y, 0)
+        ground.add(j)
+    free = [_name(j, f"design.free[{i}]") for i, j in enumerate(_list(d["free"], "design.free"))]
+    if len(set(free)) != len(free) or set(free) & set(points):
+        raise ModelError("design.free", "a joint is listed twice")
+    drv = _obj(d["driver"], "design.driver", ("pivot", "point", "length", "range", "unit"))
+    pivot, point = _name(drv["pivot"], "design.driver.pivot"), _name(drv["point"], "design.driver.point")
+    if pivot not in fixed:
+        raise ModelError("design.driver.pivot", f"{pivot!r} is not a fixed joint")
+    r = rd.number(drv["length"], "design.driver.length")
+    unit = drv["unit"]
+    if unit not in ("rad", "deg"):
+        raise ModelError("design.driver.unit", "expected 'rad' or 'deg'")
+    drange = _list(drv["range"], "design.driver.range", 2)
+    unknowns = [j for j in free if j != point]
+    expected = {f"{c}_{j}" for j in unknowns for c in ("x", "y")} | {names[i] for i in rd.radicals}
+    if set(variables) != expected or len(variables) != len(expected):
+        raise ModelError("problem.variables", "are not the design's unknowns (x_J, y_J of the free joints "
+                                              "other than the crank point, and the radical unknowns)")
+    for j in unknowns:
+        points[j] = (P.var(names.index(f"x_{j}")), P.var(names.index(f"y_{j}")), 0)
+    px, py, _ = points[pivot]
+    crank = (P.add(P.mul(px, w), P.mul(r, P.sub(P.const(1), P.mul(tau, tau)))),
+             P.add(P.mul(py, w), P.mul(r, P.scale(tau, 2))), 1)
+    if point in free:
+        points[point] = crank
+    elif point in fixed:
+        raise ModelError("design.driver.point", "the crank point cannot be a fixed joint")
+
+    def lift(pt, k):
+        s = P.power(w, k - pt[2])
+        return P.mul(pt[0], s), P.mul(pt[1], s)
+
+    for i, entry in enumerate(_list(d["attached"], "design.attached")):
+        path = f"design.attached[{i}]"
+        e, u_name, v_name, u, v = _list(entry, path, 5)
+        e = _name(e, f"{path}[0]")
+        if e in points:
+            raise ModelError(f"{path}[0]", f"{e!r} is defined twice")
+        for k, q in ((1, u_name), (2, v_name)):
+            if q not in points:
+                raise ModelError(f"{path}[{k}]", f"{str(q)[:40]!r} is not a point defined before")
+        U, V = points[u_name], points[v_name]
+        k = max(U[2], V[2])
+        (ux, uy), (vx, vy) = lift(U, k), lift(V, k)
+        u, v = rd.number(u, f"{path}[3]"), rd.number(v, f"{path}[4]")
+        dx, dy = P.sub(vx, ux), P.sub(vy, uy)
+        points[e] = (P.add(ux, P.mul(u, dx), P.scale(P.mul(v, dy), -1)), P.add(uy, P.mul(u, dy), P.mul(v, dx)), k)
+        if u_name in ground and v_name in ground:
+            ground.add(e)
+    if point not in points:
+        raise ModelError("design.driver.point", f"{point!r} is not a point of the design")
+
+    def reduced_zero(p) -> bool:
+        return not P.reduce(p, rd.radicals)
+
+    equations, crank_bar = [], False
+    seen = set()
+    for i, entry in enumerate(_list(d["bars"], "design.bars")):
+        path = f"design.bars[{i}]"
+        a, b, length = _list(entry, path, 3)
+        for k, q in ((0, a), (1, b)):
+            if q not in points:
+                raise ModelError(f"{path}[{k}]", f"{str(q)[:40]!r} is not a point of the design")
+        if a == b or frozenset((a, b)) in seen:
+            raise ModelError(path, "a bar joins two different points, once")
+        seen.add(frozenset((a, b)))
+        L2 = rd.number(length, f"{path}[2]")   # the squared length
+        if {a, b} == {pivot, point}:
+            crank_bar = True
+            if not reduced_zero(P.sub(L2, P.mul(r, r))):
+                raise ModelError(path, "the crank bar's length is not design.driver.length")
+            continue
+        A, B = points[a], points[b]
+        k = max(A[2], B[2])
+        (ax, ay), (bx, by) = lift(A, k), lift(B, k)
+        dx, dy = P.sub(ax, bx), P.sub(ay, by)
+        eq = P.sub(P.add(P.mul(dx, dx), P.mul(dy, dy)), P.mul(L2, P.power(w, 2 * k)))
+        if a in ground and b in ground:
+            if not reduced_zero(eq):
+                raise ModelError(path, "a bar between two ground points does not have the length of their distance")
+            continue
+        equations.append(eq)
+    if not crank_bar:
+        raise ModelError("design.bars", "the crank bar (design.driver.pivot - design.driver.point) is not listed")
+    for i, entry in enumerate(_list(d["slides"], "design.slides")):
+        path = f"design.slides[{i}]"
+        q, a, b, c = _list(entry, path, 4)
+        if q not in points:
+            raise ModelError(f"{path}[0]", f"{str(q)[:40]!r} is not a point of the design")
+        a, b, c = (rd.number(v, f"{path}[{k}]") for k, v in ((1, a), (2, b), (3, c)))
+        if not P.reduce(a, rd.radicals) and not P.reduce(b, rd.radicals):
+            raise ModelError(path, "a and b cannot both be 0")
+        X, Y, k = points[q]
+        eq = P.add(P.mul(a, X), P.mul(b, Y), P.mul(c, P.power(w, k)))
+        if q in ground:
+            if not reduced_zero(eq):
+                raise ModelError(path, "a ground point is not on its slide")
+            continue
+        equations.append(eq)
+    if point not in free:   # an attached crank point: E = K
+        E = points[point]
+        k = max(E[2], 1)
+        (ex, ey), (kx, ky) = lift(E, k), lift(crank, k)
+        equations += [P.sub(ex, kx), P.sub(ey, ky)]
+    equations += rd.radical_equations()
+    return LinkageModel(equations=equations, points=points, radicals=rd.radicals, unknowns=unknowns,
+                        pivot=pivot, point=point, range=drange, unit=unit, name=d["name"], polys=P,
+                        w=w)
+
+
+# ---------------------------------------------------------------- robots
+
+class RobotModel:
+    """The rebuilt robot: ``equations`` (scaled), ``radicals`` {index: m}, workspace and scale."""
+
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
+
+
+def robot_model(design: dict, names: list, variables: list, number, rational, charge) -> RobotModel:
+    """Rebuild a ``kinecert.robot/1`` forward-kinematics model (see the module docstring)."""
+    d = _obj(design, "design", ("format", "name", "architecture", "radicals", "platform", "legs", "workspace",
+                                "unit", "scale"))
+    if d["architecture"] not in ("3-RPR", "3-PRR"):
+        raise ModelError("design.architecture", "expected '3-RPR' or '3-PRR'")
+    if d["unit"] != "rad":
+        raise ModelError("design.unit", "expected 'rad'")
+    P = Polys(len(names), charge)
+    rd = _Reader(d, names, variables, number, P)
+    if variables[:4] != ["x", "y", "c", "s"] or set(variables[4:]) != {names[i] for i in rd.radicals}:
+        raise ModelError("problem.variables", "expected x, y, c, s, then the radical unknowns of design.radicals")
+    scale = rational(d["scale"], "design.scale")
+    if scale <= 0:
+        raise ModelError("design.scale", "the scale is a positive rational")
+    x, y, c, s = (P.var(i) for i in range(4))
+    inv = Fraction(1) / scale
+    platform = [rd.pair(p, f"design.platform[{i}]") for i, p in enumerate(_list(d["platform"], "design.platform", 3))]
+    legs = _list(d["legs"], "design.legs", 3)
+    equations = []
+    for i, ((qx, qy), leg) in enumerate(zip(platform, legs)):
+        leg = _obj(leg, f"design.legs[{i}]", ("base", "length"))
+        bx, by = rd.pair(leg["base"], f"design.legs[{i}].base")
+        l = P.scale(rd.number(leg["length"], f"design.legs[{i}].length"), inv)
+        qx, qy, bx, by = (P.scale(v, inv) for v in (qx, qy, bx, by))
+        ex = P.sub(P.add(x, P.mul(c, qx), P.scale(P.mul(s, qy), -1)), bx)
+        ey = P.sub(P.add(y, P.mul(s, qx), P.mul(c, qy)), by)
+        equations.append(P.sub(P.add(P.mul(ex, ex), P.mul(ey, ey)), P.mul(l, l)))
+    equations.append(P.sub(P.add(P.mul(c, c), P.mul(s, s)), P.const(1)))
+    equations += rd.radical_equations()
+    ws = _obj(d["workspace"], "design.workspace", ("x", "y", "theta"))
+    xr = [rational(v, f"design.workspace.x[{k}]") for k, v in enumerate(_list(ws["x"], "design.workspace.x", 2))]
+    yr = [rational(v, f"design.workspace.y[{k}]") for k, v in enumerate(_list(ws["y"], "design.workspace.y", 2))]
+    if not (xr[0] < xr[1] and yr[0] < yr[1]):
+        raise ModelError("design.workspace", "x and y ranges must be increasing")
+    theta = ws["theta"]
+    if theta != "all":
+        theta = [rational(v, f"design.workspace.theta[{k}]")
+                 for k, v in enumerate(_list(theta, "design.workspace.theta", 2))]
+        if not theta[0] < theta[1]:
+            raise ModelError("design.workspace.theta", "the θ range must be increasing")
+    return RobotModel(equations=equations, radicals=rd.radicals, polys=P, scale=scale, name=d["name"],
+                      x=(xr[0] * inv, xr[1] * inv), y=(yr[0] * inv, yr[1] * inv), theta=theta)
