@@ -9,6 +9,11 @@ same system. With θ written as (c, s) on c² + s² = 1, forward kinematics is t
 exact when every coordinate and every l_i² lies in Q(√m_1, ..., √m_k): each square root √m that
 occurs becomes one more unknown r_m with r_m² - m = 0 on a box excluding -√m, so the system keeps
 rational coefficients and a count of its roots is a count of poses.
+
+The system is solved at the robot's own size: every coordinate, length and the workspace x, y bounds
+are divided by a power of two L near the size (exact), so x, y are pose/L and the search (whose widths
+and budgets are absolute) is the same at every unit. c and s always range over the whole circle; a θ
+range only selects which roots count, by placing each root's (c, s) enclosure on the arc (mod 2π).
 """
 
 from __future__ import annotations
@@ -17,6 +22,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from flint import arb, fmpq, fmpq_mpoly
+from kinecert.certificates.canonical import polynomial_text, rational_text
 
 from .box import Box
 from .designfile import (
@@ -29,6 +35,7 @@ from .designfile import (
 from .errors import DesignError
 from .numbers import Surd
 from .polynomial import PolySystem
+from .precision import MAX_PREC, workprec
 from .radicals import lift as lift_surd
 from .radicals import radical_equation, radical_interval, radical_name, radicands
 
@@ -55,11 +62,14 @@ class Robot:
     y_range: tuple[Fraction, Fraction]
     theta: tuple[Fraction, Fraction] | None  # None: all angles
 
+    def lengths(self) -> list[Surd]:
+        """Every platform and base coordinate and every leg length (the numbers that carry a unit)."""
+        return ([v for p in self.platform for v in p] + [v for leg in self.legs for v in leg.base]
+                + [leg.length for leg in self.legs])
+
     def size(self) -> float:
-        """A length scale of the robot (largest coordinate or length), for tolerances."""
-        values = [abs(float(v)) for p in self.platform for v in p]
-        values += [abs(float(v)) for leg in self.legs for v in leg.base] + [float(l.length) for l in self.legs]
-        return max(values + [1.0])
+        """A length scale of the robot: its largest |coordinate| or length (> 0: lengths are positive)."""
+        return max(abs(float(v)) for v in self.lengths())
 
 
 @dataclass(frozen=True)
@@ -70,6 +80,7 @@ class ForwardKinematics:
     domain: Box
     radicals: dict[str, int]
     theta: tuple[Fraction, Fraction] | None
+    scale: Fraction = Fraction(1)  # the unknowns x, y are pose / scale
 
 
 def _point(value, where: str) -> tuple[Surd, Surd]:
@@ -113,7 +124,7 @@ def parse_robot(doc: dict, path: str):
         theta = None
     else:
         theta = increasing_interval(theta_raw, "workspace.theta")
-        if theta[1] - theta[0] >= Fraction(6283185307, 10 ** 9):
+        if not _shorter_than_two_pi(theta[1] - theta[0]):
             raise DesignError("a theta range must be shorter than 2π (use \"all\")", field="workspace.theta")
     claims = parse_claims(top, {
         "forward-kinematics": ("count",),
@@ -128,12 +139,48 @@ def parse_robot(doc: dict, path: str):
     return name, robot, claims
 
 
+def _shorter_than_two_pi(width: Fraction) -> bool:
+    """width < 2π, decided exactly (2π is irrational: Arb decides at a finite precision, refused beyond
+    MAX_PREC bits as too close to 2π)."""
+    prec = 64
+    while prec <= MAX_PREC:
+        with workprec(prec):
+            gap = arb(fmpq(width.numerator, width.denominator)) - 2 * arb.pi()
+            if gap < 0 or gap > 0:
+                return bool(gap < 0)
+        prec *= 2
+    raise DesignError(f"the width of the theta range is within 2^-{MAX_PREC} of 2π: refused",
+                      field="workspace.theta")
+
+
 # the polynomial system -----------------------------------------------------------------------
-def forward_kinematics(robot: Robot) -> ForwardKinematics:
-    """The exact FK system of the robot in unknowns (x, y, c, s, r_m...) and its search domain."""
-    coords = [v for p in robot.platform for v in p] + [v for leg in robot.legs for v in leg.base]
-    squares = [leg.length * leg.length for leg in robot.legs]
-    rads = radicands(coords + squares)
+def normalising_scale(robot: Robot) -> Fraction:
+    """L = 2^k just above the robot's size: coordinates and lengths divided by L lie in (-1, 1), the
+    largest at least 1/2 (up to Arb's rounding). A 2^j-scaled robot gets 2^j L: the same system."""
+    exponent = None
+    for v in robot.lengths():
+        if v.is_zero():
+            continue
+        upper = abs(v.to_arb(64)).upper().mid()
+        man, exp = upper.man_exp()
+        e = int(exp) + int(man).bit_length()  # 2^(e-1) <= upper < 2^e
+        exponent = e if exponent is None else max(exponent, e)
+    return Fraction(2) ** exponent
+
+
+def forward_kinematics(robot: Robot, scale: Fraction | int = 1) -> ForwardKinematics:
+    """The exact FK system in unknowns (x, y, c, s, r_m...) of the robot divided by ``scale``.
+
+    Every coordinate and length is divided by L = ``scale`` (exact), so x, y are pose/L; c, s range
+    over [-9/8, 9/8] (the whole circle, also for a θ range: see :func:`arc_placement`), x, y over the
+    workspace / L, each r_m over radical_interval(m). The radicals are those of the coordinates and
+    lengths (an r_m of a length whose square is rational only has its own equation r_m² - m).
+    """
+    scale = Fraction(scale)
+    if scale <= 0:
+        raise ValueError(f"the scale must be positive, got {scale}")
+    inv = Fraction(1) / scale
+    rads = radicands(robot.lengths())
     rad_names = [radical_name(m) for m in rads]
     variables = ["x", "y", "c", "s"] + rad_names
     ctx = PolySystem.make_context(variables)
@@ -142,52 +189,93 @@ def forward_kinematics(robot: Robot) -> ForwardKinematics:
     root_of = {m: gens[4 + k] for k, m in enumerate(rads)}
 
     def lift(v: Surd) -> fmpq_mpoly:
-        return lift_surd(v, ctx, root_of)
+        return lift_surd(v * inv, ctx, root_of)
 
     equations = []
     for (px, py), leg in zip(robot.platform, robot.legs):
         bx, by = leg.base
         ex = x + c * lift(px) - s * lift(py) - lift(bx)
         ey = y + s * lift(px) + c * lift(py) - lift(by)
-        equations.append(ex * ex + ey * ey - lift(leg.length * leg.length))
+        equations.append(ex * ex + ey * ey - lift_surd(leg.length * leg.length * inv * inv, ctx, root_of))
+    equations = [_reduce_radicals(eq, rads) for eq in equations]
     equations.append(c * c + s * s - 1)
     for m in rads:
         equations.append(radical_equation(m, root_of[m]))
     system = PolySystem.from_polys(equations, variables)
-    intervals = [robot.x_range, robot.y_range]
-    intervals += list(_theta_box(robot.theta))
-    for m in rads:
-        intervals.append(radical_interval(m))
+    b = THETA_ALL_BOUND
+    intervals = [(robot.x_range[0] * inv, robot.x_range[1] * inv), (robot.y_range[0] * inv, robot.y_range[1] * inv),
+                 (-b, b), (-b, b)]
+    intervals += [radical_interval(m) for m in rads]
     domain = Box.from_intervals(intervals)
-    return ForwardKinematics(system, domain, dict(zip(rad_names, rads)), robot.theta)
+    return ForwardKinematics(system, domain, dict(zip(rad_names, rads)), robot.theta, scale)
 
 
-def _theta_box(theta):
-    """Rational boxes for c and s: all angles, or an outer box of the arc θ in [a, b] (Arb-rigorous)."""
+def _reduce_radicals(poly: fmpq_mpoly, rads: list[int]) -> fmpq_mpoly:
+    """``poly`` modulo r_m² = m (every r_m of degree <= 1): the same function where r_m = √m, tighter in Arb."""
+    if not rads:
+        return poly
+    reduced: dict[tuple[int, ...], fmpq] = {}
+    for exps, coeff in poly.terms():
+        exps = [int(e) for e in exps]
+        for k, m in enumerate(rads):
+            e = exps[4 + k]
+            coeff *= fmpq(m) ** (e // 2)
+            exps[4 + k] = e % 2
+        key = tuple(exps)
+        reduced[key] = reduced.get(key, fmpq(0)) + coeff
+    return poly.context().from_dict({e: q for e, q in reduced.items() if q != 0})
+
+
+def arc_placement(theta: tuple[Fraction, Fraction] | None, c: arb, s: arb) -> tuple[int, arb | None]:
+    """Where the angle of a point (c, s) on the unit circle, given by enclosures, lies (2π-periodically).
+
+    (1, θ) when it lies certainly on the arc [a, b] mod 2π (all angles when ``theta`` is None), with
+    θ an enclosure of its representative in [a, b] (in (-π, π] for all angles; up to θ's radius at the
+    ends); (-1, None) when it lies
+    certainly off the arc; (0, None) when the enclosures cannot decide. With m = (a+b)/2, h = (b-a)/2
+    < π and φ = θ - m in (-π, π], the point is on the arc iff cos φ = c cos m + s sin m >= cos h.
+    Rigorous at the current Arb precision.
+    """
     if theta is None:
-        b = THETA_ALL_BOUND
-        return (-b, b), (-b, b)
-    a, b = theta
-    from .precision import workprec
+        if c < 0 and not (s > 0 or s < 0):  # near θ = π: atan2's branch cut; rotate by π
+            return 1, arb.pi() + arb.atan2(-s, -c)
+        return 1, arb.atan2(s, c)
+    a, b = (arb(fmpq(t.numerator, t.denominator)) for t in theta)
+    mid, half = (a + b) / 2, (b - a) / 2
+    cos_phi = c * mid.cos() + s * mid.sin()
+    if cos_phi > half.cos():
+        sin_phi = s * mid.cos() - c * mid.sin()
+        return 1, mid + arb.atan2(sin_phi, cos_phi)  # |φ| < h < π: away from the branch cut
+    if cos_phi < half.cos():
+        return -1, None
+    return 0, None
 
-    with workprec(64):
-        lo_t, hi_t = arb(fmpq(a.numerator, a.denominator)), arb(fmpq(b.numerator, b.denominator))
-        cos_vals = [lo_t.cos(), hi_t.cos()]
-        sin_vals = [lo_t.sin(), hi_t.sin()]
-        pi = arb.pi()
-        c_lo = min(float(v.lower()) for v in cos_vals)
-        c_hi = max(float(v.upper()) for v in cos_vals)
-        s_lo = min(float(v.lower()) for v in sin_vals)
-        s_hi = max(float(v.upper()) for v in sin_vals)
-        # interior extrema of cos at multiples of π, of sin at π/2 + multiples of π (possibly inside)
-        for k in range(-4, 5):
-            for centre, which in ((k * pi, "c"), (pi / 2 + k * pi, "s")):
-                if not (centre < lo_t or centre > hi_t):  # possibly inside [a, b]
-                    if which == "c":
-                        c_lo, c_hi = min(c_lo, -1.0), max(c_hi, 1.0)
-                    else:
-                        s_lo, s_hi = min(s_lo, -1.0), max(s_hi, 1.0)
-    pad = 2.0 ** -20
-    clamp = lambda v: max(min(v, 1.0 + pad), -1.0 - pad)  # noqa: E731
-    return ((Fraction(clamp(c_lo - pad)), Fraction(clamp(c_hi + pad))),
-            (Fraction(clamp(s_lo - pad)), Fraction(clamp(s_hi + pad))))
+
+# the certificate's model data ---------------------------------------------------------------
+def _surd_text(value: Surd, rads: list[int]) -> str:
+    """Exact polynomial text of a number of Q(√m...) over the radical names (a rational: "p/q")."""
+    terms = []
+    for m, q in value.terms.items():
+        terms.append((tuple(int(m == r) for r in rads), q))
+    return polynomial_text(terms, [radical_name(m) for m in rads])
+
+
+def certificate_design(robot: Robot, scale: Fraction | int) -> dict:
+    """The certificate's ``design`` block (format kinecert.robot/1): the robot's exact model data.
+
+    The checker rebuilds the system of :func:`forward_kinematics` (robot, scale) from it: platform and
+    base coordinates and lengths as texts over ``radicals``, the workspace, θ range and scale L.
+    """
+    rads = radicands(robot.lengths())
+    text = lambda v: _surd_text(v, rads)  # noqa: E731
+    theta = "all" if robot.theta is None else [rational_text(t) for t in robot.theta]
+    return {
+        "format": "kinecert.robot/1", "name": robot.name, "architecture": robot.architecture,
+        "radicals": {radical_name(m): m for m in rads},
+        "platform": [[text(px), text(py)] for px, py in robot.platform],
+        "legs": [{"base": [text(leg.base[0]), text(leg.base[1])], "length": text(leg.length)} for leg in robot.legs],
+        "workspace": {"x": [rational_text(v) for v in robot.x_range], "y": [rational_text(v) for v in robot.y_range],
+                      "theta": theta},
+        "unit": "rad",
+        "scale": rational_text(Fraction(scale)),
+    }

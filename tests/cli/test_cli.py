@@ -205,7 +205,7 @@ def test_plot_and_search_refuse_bad_input_with_exit_2(tmp_path):
 @pytest.mark.parametrize("theta, count", [('["-1", "1/2"]', 2), ('["-1/2", "1/2"]', 1), ('["1/10", "1"]', 0)])
 def test_theta_range_counts_the_poses_inside_it(tmp_path, theta, count):
     """The two poses have θ = 0 and θ ≈ -0.8068: a θ range keeps those inside it, and the
-    certificate (a paving of the arc's (c, s) box) still passes the checker."""
+    certificate (a paving of the whole circle; the checker places the roots on the arc) passes."""
     text = EXAMPLE.read_text().replace('theta = "all"', f"theta = {theta}").replace("count = 2", f"count = {count}")
     (tmp_path / "arc.toml").write_text(text)
     proc = run("check", "arc.toml", "--json", cwd=tmp_path)
@@ -214,4 +214,4 @@ def test_theta_range_counts_the_poses_inside_it(tmp_path, theta, count):
     assert claim["verdict"] == "PROVED" and claim["figures"]["count"] == count
     recheck = run("recheck", claim["certificate"], "--json", cwd=tmp_path)
     assert recheck.returncode == 0, recheck.stdout
-    assert json.loads(recheck.stdout)["unverified_assumptions"][-1].startswith("the roots counted lie in the θ range")
+    assert not any("θ" in text for text in json.loads(recheck.stdout)["unverified_assumptions"])
