@@ -199,10 +199,12 @@ def rational_text(q) -> str:
     return f"{sign}{num}/{_int_to_digits(f.denominator)}"
 
 
-def parse_rational(text: str, max_digits: int | None = None) -> Fraction:
+def parse_rational(text: str, max_digits: int | None = None, canonical: bool = False) -> Fraction:
     """Exact value of ``-?[0-9]+(/[0-9]+)?`` (denominator > 0); ValueError for anything else.
 
-    With ``max_digits``, a numerator or denominator longer than that raises TooLarge.
+    With ``max_digits``, a numerator or denominator longer than that raises TooLarge. With ``canonical``,
+    only the text ``rational_text`` writes is accepted (lowest terms, "0" unsigned, no leading zeros,
+    no "/1"): one number, one spelling.
     """
     if not isinstance(text, str):
         raise ValueError(f"a rational must be a string 'p' or 'p/q', got {text!r}")
@@ -219,7 +221,13 @@ def parse_rational(text: str, max_digits: int | None = None) -> Fraction:
     q = _digits_to_int(den) if den is not None else 1
     if q == 0:
         raise ValueError(f"zero denominator in {text!r}")
-    return Fraction(-p if sign else p, q)
+    value = Fraction(-p if sign else p, q)
+    if canonical and (value.denominator != q or (p == 0 and sign) or (num != "0" and num[0] == "0")
+                      or (den is not None and (q == 1 or den[0] == "0"))):
+        shown = text if len(text) <= 40 else text[:40] + "..."
+        raise ValueError(f"not a canonical rational (lowest terms, no sign on 0, no leading zeros, no /1): "
+                         f"{shown!r}, written {rational_text(value)!r}")
+    return value
 
 
 # ---------------------------------------------------------------- polynomials

@@ -348,7 +348,7 @@ class _Reader:
         if not isinstance(value, str):
             raise _Invalid(path, f"expected a rational string 'p' or 'p/q', got {_type(value)}")
         try:
-            return canonical.parse_rational(value, self.limits.max_integer_digits)
+            return canonical.parse_rational(value, self.limits.max_integer_digits, canonical=True)
         except canonical.TooLarge as exc:
             raise LimitExceeded(path, exc.limit, exc.value, exc.maximum) from None
         except ValueError as exc:
@@ -1390,9 +1390,15 @@ class _Check:
         line_text = _line_text(a, b, c)
         bounds = f"the maximum distance of the tracer to {line_text} is >= {_bound_text(lo, False)}" + \
             ("" if hi is None else f" and <= {_bound_text(hi, True)}")
-        if setting is None:
-            self.conclude({"kind": "max-distance"}, {"PROVED"},
-                          f"over {t_name} in data.range [{_approx(r0)}, {_approx(r1)}] along data.branch, {bounds}")
+        if setting is None:   # a bound on the system's branch; with a tolerance, the verdict follows from it
+            where = f"over {t_name} in data.range [{_approx(r0)}, {_approx(r1)}] along data.branch, {bounds}"
+            if "tolerance" not in self.claim:
+                self.conclude({"kind": "max-distance"}, {"PROVED"}, where)
+                return
+            tol = self.read.rational(self.claim["tolerance"], "claim.tolerance")
+            verdicts = {"PROVED"} if hi is not None and hi <= tol else {"REFUTED"} if lo > tol else set()
+            self.conclude({"kind": "max-distance", "tolerance": self.claim["tolerance"]}, verdicts,
+                          f"{where}: the claim 'within {_show(tol)}' is {' '.join(verdicts) or 'not decided'}")
             return
         claim, tol = setting["claim"], setting["tolerance"]
         tol = Fraction(0) if tol is None else tol
@@ -1902,7 +1908,7 @@ class _Check:
                                     "maybe leaves: separation not shown")
         self.conclude({"kind": "separated"}, {"PROVED"},
                       f"data.seeds lie in S = {{x in data.domain ({_box_text(domain, self.variables)}) : every "
-                      "problem.equations[j] <= 0}} and in different connected components of S" + self._for_params())
+                      "problem.equations[j] <= 0} and in different connected components of S" + self._for_params())
 
     def _kind_merge(self, data) -> None:
         data = _object(data, "data", ("prec", "domain", "parameters", "chain", "seeds"))
@@ -1952,9 +1958,9 @@ class _Check:
                 self.fail(path, reason)
             self.extra_failures += child.extra_failures
             header = _header(part)
-            self.part_assumptions += [f"{path}: {a}" for a in header["unverified_assumptions"] + child.part_assumptions]
+            self.part_assumptions += [f"{path}: {a}" for a in child.assumptions + child.part_assumptions]
+            self.part_assumptions += [f"{path}: (stated by the producer) {a}" for a in header["unverified_assumptions"]]
             established.append(f"[{k}] {child.established}")
-            self.part_assumptions += [f"{path}: {a}" for a in child.assumptions]
         self.conclude({"kind": "all"}, {"PROVED"}, "every part holds: " + "; ".join(established))
 
 

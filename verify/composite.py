@@ -29,7 +29,7 @@ def depth(doc: dict) -> int:
     return 1 + max((depth(p) for p in doc.get("data", {}).get("parts", [])), default=0)
 
 
-def combine(parts: Sequence[dict], claim: dict, prov: dict, verdict: str = "PROVED", *,
+def combine(parts: Sequence[dict], claim: dict | None, prov: dict, verdict: str = "PROVED", *,
             recheck: bool = True) -> dict:
     """One composite certificate (unsealed) whose parts are ``parts`` (sealed on the way in)."""
     from . import proofs

@@ -205,7 +205,7 @@ def rank_certificate(result: RankResult, claim: dict | None, verdict: str, prov:
 
     With ``claim["claimed_rank"]`` the verdict must be PROVED iff the claimed rank is the proven one.
     """
-    if "claimed_rank" in claim and (claim["claimed_rank"] == result.rank) != (verdict == "PROVED"):
+    if claim and "claimed_rank" in claim and (claim["claimed_rank"] == result.rank) != (verdict == "PROVED"):
         raise ValueError(f"verdict {verdict} does not follow: claimed rank {claim['claimed_rank']}, "
                          f"proven {result.rank}")
     data = {"matrix": _matrix(result.matrix), "rank": result.rank,

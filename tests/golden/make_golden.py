@@ -38,9 +38,17 @@ def point(*values) -> list:
     return [r(v) for v in values]
 
 
+# the claim each kind establishes by itself (the checker derives it from the data and requires it)
+CLAIM_KINDS = {"krawczyk": "unique-root", "exclusion": "no-root", "paving": "root-count", "branch": "branch",
+               "range-bound": "range-bound", "identity": "identity", "rank": "rank", "separation": "separated",
+               "merge": "merged", "composite": "all", "branch-max": "max-distance", "tower-norm": "on-line"}
+
+
 def document(kind, statement, problem, method, data, claim_extra=None, verdict="PROVED",
              assumptions=()) -> dict:
-    claim = {"statement": statement}
+    """A certificate document; ``statement`` says in words what it establishes (for the reader of this
+    file: certificates carry no free text in their claim — the checker states the result itself)."""
+    claim = {"kind": CLAIM_KINDS[kind]}
     claim.update(claim_extra or {})
     return {
         "format": "kinecert.certificate/1",
@@ -93,7 +101,6 @@ def krawczyk_circle_line() -> dict:
     """x^2 + y^2 - 1 = 0, x - y = 0 has exactly one root near (1/sqrt 2, 1/sqrt 2).
 
     Y = J(p)^-1 at p = (707/1000, 707/1000) exactly (J = [[2p, 2p], [1, -1]]); box p +- 1/100.
-    Written with verdict REFUTED to exercise that verdict (its statement says what it refutes).
     """
     p = Q(707, 1000)
     det = -2 * p - 2 * p                       # det [[2p, 2p], [1, -1]]
@@ -105,9 +112,7 @@ def krawczyk_circle_line() -> dict:
                                              [((1, 0), 1), ((0, 1), -1)]]),
                     {"name": "krawczyk", "note": "2-D example"},
                     {"prec": 53, "box": box((p - h, p + h), (p - h, p + h)), "point": point(p, p),
-                     "preconditioner": [point(*row) for row in inv], "parameters": []},
-                    verdict="REFUTED",
-                    assumptions=["the claim refuted is stated in claim.statement only"])
+                     "preconditioner": [point(*row) for row in inv], "parameters": []})
 
 
 def exclusion_sqrt2() -> dict:
@@ -270,8 +275,7 @@ def identity_nonzero() -> dict:
     """Refutes 'x^2 + y^2 - 1 - (x - y)(x + y) is identically zero': it is 2y^2 - 1, which is -1 at (0, 0)."""
     return document("identity", "the claim that x^2 + y^2 - 1 = (x - y)(x + y) identically is false",
                     problem(["x", "y"], [], []), {"name": "exact evaluation"},
-                    {"nonzero": ["-", "x^2 + y^2 - 1", ["*", "x - y", "x + y"]], "point": point(0, 0)},
-                    verdict="REFUTED")
+                    {"nonzero": ["-", "x^2 + y^2 - 1", ["*", "x - y", "x + y"]], "point": point(0, 0)})
 
 
 def rank_planar() -> dict:
@@ -283,14 +287,14 @@ def rank_planar() -> dict:
     return document("rank", "the twists of three coplanar parallel revolute joints span a 2-system",
                     problem([], [], []), {"name": "exact rank"},
                     {"matrix": matrix, "rank": 2, "witness": {"rows": [0, 1], "cols": [2, 4]},
-                     "kernel": {"basis": basis, "cols": [0, 1, 3, 5]}}, claim_extra={"claimed_rank": 2})
+                     "kernel": {"basis": basis, "cols": [0, 1, 3, 5]}}, claim_extra={"rank": 2, "claimed_rank": 2})
 
 
 def rank_refuted() -> dict:
     """The same matrix, refuting a claimed rank of 3."""
     doc = rank_planar()
     doc.update(verdict="REFUTED")
-    doc["claim"] = {"statement": "the three joints' twists span a 3-system", "claimed_rank": 3}
+    doc["claim"] = {"kind": "rank", "rank": 2, "claimed_rank": 3}   # the twists do not span a 3-system
     return doc
 
 
@@ -351,7 +355,7 @@ VALID = {
     "paving-alias-centred": paving_alias_centred,
     "krawczyk-sqrt2": krawczyk_sqrt2,
     "krawczyk-parametric": krawczyk_parametric,
-    "krawczyk-circle-line-refuted": krawczyk_circle_line,
+    "krawczyk-circle-line": krawczyk_circle_line,
     "exclusion-sqrt2": exclusion_sqrt2,
     "paving-sqrt2": paving_sqrt2,
     "branch-sqrt-t": branch_sqrt_t,
@@ -520,6 +524,14 @@ INVALID = {
                                     "witness not inside the box"),
     "range-bound-min-too-high": (_edit(range_bound_min, _set(["data", "bound"], point(Q(1, 100), Q(1, 50)))),
                                  "not certainly >="),
+    "claim-free-text": (_edit(exclusion_sqrt2, _set(["claim", "statement"], "x^2 - 2 has no root in [0, 5]")),
+                        "claim.statement: is not a field"),
+    "claim-wrong-kind": (_edit(exclusion_sqrt2, _set(["claim", "kind"], "unique-root")),
+                         "claim.kind: is \"unique-root\", the data establish \"no-root\""),
+    "krawczyk-verdict-swapped": (_edit(krawczyk_sqrt2, _set(["verdict"], "REFUTED")), "REFUTED does not follow"),
+    "rank-claim-wrong-rank": (_edit(rank_planar, _set(["claim", "rank"], 3)), "claim.rank"),
+    "non-canonical-rational": (_edit(exclusion_sqrt2, _set(["data", "box", 0, 1], "2/2")), "canonical"),
+    "negative-zero": (_edit(exclusion_sqrt2, _set(["data", "box", 0, 0], "-0")), "canonical"),
     "unknown-kind": (_edit(exclusion_sqrt2, _set(["kind"], "homotopy")), "unknown kind"),
     "unknown-verdict": (_edit(exclusion_sqrt2, _set(["verdict"], "MAYBE")), "unknown verdict"),
     "unknown-top-level-field": (_edit(exclusion_sqrt2, _set(["comment"], "hi")), "unknown field"),

@@ -61,7 +61,7 @@ def test_seal_hashes_the_document_without_its_sha256_field():
 
 
 def test_write_certificate_is_atomic_canonical_and_deterministic(tmp_path):
-    doc = {"format": "kinecert.certificate/1", "claim": {"statement": "é"}, "n": 3}
+    doc = {"format": "kinecert.certificate/1", "claim": None, "n": 3}
     path = tmp_path / "out.json"
     sealed = write_certificate(doc, path)
     first = path.read_bytes()

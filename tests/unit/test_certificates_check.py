@@ -47,23 +47,23 @@ def test_hand_made_certificates_check(name):
     assert report.kind == doc["kind"] and report.verdict == doc["verdict"]
     assert report.claim == doc["claim"]
     assert report.established
-    assert report.unverified_assumptions == doc["provenance"]["unverified_assumptions"]
+    assert report.unverified_assumptions == [f"(stated by the producer) {a}"
+                                             for a in doc["provenance"]["unverified_assumptions"]]
 
 
 def test_report_names_the_unverified_assumptions_and_serialises():
     report = checked(B.branch_sqrt_t())
     assert report.unverified_assumptions == [
-        "the branch is identified by its first box, which contains the start"]
+        "(stated by the producer) the branch is identified by its first box, which contains the start"]
     as_json = json.dumps(report.as_dict())
     assert '"valid": true' in as_json
 
 
-def test_refuted_verdict_uses_the_same_checks():
+def test_a_verdict_the_data_do_not_support_is_rejected():
     doc = B.krawczyk_circle_line()
-    assert doc["verdict"] == "REFUTED"
-    assert checked(doc).valid
-    doc["data"]["box"][0] = ["0", "1"]
-    rejected_for(doc, "Krawczyk image not strictly inside the box")
+    assert doc["verdict"] == "PROVED" and checked(doc).valid
+    doc["verdict"] = "REFUTED"
+    rejected_for(doc, "verdict: REFUTED does not follow from the data (PROVED does)")
 
 
 # ---------------------------------------------------------------- krawczyk
@@ -299,9 +299,10 @@ def test_tampered_seal_is_rejected_and_named():
 
 
 @pytest.mark.parametrize("field, value, fragment", [
-    ("claim", {"statement": 3}, "claim.statement: expected a string"),
-    ("claim", {"statement": "s", "x": {"a": 1}}, "claim.x: claim values are strings"),
-    ("claim", {}, "claim: missing field(s) statement"),
+    ("claim", {"kind": 3}, "claim.kind: expected a string"),
+    ("claim", {"kind": "no-root", "x": {"a": 1}}, "claim.x: claim values are strings"),
+    ("claim", {}, "claim: missing field(s) kind"),
+    ("claim", {"kind": "no-root", "statement": "x^2 - 2 has no root"}, "claim.statement: is not a field"),
     ("method", {"nom": "k"}, "method: missing field(s) name"),
     ("provenance", {"tool": "t", "inputs": {"a": "xyz"}, "unverified_assumptions": []},
      "provenance.inputs['a']: expected a sha256"),
@@ -450,7 +451,7 @@ def test_the_checker_source_imports_only_stdlib_mpmath_and_canonical():
              if isinstance(node, ast.Call) and isinstance(node.func, ast.Name)}
     assert not calls & {"eval", "exec", "compile", "__import__", "getattr"}
     assert not {"pickle", "marshal", "importlib"} & {m.split(".")[0] for m in imported}
-    assert len(Path(check.__file__).read_text().splitlines()) < 1850   # small: the tower ring lives in tower.py
+    assert len(Path(check.__file__).read_text().splitlines()) < 2300   # the tower ring lives in tower.py
 
 
 def test_round_trip_is_byte_identical(tmp_path):
@@ -478,7 +479,7 @@ def test_messages_survive_very_long_numbers():
     assert "characters" in report.reasons[0]
     doc = B.paving_sqrt2()
     doc["claim"]["count"] = 10**4200
-    rejected_for(doc, "claim.count: claims 1000")
+    rejected_for(doc, "claim.count: is 1000")
     data = canonical_bytes(seal(B.exclusion_sqrt2())).replace(b'"prec":53', b'"prec":' + big.encode())
     report = check_document(parse_certificate(data))
     assert report.unreadable                      # no canonical encoding for such an integer
@@ -587,7 +588,7 @@ def test_total_terms_limit_counts_products_and_jacobians():
 
 def _rank_doc(matrix, rank, rows, cols, basis, kcols):
     doc = B.rank_planar()
-    doc["claim"] = {"statement": "rank"}
+    doc["claim"] = {"kind": "rank", "rank": rank}
     doc["data"] = {"matrix": [[str(v) for v in row] for row in matrix], "rank": rank,
                    "witness": {"rows": rows, "cols": cols},
                    "kernel": {"basis": [[str(v) for v in row] for row in basis], "cols": kcols}}
@@ -612,7 +613,7 @@ def test_rank_claimed_rank_decides_the_verdict():
     assert checked(B.rank_refuted()).valid
     doc = B.rank_refuted()
     doc["claim"]["claimed_rank"] = 2
-    rejected_for(doc, "REFUTED does not follow: claimed rank 2, proven 2")
+    rejected_for(doc, "REFUTED does not follow from the data (PROVED does)")
     doc["claim"]["claimed_rank"] = "2"
     rejected_for(doc, "claim.claimed_rank: expected an integer")
 
@@ -690,8 +691,8 @@ def test_composite_reports_parts_assumptions_and_statements():
     report = checked(doc)
     assert report.valid, report.reasons
     assert report.unverified_assumptions == [
-        "the parts' problems are the design's",
-        "data.parts[0]: the branch is identified by its first box, which contains the start"]
+        "data.parts[0]: (stated by the producer) the branch is identified by its first box, which contains the start",
+        "(stated by the producer) the parts' problems are the design's"]
     assert report.established.startswith("every part holds: [0] for every t in [1, 2]")
 
 

@@ -85,7 +85,7 @@ def test_a_sub_range_claim_is_decided_over_its_own_range():
     whole = _decide(_doc("watt"))[0]
     assert float(r.figures["max_deviation"]["hi"]) < float(whole.figures["max_deviation"]["lo"])
     cert = r.certificate
-    assert cert["claim"]["theta_range"] == ["-1/10", "1/10"]
+    assert cert["claim"]["range"] == ["-1/10", "1/10"]
     _valid(r)
 
 

@@ -97,7 +97,7 @@ def build_certificate(toml_text: str = PEAUCELLIER, reuse: bool = True) -> dict:
     _, linkage, _ = parse_linkage(doc, "peaucellier.toml")
     result = branch(linkage, assemble(linkage))
     assert result.complete
-    base = branch_certificate(result, {"statement": "branch"}, "PROVED", provenance())
+    base = branch_certificate(result, None, "PROVED", provenance())
     names = list(base["problem"]["variables"]) + list(base["problem"]["parameters"])
     P = tracer_position(linkage, "P")
     tracer = [_poly_text(P.x, names), _poly_text(P.y, names), _poly_text(P.denominator, names)]
@@ -138,7 +138,7 @@ def build_certificate(toml_text: str = PEAUCELLIER, reuse: bool = True) -> dict:
             "line": ["1", "0", "-27/8"],
             "pin": {"t": rational_text(t_pin), "piece": k_piece, "level": 0, "identical": identical}}
     doc = {"format": base["format"], "kind": "tower-norm",
-           "claim": {"statement": "the tracer P lies on x = 27/8 along the branch"}, "verdict": "PROVED",
+           "claim": {"kind": "on-line"}, "verdict": "PROVED",
            "problem": base["problem"], "method": {"name": "tower norm"}, "data": data,
            "provenance": base["provenance"]}
     return doc
@@ -166,7 +166,7 @@ def test_the_hand_built_certificate_is_valid(peaucellier):
     assert peaucellier["data"]["pin"]["identical"] == [[-1, -1]]   # P's conjugates are {P, C, C, P}
     report = _check(peaucellier)
     assert report.valid, report.reasons
-    assert "lies on the line 1 x + 0 y + -27/8 = 0" in report.established
+    assert "lies on the line x = 27/8" in report.established
 
 
 def test_a_wrong_line_fails(peaucellier):

@@ -28,7 +28,7 @@ def blobs(eps: str) -> PolySystem:
 
 
 def certificate(result, statement="connectivity"):
-    doc = seal(proofs.connectivity_certificate(result, {"statement": statement}, "PROVED", PROV))
+    doc = seal(proofs.connectivity_certificate(result, None, "PROVED", PROV))
     report = check_document(doc)
     assert report.valid, report.reasons
     return doc, report
@@ -57,7 +57,7 @@ def test_one_blob_merges_at_eps_three_halves():
 def test_an_outer_paving_cannot_show_merging():
     """At eps = 3/2 the set is connected: no separation tree passes, e.g. the trivial one."""
     result = decide_connectivity(blobs("3/2"), DOMAIN, SEEDS)
-    doc = proofs.connectivity_certificate(result, {"statement": "s"}, "PROVED", PROV)
+    doc = proofs.connectivity_certificate(result, None, "PROVED", PROV)
     doc["kind"] = "separation"
     doc["data"] = {k: v for k, v in doc["data"].items() if k != "chain"}
     doc["data"]["tree"] = [["maybe"]]
@@ -72,7 +72,7 @@ def test_parametric_eps_holds_for_the_whole_box(interval, outcome):
     assert result.outcome == outcome
     doc, report = certificate(result)
     assert doc["data"]["parameters"] == [list(interval)]
-    assert "for every parameter value" in report.established
+    assert "for every value of e in data.parameters" in report.established
 
 
 def test_several_inequalities_and_corner_contacts():
@@ -89,7 +89,7 @@ def test_undecided_on_the_critical_value_and_budgets():
     result = decide_connectivity(blobs("1"), DOMAIN, SEEDS, budget=ConnectivityBudget(max_leaves=400))
     assert result.outcome == UNDECIDED and "budget" in result.reason
     with pytest.raises(ValueError, match="no certificate"):
-        proofs.connectivity_certificate(result, {"statement": "s"}, "PROVED", PROV)
+        proofs.connectivity_certificate(result, None, "PROVED", PROV)
     coarse = decide_connectivity(blobs("1"), DOMAIN, SEEDS, budget=ConnectivityBudget(min_width=fmpq(1, 2)))
     assert coarse.outcome == UNDECIDED and "minimum width" in coarse.reason
 

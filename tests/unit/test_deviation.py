@@ -156,7 +156,7 @@ def _mp(q):
 
 
 def _certificate(result, verdict="PROVED", claim=None):
-    return seal(branch_max_certificate(result, claim or {"statement": "max distance to the line"}, verdict,
+    return seal(branch_max_certificate(result, claim or None, verdict,
                                        provenance()))
 
 
@@ -183,7 +183,7 @@ def test_bound_contains_the_reference_maximum_and_is_tight(which, request):
         assert f(_mp(result.witnesses[0].t)) >= _mp(result.lo)   # the witness is a real configuration
     assert result.hi - result.lo <= fmpq(1, 10 ** 9) * result.hi
     assert result.leaves[0].t_lo == br.t0 and result.leaves[-1].t_hi == br.reached
-    doc = _certificate(result, claim={"statement": "within 1/5", "tolerance": "1/5"})
+    doc = _certificate(result, claim={"kind": "max-distance", "tolerance": "1/5"})
     assert errors(doc["data"], SCHEMA["$defs"]["branch-max"]) == []
     report = check_document(doc)
     assert report.valid, report.reasons[:3]
@@ -208,7 +208,7 @@ def test_chebyshev_certificate_mutations_fail(chebyshev):
     assert _invalid(doc, lambda d: d["line"].__setitem__(2, "-3"))     # the line y = 3 is farther
     assert _invalid(doc, lambda d: d["pieces"].pop(len(d["pieces"]) // 2))   # a gap in the cover
     assert _invalid(doc, lambda d: d["pieces"][0]["box"][0].__setitem__(1, d["pieces"][0]["box"][0][0]))
-    claim = {"statement": "within 1/1000", "tolerance": "1/1000"}   # max is about 0.09: PROVED does not follow
+    claim = {"kind": "max-distance", "tolerance": "1/1000"}   # max is about 0.09: PROVED does not follow
     bad = _certificate(result, "PROVED", claim=None)
     bad["claim"] = claim
     del bad["sha256"]
@@ -219,7 +219,7 @@ def test_stop_above_stops_at_a_refutation(watt):
     linkage, br, P = watt
     result = max_deviation(linkage.model.system, TAU, br, P, (1, 0, -2), stop_above=fmpq(1, 10 ** 6))
     assert result.lo > fmpq(1, 10 ** 6)
-    doc = _certificate(result, "REFUTED", {"statement": "within 1e-6", "tolerance": "1/1000000"})
+    doc = _certificate(result, "REFUTED", {"kind": "max-distance", "tolerance": "1/1000000"})
     assert check_document(doc).valid
     loose = max_deviation(linkage.model.system, TAU, br, P, (1, 0, -2), stop_above=fmpq(1, 10))
     assert loose.hi is not None and loose.hi <= fmpq(1, 10)
@@ -241,7 +241,7 @@ def test_peaucellier_shifted_line_is_refuted(peaucellier):
     result = deviation_witness(linkage.model.system, TAU, br, P, line)
     assert fmpq(999, 10 ** 9) < result.lo <= fmpq(1, 10 ** 6)
     assert result.hi is None
-    doc = _certificate(result, "REFUTED", {"statement": "P is on x = 27/8 + 1e-6", "tolerance": "0"})
+    doc = _certificate(result, "REFUTED", {"kind": "max-distance", "tolerance": "0"})
     assert check_document(doc).valid
     early = max_deviation(linkage.model.system, TAU, br, P, line, stop_above=0)
     assert early.lo > 0 and early.hi is None
@@ -252,7 +252,7 @@ def test_chebyshev_is_on_no_line(chebyshev):
     linkage, br, P = chebyshev
     result = noncollinear_witnesses(linkage.model.system, TAU, br, P)
     assert result is not None and len(result.witnesses) == 3
-    doc = _certificate(result, "REFUTED", {"statement": "P moves on a straight line"})
+    doc = _certificate(result, "PROVED", None)   # established: on no line (a design claim 'straight' is REFUTED)
     assert errors(doc["data"], SCHEMA["$defs"]["branch-max"]) == []
     assert check_document(doc).valid
 

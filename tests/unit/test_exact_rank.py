@@ -19,7 +19,7 @@ PROV = proofs.provenance()
 
 
 def certify(result, claim=None, verdict="PROVED"):
-    doc = seal(proofs.rank_certificate(result, claim or {"statement": "rank"}, verdict, PROV))
+    doc = seal(proofs.rank_certificate(result, claim or None, verdict, PROV))
     report = check_document(doc)
     assert report.valid, report.reasons
     return doc
@@ -36,9 +36,9 @@ def test_planar_pencil_of_twists():
     for t in result.matrix:
         for w in wrenches:
             assert _reciprocal(t, w) == 0
-    doc = certify(result, {"statement": "a 2-system", "claimed_rank": 2})
+    doc = certify(result, {"kind": "rank", "rank": 2, "claimed_rank": 2})
     assert doc["data"]["witness"] == {"rows": [0, 1], "cols": [2, 4]}
-    assert canonical_bytes(doc) == canonical_bytes(certify(exact_rank(twists), {"statement": "a 2-system",
+    assert canonical_bytes(doc) == canonical_bytes(certify(exact_rank(twists), {"kind": "rank", "rank": 2,
                                                                                 "claimed_rank": 2}))
 
 
@@ -55,9 +55,9 @@ def test_spherical_joint_and_its_reciprocal_forces():
 def test_claimed_rank_verdicts():
     result = exact_rank([["1/2", "1/3"], ["3", "2"]])         # rows proportional: rank 1
     assert result.rank == 1
-    certify(result, {"statement": "not a 2-system", "claimed_rank": 2}, "REFUTED")
+    certify(result, {"kind": "rank", "rank": 1, "claimed_rank": 2}, "REFUTED")
     with pytest.raises(ValueError, match="does not follow"):
-        proofs.rank_certificate(result, {"statement": "s", "claimed_rank": 2}, "PROVED", PROV)
+        proofs.rank_certificate(result, {"kind": "rank", "rank": 1, "claimed_rank": 2}, "PROVED", PROV)
 
 
 def test_edge_cases_and_input_errors():

@@ -20,7 +20,7 @@ def test_a_box_away_from_the_circle_is_excluded_and_certified():
     result = exclude(CIRCLE_LINE, box)
     assert result.status is Status.EXCLUDED and result.equation == 0
     assert result.enclosure > 0  # x^2 + y^2 - 1 >= 3 on the box
-    doc = proofs.exclusion_certificate(CIRCLE_LINE, result, {"statement": "no root"}, "PROVED",
+    doc = proofs.exclusion_certificate(CIRCLE_LINE, result, None, "PROVED",
                                        proofs.provenance())
     report = check_document(seal(doc))
     assert report.valid, report.reasons
@@ -37,7 +37,7 @@ def test_a_box_with_a_root_is_never_excluded():
     result = exclude(CIRCLE_LINE, box)
     assert result.status is Status.UNDECIDED and result.equation is None
     with pytest.raises(ValueError):
-        proofs.exclusion_certificate(CIRCLE_LINE, result, {"statement": "no root"}, "PROVED", proofs.provenance())
+        proofs.exclusion_certificate(CIRCLE_LINE, result, None, "PROVED", proofs.provenance())
 
 
 def test_parameters_hold_for_every_value_of_the_box():

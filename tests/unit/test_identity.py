@@ -17,8 +17,8 @@ from kinecert.verify.identity import expand, prove_equal, prove_membership, prov
 PROV = proofs.provenance({"examples/hand.toml": "0" * 64})
 
 
-def certify(result, verdict="PROVED", statement="identity"):
-    doc = seal(proofs.identity_certificate(result, {"statement": statement}, verdict, PROV))
+def certify(result, verdict="PROVED"):
+    doc = seal(proofs.identity_certificate(result, None, verdict, PROV))
     report = check_document(doc)
     assert report.valid, report.reasons
     return doc, report
@@ -48,7 +48,7 @@ def test_prove_equal_certificate_round_trip():
     assert doc["data"] == {"polynomial": ["*", "x - y", "x + y", "x^2 + y^2"], "equals": "x^4 - y^4"}
     assert "same polynomial" in report.established
     again = seal(proofs.identity_certificate(prove_equal(("*", x - y, x + y, x**2 + y**2), x**4 - y**4,
-                                                         ["x", "y"]), {"statement": "identity"}, "PROVED", PROV))
+                                                         ["x", "y"]), None, "PROVED", PROV))
     assert canonical_bytes(again) == canonical_bytes(doc)
 
 
@@ -56,7 +56,7 @@ def test_false_identities_get_no_certificate():
     wrong = prove_equal(("^", "x + y", 2), "x^2 + y^2", ["x", "y"])
     assert not wrong.holds and wrong.residual[0] != 0
     with pytest.raises(ValueError, match="does not hold"):
-        proofs.identity_certificate(wrong, {"statement": "s"}, "PROVED", PROV)
+        proofs.identity_certificate(wrong, None, "PROVED", PROV)
     assert not prove_zero(["x - x", "x*y - y*x + 1"], ["x", "y"]).holds
     assert not prove_membership("x", ["1"], ["x - 1"], ["x"]).holds
     assert not refute_zero("x - x", ["x"]).holds
@@ -101,7 +101,7 @@ def test_membership_with_relations_in_the_data():
 def test_refute_zero_finds_a_point_or_uses_the_given_one():
     result = refute_zero(("-", "x^2 + y^2 - 1", ("*", "x - y", "x + y")), ["x", "y"])
     assert result.holds and result.data["point"] == ["0", "0"]       # 2 y^2 - 1 = -1 at (0, 0)
-    doc, report = certify(result, verdict="REFUTED")
+    doc, report = certify(result)   # established: not the zero polynomial
     assert "-1" in report.established
     # x*(x - 1)*(x - 2): the grid {0, 1, 2, 3} finds x = 3
     assert refute_zero(("*", "x", "x - 1", "x - 2"), ["x"]).data["point"] == ["3"]

@@ -28,18 +28,18 @@ def _check(doc):
 
 def test_krawczyk_certificate_checks_and_is_deterministic():
     root = certify_root(CIRCLE_HYPERBOLA, [1.9, 0.5])
-    doc = proofs.krawczyk_certificate(CIRCLE_HYPERBOLA, root, {"statement": "one root"}, "PROVED",
+    doc = proofs.krawczyk_certificate(CIRCLE_HYPERBOLA, root, None, "PROVED",
                                       proofs.provenance())
     report = _check(doc)
     assert report.valid, report.reasons
     again = proofs.krawczyk_certificate(CIRCLE_HYPERBOLA, certify_root(CIRCLE_HYPERBOLA, [1.9, 0.5]),
-                                        {"statement": "one root"}, "PROVED", proofs.provenance())
+                                        None, "PROVED", proofs.provenance())
     assert canonical_bytes(seal(doc)) == canonical_bytes(seal(again))
 
 
 def test_krawczyk_certificate_for_a_shifted_box_is_rejected():
     root = certify_root(CIRCLE_HYPERBOLA, [1.9, 0.5])
-    doc = proofs.krawczyk_certificate(CIRCLE_HYPERBOLA, root, {"statement": "one root"}, "PROVED",
+    doc = proofs.krawczyk_certificate(CIRCLE_HYPERBOLA, root, None, "PROVED",
                                       proofs.provenance())
     bad = copy.deepcopy(doc)
     lo, hi = (fmpq(*map(int, v.split("/"))) if "/" in v else fmpq(int(v)) for v in bad["data"]["box"][0])
@@ -51,7 +51,7 @@ def test_krawczyk_certificate_for_a_shifted_box_is_rejected():
 def test_paving_certificate_checks_and_counts_four_roots():
     result = solve_all(CIRCLE_HYPERBOLA, Box.from_intervals([[-3, 3], [-3, 3]]))
     assert result.complete and result.count == 4
-    doc = proofs.paving_certificate(CIRCLE_HYPERBOLA, result, {"statement": "four roots", "count": 4},
+    doc = proofs.paving_certificate(CIRCLE_HYPERBOLA, result, None,
                                     "PROVED", proofs.provenance())
     report = _check(doc)
     assert report.valid, report.reasons
@@ -67,7 +67,7 @@ def test_branch_certificate_checks():
     system = PolySystem.from_strings(["x^2 + y^2 - 1", "y - t"], ["x", "y"], ["t"])
     branch = follow_branch(system, "t", [fmpq(-1, 2), fmpq(1, 2)], [0.866, -0.5])
     assert branch.complete
-    doc = proofs.branch_certificate(branch, {"statement": "a branch"}, "PROVED", proofs.provenance())
+    doc = proofs.branch_certificate(branch, None, "PROVED", proofs.provenance())
     report = _check(doc)
     assert report.valid, report.reasons
 
@@ -80,7 +80,7 @@ def test_range_certificate_checks(sense):
     truth = fmpq(4, 3) if sense == "max" else fmpq(-2, 3)
     assert result.lo <= truth <= result.hi
     assert result.hi - result.lo <= fmpq(2, 10 ** 9) * abs(truth)
-    doc = proofs.range_certificate(system, result, box, {"statement": "range"}, "PROVED", proofs.provenance())
+    doc = proofs.range_certificate(system, result, box, None, "PROVED", proofs.provenance())
     report = _check(doc)
     assert report.valid, report.reasons
     bad = copy.deepcopy(doc)
@@ -98,7 +98,7 @@ def _rpr_paving():
     domain = Box.from_intervals([[-20, 20], [-20, 20], ["-9/8", "9/8"], ["-9/8", "9/8"]])
     result = solve_all(system, domain)
     assert result.complete and result.count == 2
-    return proofs.paving_certificate(system, result, {"statement": "two poses", "count": 2}, "PROVED",
+    return proofs.paving_certificate(system, result, None, "PROVED",
                                      proofs.provenance())
 
 
