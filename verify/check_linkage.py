@@ -7,12 +7,16 @@ range (from the driver range's start, so the branch is connected to the assembly
 * exact claim (no tolerance), line given: PROVED by the tower-norm proof (verify/straight_exact.py)
   over a complete branch; REFUTED by a certified configuration of the branch whose distance to the
   line is certainly > 0 (verify/deviation.py); otherwise UNDECIDED with the reason.
-* exact claim without a line: the line is inferred from the float coupler curve and recognised as
-  exact rationals (small denominators), then proved as above; REFUTED by three certified tracer
-  positions that are certainly not collinear (the tracer is on no line at all).
+* exact claim without a line: a line is inferred as a HYPOTHESIS (verify/line_inference.py: the
+  tracer certified at three rational τ at 256/512 bits, the line through two of them recognised as
+  the only rational line of denominators <= 10^30 in the balls) and proved as above. Only that proof
+  (PROVED) or three certified tracer positions that are certainly not collinear (REFUTED: the tracer
+  is on no line at all) decide; a distance to an inferred line is never evidence (a missed guess of
+  the line is no argument against straightness), so otherwise the verdict is UNDECIDED with what was tried.
 * tolerance claim: a certified enclosure [lo, hi] of the maximum distance over the claim range;
   PROVED if hi <= tolerance, REFUTED if lo > tolerance. Without a line, a least-squares line is
-  fitted and used (PROVED then says "within tolerance of this line"; no REFUTED without a line).
+  fitted and used (PROVED then says "within tolerance of this line", which proves "within tolerance
+  of some line"; never REFUTED without a line: another line may be closer).
 A branch that stops at a singular configuration inside the range gives UNDECIDED (unless a
 refutation was found on the certified part) with ``branch_range_covered`` and ``singularities``.
 Bounds that hold "for every θ" are certified over the OUTER τ enclosure (a superset of the range);
@@ -27,15 +31,20 @@ from fractions import Fraction
 import numpy as np
 from flint import arb, fmpq
 
+from kinecert.certificates.canonical import rational_text
+
 from .arbfun import arb_endpoints
 from .designfile import Claim, Design
 from .figures import decimal_down, decimal_up, enclosure
 from .hints import fit_line
+from .line_inference import LineInference
+from .line_inference import infer_line as _infer_line
 from .linkage import (
     TAU,
     Linkage,
     StraightLine,
     branch,
+    certificate_design,
     point_values,
     tau_interval,
     tracer_position,
@@ -49,6 +58,7 @@ from .verdicts import ClaimResult, Options, Verdict
 
 RTOL = fmpq(1, 10 ** 9)
 ATOL = fmpq(1, 10 ** 15)
+NONCOLLINEAR_PREC = 256  # the retry of the non-collinear witnesses of a nearly straight tracer
 WITNESS_SECONDS = 10.0   # the search for a configuration off the line of an unproved exact claim
 MODEL_ASSUMPTION = ("the polynomial system is the linkage of the design file (built by kinecert from the TOML; "
                     "the checker verifies the system, not the modelling)")
@@ -82,6 +92,8 @@ class _Decision:
 
     # ------------------------------------------------------------------ helpers
     def result(self, verdict: Verdict, reason: str | None = None, certificate: dict | None = None) -> ClaimResult:
+        if certificate is not None:   # the design data the independent checker rebuilds the model from
+            certificate["design"] = certificate_design(self.linkage)
         return ClaimResult(self.claim.index, self.claim.kind, verdict, self.claim.expect, reason=reason,
                            figures=self.figures, certificate=certificate)
 
@@ -89,29 +101,22 @@ class _Decision:
         return self.result(Verdict.UNDECIDED, reason)
 
     def cert_claim(self, statement: str, line, refuted: bool = False) -> dict:
+        """The certificate's claim: the design claim's own fields, which the independent checker derives
+        and compares (``statement`` and ``refuted`` are not written: the checker states the result)."""
         sl = self.sl
-        tau = self.witness_tau if refuted else self.claim_tau
-        out = {"statement": statement, "kind": self.claim.kind, "file": self.design.path, "id": self.claim.index,
-               "tracer": sl.tracer, "theta_range": [str(sl.range[0]), str(sl.range[1])], "unit": self.unit,
-               "tau_range": [str(tau[0]), str(tau[1])]}
-        if line is not None:
-            out["line"] = [str(v) for v in line]
-        if sl.tolerance is not None:
-            out["tolerance"] = str(sl.tolerance)
-        return out
+        return {"kind": self.claim.kind, "tracer": sl.tracer,
+                "line": None if sl.line is None else [rational_text(v.as_rational()) for v in sl.line],
+                "tolerance": None if sl.tolerance is None else rational_text(sl.tolerance),
+                "range": [rational_text(sl.range[0]), rational_text(sl.range[1])], "unit": self.unit}
 
     def prov(self, refuted: bool = False) -> dict:
-        """Provenance; a refutation's τ range lies INSIDE the claim's (its witnesses are in the claim range),
-        any other's encloses it (its bounds hold over the whole claim range)."""
-        tau, relation = (self.witness_tau, "lies inside the τ = tan(θ/2) of") if refuted else \
-            (self.claim_tau, "encloses tan(θ/2) for θ in")
-        return provenance({self.design.path: self.design.sha256}, [
-            MODEL_ASSUMPTION,
-            f"the τ range [{tau[0]}, {tau[1]}] {relation} the claim range "
-            f"[{self.sl.range[0]}, {self.sl.range[1]}] {self.unit} (computed by the producer with Arb; the checker "
-            "works in τ)",
-            "the certified branch starts at the configuration assembled from the design's near positions at the "
-            "first driver value (float assembly; the checker verifies the chain from that start)"])
+        """Provenance: the design file and the claim's index, and what the checker cannot verify."""
+        prov = provenance({self.design.path: self.design.sha256}, [
+            "the design data in the certificate are those of the design file as kinecert read it",
+            "the assembly at the first driver value is the one the design file means (chosen by kinecert "
+            "from the near positions; float Newton)"])
+        prov["source"] = {"file": self.design.path, "claim": self.claim.index}
+        return prov
 
     def theta(self, t: fmpq, up: bool) -> str:
         """θ = 2 atan(τ) (in the driver's unit) as an outward-rounded decimal."""
@@ -154,26 +159,14 @@ class _Decision:
         return self.tolerance(br, line)
 
     def exact(self, br: BranchResult, line) -> ClaimResult:
-        inferred = line is None
-        if inferred:
-            line = infer_line(self.linkage, br, self.sl.tracer, self.claim_tau)
-            if line is None:
-                return self.refute_noncollinear(br, "the sampled coupler curve is not a line with small rational "
-                                                    "coefficients")
-            self.figures["line"] = {"a": str(line[0]), "b": str(line[1]), "c": str(line[2]), "inferred": True}
-        else:
-            self.figures["line"] = {"a": str(line[0]), "b": str(line[1]), "c": str(line[2])}
+        if line is None:
+            return self.exact_inferred(br)
+        self.figures["line"] = {"a": str(line[0]), "b": str(line[1]), "c": str(line[2])}
         complete = br.reached >= self.claim_tau[1]
-        proof = prove_on_line(self.linkage, self.linkage.assembly, br, self.tracer, line)
-        self.figures["exact_method"] = proof.status if proof.status != "proved" else "tower-norm"
-        self.figures["tower_depth"] = proof.depth
+        proof = self.prove(br, line)
         if proof.status == "proved" and complete:
-            self.figures["max_deviation"] = {"lo": "0", "hi": "0"}
-            statement = (f"the tracer {self.sl.tracer} of '{self.linkage.name}' lies on the line "
-                         f"{_line_text(line)} along the certified branch over the claim range")
-            doc = tower_certificate(proof, br, self.tracer, line, self.cert_claim(statement, line), self.prov())
-            return self.result(Verdict.PROVED, certificate=doc)
-        if proof.status != "proved":   # look for a certified configuration off the line
+            return self.proved_on_line(proof, br, line)
+        if proof.status != "proved":   # look for a certified configuration off the (given) line
             deviation = self.witness(br, line, fmpq(0))
             if deviation is not None:
                 self.figures["max_deviation"] = {"lo": decimal_down(deviation.lo, 12),
@@ -181,21 +174,54 @@ class _Decision:
                 if deviation.lo > 0:
                     return self.refuted(deviation, line, fmpq(0))
         if proof.status == "proved":   # exact on the covered part (the tower-norm argument needs no completeness)
-            self.figures["max_deviation"] = {"lo": "0", "hi": "0", "over": "branch_range_covered"}
-            return self.undecided(f"the tracer stays on the line along the certified part, but the branch stops "
-                                  f"before the end of the claim range: {br.reason}")
-        if inferred:
-            return self.refute_noncollinear(br, f"the inferred line {_line_text(line)} could not be proved "
-                                                f"({proof.reason or proof.status})")
+            return self.proved_on_part(br)
         if proof.status == "off-line":
             return self.undecided(f"{proof.reason}, but no certified configuration off the line was found "
                                   f"(the deviation is below the certified resolution)")
         return self.undecided(proof.reason or "no exact proof")
 
+    def exact_inferred(self, br: BranchResult) -> ClaimResult:
+        """No line given: prove an inferred line exactly, or refute by three non-collinear positions;
+        never a distance to the inferred line (it is a guess, not the claim)."""
+        guess = _infer_line(br, self.tracer, self.claim_tau)
+        self.figures["line_inference"] = guess.figures()
+        if guess.line is None:
+            return self.refute_noncollinear(br, f"no line inferred ({guess.reason})", high=guess.noncollinear)
+        line = guess.line
+        self.figures["line"] = {"a": str(line[0]), "b": str(line[1]), "c": str(line[2]), "inferred": True}
+        proof = self.prove(br, line)
+        if proof.status == "proved":
+            if br.reached >= self.claim_tau[1]:
+                return self.proved_on_line(proof, br, line)
+            return self.proved_on_part(br)
+        return self.refute_noncollinear(br, f"the inferred line {_line_text(line)} could not be proved "
+                                            f"({proof.reason or proof.status}); an inferred line is a guess, "
+                                            "no evidence against straightness")
+
+    def prove(self, br: BranchResult, line):
+        proof = prove_on_line(self.linkage, self.linkage.assembly, br, self.tracer, line)
+        self.figures["exact_method"] = proof.status if proof.status != "proved" else "tower-norm"
+        self.figures["tower_depth"] = proof.depth
+        return proof
+
+    def proved_on_line(self, proof, br: BranchResult, line) -> ClaimResult:
+        self.figures["max_deviation"] = {"lo": "0", "hi": "0"}
+        statement = (f"the tracer {self.sl.tracer} of '{self.linkage.name}' lies on the line "
+                     f"{_line_text(line)} along the certified branch over the claim range")
+        doc = tower_certificate(proof, br, self.tracer, line, self.cert_claim(statement, line), self.prov())
+        return self.result(Verdict.PROVED, certificate=doc)
+
+    def proved_on_part(self, br: BranchResult) -> ClaimResult:
+        self.figures["max_deviation"] = {"lo": "0", "hi": "0", "over": "branch_range_covered"}
+        return self.undecided(f"the tracer stays on the line along the certified part, but the branch stops "
+                              f"before the end of the claim range: {br.reason}")
+
     def tolerance(self, br: BranchResult, line) -> ClaimResult:
         tol = fmpq(self.sl.tolerance.numerator, self.sl.tolerance.denominator)
         if line is None:
             line = fitted_line(self.linkage, br, self.sl.tracer, self.claim_tau)
+            if line is None:
+                return self.undecided("no line was given and too few tracer positions were sampled to fit one")
             self.figures["line"] = {"a": str(line[0]), "b": str(line[1]), "c": str(line[2]), "fitted": True}
         else:
             self.figures["line"] = {"a": str(line[0]), "b": str(line[1]), "c": str(line[2])}
@@ -203,7 +229,11 @@ class _Decision:
         if deviation is None:
             return self.undecided("no certified deviation bound")
         complete = br.reached >= self.claim_tau[1]
-        if deviation.lo > tol and self.sl.line is not None:   # refute with a witness inside the claim range
+        if deviation.lo > tol and self.sl.line is None:
+            return self.undecided(f"the tracer is farther than {self.sl.tolerance} from the fitted line "
+                                  f"{_line_text(line)} (certified distance > {decimal_down(deviation.lo, 6)}); a fitted "
+                                  "line is a guess and another line may be closer, so this refutes nothing")
+        if deviation.lo > tol:   # refute with a witness inside the claim range
             witness = self.witness(br, line, tol)
             if witness is not None and witness.lo > tol:
                 return self.refuted(witness, line, tol)
@@ -255,11 +285,20 @@ class _Decision:
                                                   self.prov(refuted=True), whole=self.branch)
         return self.result(Verdict.REFUTED, certificate=doc)
 
-    def refute_noncollinear(self, br: BranchResult, why: str) -> ClaimResult:
+    def refute_noncollinear(self, br: BranchResult, why: str, high: bool = False) -> ClaimResult:
+        """REFUTED by three certified tracer positions (inside the claim range) that are certainly not
+        collinear, else UNDECIDED with ``why``. ``high``: the line inference already saw three
+        non-collinear positions at high precision, so a failed 53-bit search is retried at 256 bits."""
         part = restrict(br, self.witness_tau[0], self.witness_tau[1])
-        witnesses = None if part is None else _deviation().noncollinear_witnesses(part.system, TAU, part, self.tracer)
+        witnesses = None
+        if part is not None:
+            for prec in (53, NONCOLLINEAR_PREC) if high else (53,):
+                witnesses = _deviation().noncollinear_witnesses(part.system, TAU, part, self.tracer, prec=prec)
+                if witnesses is not None:
+                    break
         if witnesses is None:
-            return self.undecided(f"{why}; no three certified non-collinear tracer positions either")
+            return self.undecided(f"{why}; no three certified non-collinear tracer positions in the claim range "
+                                  "either")
         statement = (f"the tracer {self.sl.tracer} of '{self.linkage.name}' is on no straight line over the claim "
                      f"range: three certified positions are not collinear")
         doc = _deviation().branch_max_certificate(witnesses, self.cert_claim(statement, None, refuted=True), "REFUTED",
@@ -316,28 +355,21 @@ def sample_tracer(linkage: Linkage, br: BranchResult, name: str, t_range) -> np.
     return np.array(out)
 
 
-def fitted_line(linkage, br, tracer, t_range) -> tuple[Fraction, Fraction, Fraction]:
-    """A least-squares line through the sampled coupler curve, rounded to rationals (a hint)."""
-    a, b, c, _ = fit_line(sample_tracer(linkage, br, tracer, t_range))
+def fitted_line(linkage, br, tracer, t_range) -> tuple[Fraction, Fraction, Fraction] | None:
+    """A least-squares line through the sampled coupler curve, rounded to rationals (a hint: the
+    tolerance claim is then decided for this line; PROVED for it proves "within tolerance of some
+    line", a distance above the tolerance refutes nothing). None with fewer than two samples."""
+    pts = sample_tracer(linkage, br, tracer, t_range)
+    if len(pts) < 2:
+        return None
+    a, b, c, _ = fit_line(pts)
     scale = max(abs(a), abs(b))
+    if not (math.isfinite(scale) and scale > 0 and math.isfinite(c)):
+        return None
     return tuple(Fraction(v / scale).limit_denominator(10 ** 9) for v in (a, b, c))
 
 
-def infer_line(linkage, br, tracer, t_range, max_denominator: int = 10 ** 6):
-    """The line through the sampled coupler curve with small rational coefficients, or None.
-
-    A hint: the exact proof decides whether the tracer is on it. None when the samples are not on one
-    line (relative residual > 1e-9) or the coefficients are not recognised as rationals."""
-    pts = sample_tracer(linkage, br, tracer, t_range)
-    if len(pts) < 3:
-        return None
-    size = max(float(np.max(np.ptp(pts, axis=0))), 1e-300)
-    a, b, c, spread = fit_line(pts)
-    if spread > 1e-9 * size * math.sqrt(len(pts)):
-        return None
-    scale = a if abs(a) >= abs(b) else b
-    line = tuple(Fraction(v / scale).limit_denominator(max_denominator) for v in (a, b, c))
-    resid = max(abs(float(line[0]) * x + float(line[1]) * y + float(line[2])) for x, y in pts)
-    if resid > 1e-8 * (1 + size):
-        return None
-    return line
+def infer_line(linkage, br, tracer, t_range) -> LineInference:
+    """The hypothesis line of the named tracer along ``br`` (verify/line_inference.py): ``.line`` is
+    (a, b, c) with the pivot coefficient 1, or None with ``.reason``. Only the exact proof decides."""
+    return _infer_line(br, tracer_position(linkage, tracer), t_range)

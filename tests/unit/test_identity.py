@@ -79,7 +79,7 @@ def test_membership_scott_russell_branch():
     assert not prove_membership("xb", ["0", "0", "1"], relations, names).holds
     result = prove_membership("xa*xb", ["1", "-1", "xa"], relations, names)
     assert result.holds
-    doc, report = certify(result, statement="B moves on the line x = 0 on the branch xa != 0")
+    doc, report = certify(result)   # B moves on the line x = 0 on the branch xa != 0
     assert doc["problem"]["equations"] == ["c^2 + s^2 - 1", "xa^2 - 2*xa*c + c^2 + s^2 - 1", "xa + xb - 2*c"]
     assert "relations" not in doc["data"]
     assert "problem.equations" in report.established
