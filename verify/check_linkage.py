@@ -196,7 +196,7 @@ class _Decision:
             return self.proved_on_part(br)
         return self.refute_noncollinear(br, f"the inferred line {_line_text(line)} could not be proved "
                                             f"({proof.reason or proof.status}); an inferred line is a guess, "
-                                            "no evidence against straightness")
+                                            "no evidence against straightness", high=proof.status == "off-line")
 
     def prove(self, br: BranchResult, line):
         proof = prove_on_line(self.linkage, self.linkage.assembly, br, self.tracer, line)
