@@ -97,6 +97,7 @@ import json
 import math
 import os
 import re
+import stat
 from fractions import Fraction
 from pathlib import Path
 
@@ -148,7 +149,9 @@ class Limits:
     max_boxes: int = 2_000_000           # entries of any list of boxes: tree nodes, roots, pieces
     max_terms: int = 10_000              # terms of one polynomial
     max_degree: int = 64                 # total degree of a term
-    max_integer_digits: int = 10_000     # decimal digits of a numerator, denominator or JSON int
+    max_integer_digits: int = 10_000     # decimal digits of a numerator or denominator (in strings)
+    max_json_integer_digits: int = 30    # decimal digits of a JSON integer (counts, indices, precisions)
+    max_interval_work: int = 5_000_000   # interval operations x (1 + prec // 128), whole document (~1 min)
     max_prec: int = 4096                 # bits of working precision
     max_variables: int = 200             # variables + parameters of the problem
     max_total_terms: int = 2_000_000     # terms parsed, derived and multiplied, and matrix steps
@@ -248,12 +251,11 @@ def parse_certificate(data: bytes, limits: Limits = DEFAULT_LIMITS, where: str =
     except UnicodeDecodeError as exc:
         raise UnreadableCertificate(f"{where}: not UTF-8 ({exc.reason} at byte {exc.start})") from None
 
-    def parse_int(digits: str) -> int:
+    def parse_int(digits: str):
         n = len(digits.lstrip("-"))
-        if n > limits.max_integer_digits:
-            raise LimitExceeded(where, "integer digits", n, limits.max_integer_digits)
-        value = canonical._digits_to_int(digits.lstrip("-"))
-        return -value if digits.startswith("-") else value
+        if n > limits.max_json_integer_digits:   # located (named by its JSON path) after parsing
+            return _LongInteger(n)
+        return int(digits)
 
     try:
         doc = json.loads(text, object_pairs_hook=_no_duplicates, parse_float=_reject_float,
@@ -270,17 +272,41 @@ def parse_certificate(data: bytes, limits: Limits = DEFAULT_LIMITS, where: str =
     _check_depth(doc, limits.max_depth)
     if not isinstance(doc, dict):
         raise UnreadableCertificate(f"{where}: a certificate is a JSON object, got {_type(doc)}")
+    _refuse_long_integers(doc, limits)
     return doc
+
+
+class _LongInteger:
+    """A JSON integer over ``Limits.max_json_integer_digits``, kept until its path is known."""
+
+    def __init__(self, digits: int):
+        self.digits = digits
+
+
+def _refuse_long_integers(doc, limits: Limits) -> None:
+    stack = [(doc, "$")]
+    while stack:
+        value, path = stack.pop()
+        if isinstance(value, _LongInteger):
+            raise LimitExceeded(path, "JSON integer digits (integers are counts, indices and precisions; exact "
+                                      "numbers are strings)", value.digits, limits.max_json_integer_digits)
+        if isinstance(value, dict):
+            stack.extend((v, f"{path}.{k[:40]}") for k, v in value.items())
+        elif isinstance(value, list):
+            stack.extend((v, f"{path}[{i}]") for i, v in enumerate(value))
 
 
 def load_certificate(path, limits: Limits = DEFAULT_LIMITS) -> dict:
     """Read and parse one certificate file (raises UnreadableCertificate / LimitExceeded)."""
     where = os.fspath(path)
-    try:
-        size = os.stat(where).st_size
-        if size > limits.max_file_bytes:
-            raise LimitExceeded(where, "file size (bytes)", size, limits.max_file_bytes)
-        with open(where, "rb") as handle:
+    try:   # opened without blocking and checked to be a regular file first: a FIFO or device never hangs
+        fd = os.open(where, os.O_RDONLY | os.O_NONBLOCK)
+        with os.fdopen(fd, "rb") as handle:
+            info = os.fstat(handle.fileno())
+            if not stat.S_ISREG(info.st_mode):
+                raise UnreadableCertificate(f"{where}: not a regular file (a certificate is a file)")
+            if info.st_size > limits.max_file_bytes:
+                raise LimitExceeded(where, "file size (bytes)", info.st_size, limits.max_file_bytes)
             data = handle.read(limits.max_file_bytes + 1)
     except OSError as exc:
         raise UnreadableCertificate(f"{where}: cannot read ({exc.strerror or exc})") from None
@@ -333,9 +359,17 @@ def _int(value, path: str, lo: int | None = None, hi: int | None = None) -> int:
 class _Reader:
     """Reads the numeric fields of one document under the limits."""
 
-    def __init__(self, limits: Limits, budget: list | None = None):
+    def __init__(self, limits: Limits, budget: list | None = None, work: list | None = None):
         self.limits = limits
         self.budget = [0] if budget is None else budget   # work charged so far, shared with parts
+        self.work = [0] if work is None else work         # interval work so far, shared with parts
+
+    def charge_work(self, units: int) -> None:
+        """Count interval work (see _Arith) against the document's ``Limits.max_interval_work``."""
+        self.work[0] += units
+        if self.work[0] > self.limits.max_interval_work:
+            raise LimitExceeded("data", "interval work (operations x precision weight)", self.work[0],
+                                self.limits.max_interval_work)
 
     def charge(self, terms: int, path: str) -> None:
         """Count ``terms`` (polynomial terms or exact steps) against the document's total."""
@@ -488,14 +522,30 @@ def _point_in(point, box) -> int | None:
     return None
 
 
-class _Arith:
-    """Interval arithmetic at one precision, in a private mpmath interval context."""
+class _Terms(list):
+    """A compiled polynomial; ``cost`` = interval operations of one evaluation (terms + factors)."""
 
-    def __init__(self, prec: int):
+    cost = 0
+
+
+class _Arith:
+    """Interval arithmetic at one precision, in a private mpmath interval context.
+
+    Work is bounded: every evaluation of a compiled polynomial, every Krawczyk matrix product and every
+    projection step is charged to ``charge`` (operations x (1 + prec // 128), a proxy of mpmath's cost
+    per operation at that precision), which raises LimitExceeded past ``Limits.max_interval_work``."""
+
+    def __init__(self, prec: int, charge=None):
         self.ctx = MPIntervalContext()
         self.ctx.prec = prec
         self.zero = self.ctx.mpf(0)
         self.one = self.ctx.mpf(1)
+        self.weight = 1 + prec // 128
+        self._charge = charge
+
+    def charge(self, ops: int) -> None:
+        if self._charge is not None:
+            self._charge(ops * self.weight)
 
     def num(self, q: Fraction):
         """Enclosure of an exact rational: mpf(p) / mpf(q), as intervals."""
@@ -519,8 +569,10 @@ class _Arith:
 
     def compile(self, poly: dict) -> list:
         """Term list [(coefficient enclosure, ((name index, exponent), ...)), ...]."""
-        return [(self.num(c), tuple((i, e) for i, e in enumerate(exps) if e))
-                for exps, c in sorted(poly.items())]
+        out = _Terms((self.num(c), tuple((i, e) for i, e in enumerate(exps) if e))
+                     for exps, c in sorted(poly.items()))
+        out.cost = len(out) + sum(len(m) for _, m in out)
+        return out
 
     def _power(self, x, e: int):
         """Enclosure of {v**e : v in x}, from products of the endpoints (x**e is monotone in |v|)."""
@@ -551,6 +603,7 @@ class _Arith:
 
     def enclose(self, terms: list, values: list, cache: dict):
         """Natural interval extension of a compiled polynomial at interval ``values``."""
+        self.charge(terms.cost if isinstance(terms, _Terms) else len(terms))
         total = self.zero
         for coef, monomial in terms:
             t = coef
@@ -588,6 +641,7 @@ class _Arith:
         current = [list(pair) for pair in box]
         for _ in range(passes):
             for terms in system.F:
+                self.charge(3 * terms.cost + len(terms) ** 2)
                 values = [self.span(lo, hi) for lo, hi in current] + params
                 encs = [self._term(coef, monomial, values, None) for coef, monomial in terms]
                 bounds = {}
@@ -646,6 +700,7 @@ class _Arith:
         form intersected with F(y, p_c) + dF/dp(y, P)(P - p_c), p_c the exact midpoint of P (mean value
         theorem in the parameters: both hold F(y, p) for every p in P)."""
         n = len(box)
+        self.charge(2 * n * n + n)
         xs, ys = self.intervals(box), self.points(point)
         ys_p, xs_p = ys + params, xs + params
         cache_y, cache_x = {}, {}
@@ -695,9 +750,10 @@ class _System:
 class _Check:
     """Checks one parsed document; collects reasons, raises _Invalid / LimitExceeded."""
 
-    def __init__(self, doc: dict, limits: Limits, budget: list | None = None, depth: int = 1):
+    def __init__(self, doc: dict, limits: Limits, budget: list | None = None, depth: int = 1,
+                 work: list | None = None):
         self.doc = doc
-        self.read = _Reader(limits, budget)
+        self.read = _Reader(limits, budget, work)
         self.limits = limits
         self.depth = depth                 # nesting level of this document in composites
         self.reasons: list = []
@@ -868,12 +924,28 @@ class _Check:
                                       f"equation(s) in {self.n} variable(s)")
 
     def _start(self, data: dict, path: str = "data.prec", jacobian: bool = True) -> _Arith:
-        self.arith = _Arith(self.read.prec(data["prec"], path))
+        self.arith = _Arith(self.read.prec(data["prec"], path), self.read.charge_work)
         if jacobian:   # charged before it is computed: at most n derived terms per term
             self.read.charge(len(self.names) * sum(len(p) for p in self.equations), "problem.equations (Jacobian)")
         self.system = _System(self.equations, self.n if jacobian else 0, self.arith,
                               len(self.names) - self.n if jacobian else 0)
+        self._refuse_hopeless_work(data)
         return self.arith
+
+    def _refuse_hopeless_work(self, data: dict) -> None:
+        """Refuse at once a document whose work certainly exceeds ``Limits.max_interval_work``: every entry
+        of its box lists (tree nodes, pieces, roots, leaves, witnesses, chain boxes) costs at least one
+        evaluation of the cheapest equation, so entries x that cost is a lower bound of the work."""
+        if not self.system.F:
+            return
+        lists = [v for v in data.values() if isinstance(v, list)]
+        if isinstance(data.get("branch"), dict):
+            lists += [v for v in data["branch"].values() if isinstance(v, list)]
+        entries = sum(len(v) for v in lists)
+        cheapest = min(f.cost for f in self.system.F) * self.arith.weight
+        if entries * cheapest > self.limits.max_interval_work:
+            raise LimitExceeded("data", "interval work (operations x precision weight; at least one evaluation "
+                                        "per box entry)", entries * cheapest, self.limits.max_interval_work)
 
     def _name(self, i: int) -> str:
         return f"component {i} = {self.variables[i]}"
@@ -1949,7 +2021,7 @@ class _Check:
             path = f"data.parts[{k}]"
             if not isinstance(part, dict) or part.get("format") != FORMAT:
                 raise _Invalid(path, f"a part is a full {FORMAT} document")
-            child = _Check(part, self.limits, self.read.budget, self.depth + 1)
+            child = _Check(part, self.limits, self.read.budget, self.depth + 1, self.read.work)
             try:
                 child.run()
             except _Invalid as exc:

@@ -370,7 +370,7 @@ def test_limit_exceeded_carries_the_limit():
     (b'{"a": Infinity}', "Infinity is not allowed"),
     (b"\xef\xbb\xbf{}", "not JSON"),
     (b"[" * 100000 + b"]" * 100000, "JSON nesting depth"),
-    (b'{"a": ' + b"1" * 10001 + b"}", "integer digits"),
+    (b'{"a": ' + b"1" * 10001 + b"}", "$.a: JSON integer digits"),
     (b'"text"', "a certificate is a JSON object"),
     (b"0", "a certificate is a JSON object"),
     (b"null", "a certificate is a JSON object"),
@@ -481,8 +481,8 @@ def test_messages_survive_very_long_numbers():
     doc["claim"]["count"] = 10**4200
     rejected_for(doc, "claim.count: is 1000")
     data = canonical_bytes(seal(B.exclusion_sqrt2())).replace(b'"prec":53', b'"prec":' + big.encode())
-    report = check_document(parse_certificate(data))
-    assert report.unreadable                      # no canonical encoding for such an integer
+    with pytest.raises(LimitExceeded, match="JSON integer digits"):
+        parse_certificate(data)
 
 
 # ---------------------------------------------------------------- identity
@@ -719,3 +719,35 @@ def test_composite_structure():
     rejected_for(doc, "data.parts[0]: $: missing field(s) sha256")
     doc["data"]["parts"] = ["krawczyk"]
     rejected_for(doc, "a part is a full")
+
+
+# ---------------------------------------------------------------- work and input bounds (issue 8)
+
+def test_interval_work_is_bounded_and_hopeless_documents_are_refused_at_once():
+    import time
+
+    doc = B.paving_sqrt2()
+    assert check_document(seal(doc), Limits(max_interval_work=10_000)).valid
+    report = check_document(seal(doc), Limits(max_interval_work=20))
+    assert report.unreadable and "interval work" in report.reasons[0]
+    # a paving of 400,000 nodes is refused before any of them is evaluated
+    doc["data"]["tree"] = doc["data"]["tree"] + [["exclude", 0]] * 400_000
+    start = time.perf_counter()
+    report = check_document(seal(doc), Limits(max_interval_work=100_000))
+    assert report.unreadable and "at least one evaluation per box entry" in report.reasons[0]
+    assert time.perf_counter() - start < 5
+
+
+def test_a_fifo_is_refused_without_blocking(tmp_path):
+    import os
+
+    fifo = tmp_path / "pipe.json"
+    os.mkfifo(fifo)
+    report = check_file(fifo)
+    assert report.unreadable and "not a regular file" in report.reasons[0]
+
+
+def test_a_long_json_integer_is_refused_naming_its_path():
+    data = canonical_bytes(seal(B.exclusion_sqrt2())).replace(b'"prec":53', b'"prec":' + b"9" * 9000)
+    with pytest.raises(check.LimitExceeded, match=r"\$\.data\.prec: JSON integer digits"):
+        parse_certificate(data)
