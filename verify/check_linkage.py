@@ -60,8 +60,6 @@ RTOL = fmpq(1, 10 ** 9)
 ATOL = fmpq(1, 10 ** 15)
 NONCOLLINEAR_PREC = 256  # the retry of the non-collinear witnesses of a nearly straight tracer
 WITNESS_SECONDS = 10.0   # the search for a configuration off the line of an unproved exact claim
-MODEL_ASSUMPTION = ("the polynomial system is the linkage of the design file (built by kinecert from the TOML; "
-                    "the checker verifies the system, not the modelling)")
 
 
 def _deviation():
@@ -100,16 +98,16 @@ class _Decision:
     def undecided(self, reason: str) -> ClaimResult:
         return self.result(Verdict.UNDECIDED, reason)
 
-    def cert_claim(self, statement: str, line, refuted: bool = False) -> dict:
-        """The certificate's claim: the design claim's own fields, which the independent checker derives
-        and compares (``statement`` and ``refuted`` are not written: the checker states the result)."""
+    def cert_claim(self) -> dict:
+        """The certificate's claim: the design claim's own fields, which the independent checker compares
+        with what the data establish (it states the result in its own words)."""
         sl = self.sl
         return {"kind": self.claim.kind, "tracer": sl.tracer,
                 "line": None if sl.line is None else [rational_text(v.as_rational()) for v in sl.line],
                 "tolerance": None if sl.tolerance is None else rational_text(sl.tolerance),
                 "range": [rational_text(sl.range[0]), rational_text(sl.range[1])], "unit": self.unit}
 
-    def prov(self, refuted: bool = False) -> dict:
+    def prov(self) -> dict:
         """Provenance: the design file and the claim's index, and what the checker cannot verify."""
         prov = provenance({self.design.path: self.design.sha256}, [
             "the design data in the certificate are those of the design file as kinecert read it",
@@ -206,9 +204,7 @@ class _Decision:
 
     def proved_on_line(self, proof, br: BranchResult, line) -> ClaimResult:
         self.figures["max_deviation"] = {"lo": "0", "hi": "0"}
-        statement = (f"the tracer {self.sl.tracer} of '{self.linkage.name}' lies on the line "
-                     f"{_line_text(line)} along the certified branch over the claim range")
-        doc = tower_certificate(proof, br, self.tracer, line, self.cert_claim(statement, line), self.prov())
+        doc = tower_certificate(proof, br, self.tracer, line, self.cert_claim(), self.prov())
         return self.result(Verdict.PROVED, certificate=doc)
 
     def proved_on_part(self, br: BranchResult) -> ClaimResult:
@@ -240,10 +236,7 @@ class _Decision:
             return self.undecided(f"the maximum distance exceeds the tolerance {self.sl.tolerance} only at the "
                                   "end of the claim range's outer τ enclosure: no witness inside the range")
         if deviation.hi is not None and deviation.hi <= tol and complete:
-            statement = (f"the tracer {self.sl.tracer} of '{self.linkage.name}' stays within {self.sl.tolerance} of "
-                         f"the line {_line_text(line)} over the claim range")
-            doc = _deviation().branch_max_certificate(deviation, self.cert_claim(statement, line), "PROVED", self.prov(),
-                                                      whole=br)
+            doc = _deviation().branch_max_certificate(deviation, self.cert_claim(), "PROVED", self.prov(), whole=br)
             return self.result(Verdict.PROVED, certificate=doc)
         if not complete:
             return self.undecided(f"the certified branch stops before the end of the claim range: {br.reason}")
@@ -278,11 +271,8 @@ class _Decision:
         return result
 
     def refuted(self, deviation, line, tol) -> ClaimResult:
-        what = "on the line" if tol == 0 else f"within {self.sl.tolerance} of the line"
-        statement = (f"the tracer {self.sl.tracer} of '{self.linkage.name}' is NOT {what} {_line_text(line)} at a "
-                     f"certified configuration of the branch in the claim range (distance > {tol})")
-        doc = _deviation().branch_max_certificate(deviation, self.cert_claim(statement, line, refuted=True), "REFUTED",
-                                                  self.prov(refuted=True), whole=self.branch)
+        doc = _deviation().branch_max_certificate(deviation, self.cert_claim(), "REFUTED", self.prov(),
+                                                  whole=self.branch)
         return self.result(Verdict.REFUTED, certificate=doc)
 
     def refute_noncollinear(self, br: BranchResult, why: str, high: bool = False) -> ClaimResult:
@@ -299,10 +289,7 @@ class _Decision:
         if witnesses is None:
             return self.undecided(f"{why}; no three certified non-collinear tracer positions in the claim range "
                                   "either")
-        statement = (f"the tracer {self.sl.tracer} of '{self.linkage.name}' is on no straight line over the claim "
-                     f"range: three certified positions are not collinear")
-        doc = _deviation().branch_max_certificate(witnesses, self.cert_claim(statement, None, refuted=True), "REFUTED",
-                                                  self.prov(refuted=True), whole=br)
+        doc = _deviation().branch_max_certificate(witnesses, self.cert_claim(), "REFUTED", self.prov(), whole=br)
         return self.result(Verdict.REFUTED, certificate=doc)
 
 
