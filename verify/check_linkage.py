@@ -221,10 +221,16 @@ class _Decision:
             self.figures["line"] = {"a": str(line[0]), "b": str(line[1]), "c": str(line[2]), "fitted": True}
         else:
             self.figures["line"] = {"a": str(line[0]), "b": str(line[1]), "c": str(line[2])}
+        complete = br.reached >= self.claim_tau[1]
+        if complete and self.sl.line is not None and self.on_line_at_sampled_max(br, line):
+            # the tracer may be exactly on the line, where the mean-value bound converges only as O(h²):
+            # the exact proof (distance identically 0 <= tolerance) decides at once
+            proof = self.prove(br, line)
+            if proof.status == "proved":
+                return self.proved_on_line(proof, br, line)
         deviation = self.deviation(br, line, stop_above=None)
         if deviation is None:
             return self.undecided("no certified deviation bound")
-        complete = br.reached >= self.claim_tau[1]
         if deviation.lo > tol and self.sl.line is None:
             return self.undecided(f"the tracer is farther than {self.sl.tolerance} from the fitted line "
                                   f"{_line_text(line)} (certified distance > {decimal_down(deviation.lo, 6)}); a fitted "
@@ -243,6 +249,11 @@ class _Decision:
         return self.undecided(f"the certified maximum deviation [{decimal_down(deviation.lo, 6)}, "
                               f"{decimal_up(deviation.hi, 6) if deviation.hi is not None else '?'}] straddles "
                               f"the tolerance {self.sl.tolerance} ({deviation.reason or 'not refined further'})")
+
+    def on_line_at_sampled_max(self, br: BranchResult, line) -> bool:
+        """A hint: the certified distance at the polished sampled argmax does not exclude 0."""
+        part = restrict(br, self.claim_tau[0], self.claim_tau[1])
+        return part is not None and _deviation().deviation_witness(part.system, TAU, part, self.tracer, line).lo == 0
 
     def deviation(self, br: BranchResult, line, stop_above):
         part = restrict(br, self.claim_tau[0], self.claim_tau[1])

@@ -121,3 +121,15 @@ def test_refutation_witnesses_lie_inside_the_claim_range(name, index):
         for w in r.certificate["data"]["witnesses"]:
             t = Fraction(w["t"])
             assert lo < mpmath.mpf(t.numerator) / t.denominator < hi
+
+
+def test_a_tolerance_claim_on_an_exactly_straight_tracer_is_proved_exactly():
+    """The mean-value bound converges only as O(h²) on an exact line; the exact proof decides at once."""
+    doc = _doc("peaucellier")
+    doc["claims"][0]["tolerance"] = "1/10000"
+    (r,) = _decide(doc)
+    assert r.verdict is Verdict.PROVED, r.reason
+    assert r.figures["max_deviation"] == {"lo": "0", "hi": "0"}
+    report = _valid(r)
+    assert report.kind == "tower-norm" and r.certificate["claim"]["tolerance"] == "1/10000"
+    assert "lies on the line x = 27/8" in report.established
