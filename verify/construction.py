@@ -1,7 +1,7 @@
 """Dyad-by-dyad construction of a linkage's configuration, in homogeneous coordinates over a tower.
 
 A *construction* is a list of steps, each defining one named point from earlier ones (the format of
-the ``tower-norm`` certificate, certificates/check.py):
+the ``tower-norm`` certificate, certificates/check/tower_norm.py):
 
 * ``fixed`` [x, y]; ``crank`` {pivot, radius}: pivot + r((1 − τ²), 2τ)/(1 + τ²);
 * ``affine`` {from [U, V], coef [α, β]}: U + (α + iβ)(V − U) — a point rigid with two known points;

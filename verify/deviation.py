@@ -24,7 +24,7 @@ floats, plus every leaf centre found later) with a Krawczyk box at t = t* inside
 root is x(t*), and the lower end of |q| over that box, / sqrt(a² + b²), is <= d(t*) <= max d.
 
 Both bounds are valid at every stage; the certificate (kind ``branch-max``) replays the leaves and
-witnesses in certificates/check.py, formula by formula (its exact-hull intervals lie inside these
+witnesses in certificates/check/branch_max.py, formula by formula (its exact-hull intervals lie inside these
 balls). Limits: the mean-value form makes the gap O(h²) for leaves of width h, so a 1e-9 relative
 gap needs few leaves; an exactly straight tracer (max d = 0) reaches hi <= atol only when the
 enclosures' O(h²) floor does — that is not guaranteed, and budget exhaustion returns converged=False.
@@ -253,7 +253,7 @@ def _interval(lo: fmpq, hi: fmpq) -> arb:
 def _bound(model: _Model, box: Box, t_lo: fmpq, t_hi: fmpq, Y, centre: Configuration | None):
     """(natural upper, centred upper) of |q| over the leaf, at the caller's precision (None: no bound).
 
-    The formulas are those of certificates/check.py (_kind_branch_max, _centred), in the same order.
+    The formulas are those of certificates/check/branch_max.py (_kind_branch_max, _centred), in the same order.
     """
     n = model.n
     T = _interval(t_lo, t_hi)
@@ -563,7 +563,7 @@ def noncollinear_witnesses(system: PolySystem, parameter: str, branch: BranchRes
 def branch_max_certificate(result: DeviationResult, claim: dict | None, verdict: str, prov: dict,
                            whole: BranchResult | None = None) -> dict:
     """Kind ``branch-max``: the branch (kind branch's data), the tracer, the line, the bound, the leaves
-    and the witnesses (certificates/check.py re-verifies every one). With ``line`` None: the three
+    and the witnesses (certificates/check/ re-verifies every one). With ``line`` None: the three
     non-collinear witnesses. ``claim["tolerance"]`` (a rational text), when present, must agree with
     the verdict: PROVED needs hi <= tolerance, REFUTED lo > tolerance.
 

@@ -11,7 +11,7 @@ equation by equation, term by term (the sums of the other terms from prefix and 
 term enclosures at the start of the equation), for ``passes`` rounds. Every interval operation is
 inclusion-isotone and rounded outward (``numpy.nextafter``), so every root of B lies in the
 contracted box, and an empty result proves B root-free. A checker that repeats the same steps with
-tighter arithmetic gets a subset of the producer's box (certificates/check.py, node "project").
+tighter arithmetic gets a subset of the producer's box (certificates/check/primitives.py, _Arith.project).
 """
 
 from __future__ import annotations

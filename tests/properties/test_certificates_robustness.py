@@ -17,6 +17,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from kinecert.certificates import check
+from kinecert.certificates.check import primitives
 from kinecert.certificates.canonical import canonical_bytes, seal
 from kinecert.certificates.check import CheckerError, Report, check_document, parse_certificate
 
@@ -88,7 +89,7 @@ def test_enclosures_contain_exact_values(terms, a, b, prec, data):
     poly = {}
     for e, c in terms:
         poly[(e,)] = poly.get((e,), Fraction(0)) + c
-    arith = check._Arith(prec)
+    arith = primitives._Arith(prec)
     compiled = arith.compile(poly)
     box_value = arith.enclose(compiled, [arith.span(lo, hi)], {})
     for _ in range(3):
@@ -96,19 +97,19 @@ def test_enclosures_contain_exact_values(terms, a, b, prec, data):
         exact = sum(c * x**e for (e,), c in poly.items())
         at_x = arith.enclose(compiled, [arith.num(x)], {})
         for enclosure in (box_value, at_x):
-            assert check._lower(enclosure) <= exact <= check._upper(enclosure)
+            assert primitives._lower(enclosure) <= exact <= primitives._upper(enclosure)
 
 
 @FUZZ
 @given(rationals, rationals, st.integers(2, 12))
 def test_powers_are_enclosed_and_even_powers_tight_at_zero(a, b, e):
     lo, hi = min(a, b), max(a, b)
-    arith = check._Arith(53)
+    arith = primitives._Arith(53)
     p = arith._power(arith.span(lo, hi), e)
     values = [lo**e, hi**e] + ([Fraction(0)] if lo <= 0 <= hi else [])
     true_lo, true_hi = min(values), max(values)
-    assert check._lower(p) <= true_lo and true_hi <= check._upper(p)
+    assert primitives._lower(p) <= true_lo and true_hi <= primitives._upper(p)
     if e % 2 == 0 and lo <= 0 <= hi:
-        assert check._lower(p) == 0                      # tight, unlike x*x*...*x
-    width = check._upper(p) - check._lower(p)
+        assert primitives._lower(p) == 0                      # tight, unlike x*x*...*x
+    width = primitives._upper(p) - primitives._lower(p)
     assert width <= (true_hi - true_lo) + Fraction(1, 2**40) * max(1, abs(true_lo), abs(true_hi))

@@ -14,6 +14,7 @@ import mpmath
 import pytest
 
 from kinecert.certificates import check
+from kinecert.certificates.check import primitives
 from kinecert.certificates.canonical import canonical_bytes, seal, write_certificate
 from kinecert.certificates.check import (DEFAULT_LIMITS, LimitExceeded, Limits, Report,
                                          UnreadableCertificate, check_document, check_file,
@@ -203,8 +204,8 @@ def test_overlapping_pairs_sweep_matches_brute_force_on_many_boxes():
         lo = [Fraction(rng.randrange(0, 2000), 10) for _ in range(2)]
         boxes.append(([(a, a + Fraction(rng.randrange(1, 30), 10)) for a in lo], j))
     brute = sorted((j, k) for a, j in boxes for b, k in boxes
-                   if j < k and not check._box_separated(a, b))
-    assert check._overlapping_pairs(boxes) == brute
+                   if j < k and not primitives._box_separated(a, b))
+    assert primitives._overlapping_pairs(boxes) == brute
 
 
 def test_paving_with_many_roots_is_fast():
@@ -216,7 +217,7 @@ def test_paving_with_many_roots_is_fast():
     report = checked(doc)
     assert not report.valid
     assert any("more failure" in r for r in report.reasons)    # reasons are capped
-    assert len(report.reasons) <= check.MAX_REASONS + 1
+    assert len(report.reasons) <= check.reading.MAX_REASONS + 1
 
 
 # ---------------------------------------------------------------- branch
@@ -414,16 +415,16 @@ def test_checking_leaves_mpmath_global_precision_alone():
 
 
 def test_endpoints_are_read_exactly():
-    arith = check._Arith(10)
+    arith = primitives._Arith(10)
     third = arith.num(Fraction(1, 3))
-    lo, hi = check._lower(third), check._upper(third)
+    lo, hi = primitives._lower(third), primitives._upper(third)
     assert lo < Fraction(1, 3) < hi
     assert hi - lo <= Fraction(1, 2**10)
-    assert check._lower(arith.num(Fraction(-3, 4))) == Fraction(-3, 4)   # dyadic: exact
+    assert primitives._lower(arith.num(Fraction(-3, 4))) == Fraction(-3, 4)   # dyadic: exact
     big = arith.num(Fraction(3**40))
-    assert check._lower(big) <= 3**40 <= check._upper(big)
-    assert check._endpoint(mpmath.libmp.finf) is None
-    assert check._endpoint(mpmath.libmp.fnan) is None
+    assert primitives._lower(big) <= 3**40 <= primitives._upper(big)
+    assert primitives._endpoint(mpmath.libmp.finf) is None
+    assert primitives._endpoint(mpmath.libmp.fnan) is None
 
 
 def test_the_checker_imports_neither_verify_nor_search_nor_flint_nor_numpy():
@@ -436,22 +437,27 @@ def test_the_checker_imports_neither_verify_nor_search_nor_flint_nor_numpy():
 
 
 def test_the_checker_source_imports_only_stdlib_mpmath_and_canonical():
+    """Every module of the trusted base (certificates/check/) imports only the standard library, mpmath,
+    canonical and its own siblings, calls nothing that executes text, and stays small."""
     import ast
 
-    tree = ast.parse(Path(check.__file__).read_text(encoding="utf-8"))
-    imported = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            imported.update(alias.name for alias in node.names)
-        elif isinstance(node, ast.ImportFrom):
-            imported.add(node.module or "")
-    outside = {m for m in imported if m.split(".")[0] not in sys.stdlib_module_names}
-    assert outside <= {"mpmath", "mpmath.ctx_iv", "kinecert.certificates"}, outside
-    calls = {node.func.id for node in ast.walk(tree)
-             if isinstance(node, ast.Call) and isinstance(node.func, ast.Name)}
-    assert not calls & {"eval", "exec", "compile", "__import__", "getattr"}
-    assert not {"pickle", "marshal", "importlib"} & {m.split(".")[0] for m in imported}
-    assert len(Path(check.__file__).read_text().splitlines()) < 2300   # the tower ring lives in tower.py
+    modules = sorted(Path(check.__file__).parent.glob("*.py"))
+    assert {m.stem for m in modules} >= {"primitives", "reading", "document", "tower", "models", "trig"}
+    for module in modules:
+        tree = ast.parse(module.read_text(encoding="utf-8"))
+        imported = set()
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Import):
+                imported.update(alias.name for alias in node.names)
+            elif isinstance(node, ast.ImportFrom) and not node.level:
+                imported.add(node.module or "")
+        outside = {m for m in imported if m.split(".")[0] not in sys.stdlib_module_names}
+        assert outside <= {"mpmath", "mpmath.ctx_iv", "kinecert.certificates"}, (module.name, outside)
+        calls = {node.func.id for node in ast.walk(tree)
+                 if isinstance(node, ast.Call) and isinstance(node.func, ast.Name)}
+        assert not calls & {"eval", "exec", "compile", "__import__", "getattr"}, module.name
+        assert not {"pickle", "marshal", "importlib"} & {m.split(".")[0] for m in imported}, module.name
+        assert len(module.read_text().splitlines()) < 800, module.name   # one idea per module
 
 
 def test_round_trip_is_byte_identical(tmp_path):

@@ -1,4 +1,4 @@
-"""The checker's tower-norm kind (certificates/tower.py, check._kind_tower_norm) on a hand-built certificate.
+"""The checker's tower-norm kind (certificates/check/tower.py, check/tower_norm.py) on a hand-built certificate.
 
 Peaucellier–Lipkin as in DESIGN.md: O, Q fixed, the crank C about Q, A and B dyads from [O, C] (B's
 radical reuses A's, opposite sign), P a dyad from [A, B]; the tracer P lies on x = 27/8. The branch part
@@ -18,7 +18,7 @@ from fractions import Fraction as Q
 
 import mpmath
 import pytest
-from kinecert.certificates import tower
+from kinecert.certificates.check import tower
 from kinecert.certificates.canonical import (
     parse_polynomial,
     polynomial_text,

@@ -1,5 +1,5 @@
 """Certified maximum distance of a tracer to a line along a branch (verify/deviation.py) and its
-certificate kind "branch-max" (certificates/check.py)."""
+certificate kind "branch-max" (certificates/check/branch_max.py)."""
 
 from __future__ import annotations
 

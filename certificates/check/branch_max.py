@@ -1,0 +1,194 @@
+"""Kind branch-max: bounds of a tracer's maximum distance to a line along a branch."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+from kinecert.certificates import canonical
+
+from .primitives import _add, _box_inside, _derivative, _excludes_zero, _magnitude
+from .reading import _Invalid, _int, _list, _object, _show
+from .sentences import _approx, _bound_text, _line_text
+
+
+class BranchMaxKind:
+    """Methods of the document checker (document._Check) for kind branch-max."""
+
+    def _kind_branch_max(self, data) -> None:
+        data = _object(data, "data", ("prec", "branch", "range", "tracer", "line", "bound", "pieces", "witnesses"))
+        t_name, _, pieces = self._branch(data["branch"], "data.branch")
+        arith = self._start(data)
+        r0, r1 = self.read.point(data["range"], "data.range", 2)
+        if not (pieces[0][0][0] <= r0 < r1 <= pieces[-1][0][1]):
+            raise _Invalid("data.range", f"expected t0 <= lo < hi <= t1 of data.branch, got [{_show(r0)}, {_show(r1)}]")
+        values = data["branch"]["parameter_values"]
+        fixed = {p: arith.num(self.read.rational(values[p], f"data.branch.parameter_values.{p}"))
+                 for p in self.parameters if p != t_name}
+
+        def at(xs, t):
+            return xs + [t if p == t_name else fixed[p] for p in self.parameters]
+
+        ti = self.n + self.parameters.index(t_name)
+        X, Y, W = (self.read.polynomial(v, f"data.tracer[{i}]", self.names)
+                   for i, v in enumerate(_list(data["tracer"], "data.tracer", 3)))
+        setting = self._straight_line_setting(pieces, (X, Y, W))
+        witnesses, witness_ts = [], []
+        for j, w in enumerate(self.read.count(data["witnesses"], "data.witnesses", "witnesses")):
+            path = f"data.witnesses[{j}]"
+            w = _object(w, path, ("t", "piece", "box", "point", "preconditioner"))
+            k = _int(w["piece"], f"{path}.piece", 0, len(pieces) - 1)
+            t = self.read.rational(w["t"], f"{path}.t")
+            box = self.read.box(w["box"], f"{path}.box", self.n)
+            if not r0 <= t <= r1:
+                self.fail(f"{path}.t", f"{_show(t)} is not in data.range")
+            self._on_branch(path, pieces[k], (t, t), box, w["point"], w["preconditioner"], at)
+            witnesses.append((at(arith.intervals(box), arith.num(t)), path))
+            witness_ts.append(t)
+        if data["line"] is None:   # three configurations whose tracer points are not collinear
+            if data["bound"] is not None or _list(data["pieces"], "data.pieces"):
+                raise _Invalid("data", "without a line, bound is null and pieces is empty")
+            if len(witnesses) != 3:
+                raise _Invalid("data.witnesses", f"without a line, expected 3 witnesses, got {len(witnesses)}")
+            rows = []
+            for vals, path in witnesses:
+                rows.append([arith.enclose(arith.compile(p), vals, {}) for p in (X, Y, W)])
+                if not _excludes_zero(rows[-1][2]):
+                    self.fail(path, f"the tracer's W does not exclude 0: {arith.fmt(rows[-1][2])}")
+            (a, b, c), (d, e, f), (g, h, i) = rows
+            det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+            if not _excludes_zero(det):
+                self.fail("data.witnesses", f"the tracer determinant does not exclude 0: {arith.fmt(det)}")
+            sentence = ("the tracer points (X/W, Y/W) of data.tracer at three configurations of the branch "
+                        "(data.witnesses) are not collinear")
+            if setting is None:
+                self.conclude({"kind": "not-collinear"}, {"PROVED"},
+                              f"{sentence}: over {t_name} in data.range it moves on no straight line")
+                return
+            inside = self._witnesses_inside(setting, witness_ts)
+            claim = dict(setting["claim"], line=None, tolerance=None)
+            self.conclude(claim, {"REFUTED"} if inside else set(),
+                          f"the tracer {setting['tracer']} of the linkage {setting['name']} is on no straight line "
+                          f"over θ in {setting['range_text']}: three certified positions in that range, on the "
+                          f"branch {setting['through']}, are not collinear (the claim is REFUTED)")
+            return
+        a, b, c = self.read.point(data["line"], "data.line", 3)
+        if a == 0 and b == 0:
+            raise _Invalid("data.line", "a and b cannot both be 0")
+        n2 = a * a + b * b
+        N = _add(_add({e: a * v for e, v in X.items()}, {e: b * v for e, v in Y.items()}),
+                 {e: c * v for e, v in W.items()})
+        lo, hi = _list(data["bound"], "data.bound", 2)
+        lo = self.read.rational(lo, "data.bound[0]")
+        hi = None if hi is None else self.read.rational(hi, "data.bound[1]")
+        if lo < 0 or (hi is not None and hi < lo):
+            raise _Invalid("data.bound", f"needs 0 <= lo <= hi, got [{_show(lo)}, {_show(hi)}]")
+        q_terms = [arith.compile(N), arith.compile(W)]
+
+        def quotient(vals):
+            num, den = (arith.enclose(p, vals, {}) for p in q_terms)
+            return None if not _excludes_zero(den) else num / den, num, den
+
+        if lo > 0:
+            best = max((_magnitude(q)[0] for q, _, _ in map(quotient, (v for v, _ in witnesses)) if q is not None),
+                       default=Fraction(0))
+            if best * best < lo * lo * n2:
+                self.fail("data.bound[0]", f"no witness shows a distance >= {_show(lo)}")
+        leaves = self.read.count(data["pieces"], "data.pieces", "pieces")
+        if hi is None and leaves:
+            raise _Invalid("data.pieces", "without an upper bound, pieces is empty")
+        if hi is not None:
+            self.read.charge((len(self.equations) + 2 * self.n + 2) * (len(N) + len(W)), "data (derivatives)")
+            derivs = [arith.compile(_derivative(p, v)) for p in (N, W) for v in list(range(self.n)) + [ti]]
+            f_t = [arith.compile(_derivative(p, ti)) for p in self.equations]
+            t_end = r0
+            for j, leaf in enumerate(leaves):
+                path = f"data.pieces[{j}]"
+                leaf = _object(leaf, path, ("piece", "t", "box", "point", "preconditioner", "centre"))
+                k = _int(leaf["piece"], f"{path}.piece", 0, len(pieces) - 1)
+                ta, tb = self.read.point(leaf["t"], f"{path}.t", 2)
+                if ta != t_end or not ta < tb:
+                    raise _Invalid(f"{path}.t", f"expected [{_show(t_end)}, tb] with tb > {_show(t_end)}")
+                t_end = tb
+                box = self.read.box(leaf["box"], f"{path}.box", self.n)
+                precond = self._on_branch(path, pieces[k], (ta, tb), box, leaf["point"], leaf["preconditioner"], at)
+                vals = at(arith.intervals(box), arith.span(ta, tb))
+                q, num, den = quotient(vals)
+                if q is not None and leaf["centre"] is not None:
+                    q = self._centred(path, leaf["centre"], box, (ta, tb), precond, vals, q, den, q_terms,
+                                      derivs, f_t, at)
+                if q is None or _magnitude(q)[1] is None or _magnitude(q)[1] ** 2 > hi * hi * n2:
+                    self.fail(path, f"the distance on this piece is not shown <= {_show(hi)}: q = "
+                                    f"{'undefined' if q is None else arith.fmt(q)}")
+            if t_end != r1:
+                self.fail("data.pieces", f"cover data.range only up to {_show(t_end)}")
+        line_text = _line_text(a, b, c)
+        bounds = f"the maximum distance of the tracer to {line_text} is >= {_bound_text(lo, False)}" + \
+            ("" if hi is None else f" and <= {_bound_text(hi, True)}")
+        if setting is None:   # a bound on the system's branch; with a tolerance, the verdict follows from it
+            where = f"over {t_name} in data.range [{_approx(r0)}, {_approx(r1)}] along data.branch, {bounds}"
+            if "tolerance" not in self.claim:
+                self.conclude({"kind": "max-distance"}, {"PROVED"}, where)
+                return
+            tol = self.read.rational(self.claim["tolerance"], "claim.tolerance")
+            verdicts = {"PROVED"} if hi is not None and hi <= tol else {"REFUTED"} if lo > tol else set()
+            self.conclude({"kind": "max-distance", "tolerance": self.claim["tolerance"]}, verdicts,
+                          f"{where}: the claim 'within {_show(tol)}' is {' '.join(verdicts) or 'not decided'}")
+            return
+        claim, tol = setting["claim"], setting["tolerance"]
+        tol = Fraction(0) if tol is None else tol
+        given_line = [canonical.rational_text(v) for v in (a, b, c)]
+        if claim["line"] is not None and claim["line"] != given_line:
+            claim = dict(claim, line=given_line)   # the line the data bound the distance to
+        verdicts, name, tracer = set(), setting["name"], setting["tracer"]
+        covered = r0 <= setting["tau"][0][0] and r1 >= setting["tau"][1][1]
+        if hi is not None and hi <= tol and covered and (claim["line"] is not None or setting["tolerance"] is not None):
+            verdicts.add("PROVED")
+            sentence = (f"the tracer {tracer} of the linkage {name} stays within {_show(tol)} of {line_text} for every "
+                        f"θ in {setting['range_text']} along the branch {setting['through']} (certified maximum "
+                        f"distance <= {_bound_text(hi, True)}; >= {_bound_text(lo, False)} at a certified "
+                        "configuration): the claim is PROVED")
+        elif lo > tol and claim["line"] is not None and self._witnesses_inside(setting, witness_ts):
+            verdicts.add("REFUTED")
+            sentence = (f"the tracer {tracer} of the linkage {name} is farther than {_show(tol)} from {line_text} at a "
+                        f"certified configuration with θ in {setting['range_text']} on the branch {setting['through']} "
+                        f"(distance >= {_bound_text(lo, False)}): the claim is REFUTED")
+        else:
+            sentence = (f"over θ in data.range along the branch {setting['through']}, {bounds}; no verdict on the "
+                        "claim follows (bounds straddle the tolerance, the range is not covered, or a witness lies "
+                        "outside the claim's θ range)")
+        self.conclude(claim, verdicts, sentence)
+
+    def _centred(self, path, centre, box, t, precond, vals, q, den, q_terms, derivs, f_t, at):
+        """q(c) + q'(T)(T - c) with q = N/W along the branch: x(c) from a Krawczyk box inside ``box`` at
+        t = c; x'(T) = -J^-1 F_t in V = -Y F_t + (I - Y J)[-r, r], r = |Y F_t| / (1 - |I - Y J|) (inf-norms)."""
+        ar, n = self.arith, self.n
+        centre = _object(centre, f"{path}.centre", ("t", "box", "point"))
+        tc = self.read.rational(centre["t"], f"{path}.centre.t")
+        cbox = self.read.box(centre["box"], f"{path}.centre.box", n)
+        if not (t[0] <= tc <= t[1] and _box_inside(cbox, box)):
+            self.fail(f"{path}.centre", "centre t or box not inside the piece")
+            return None
+        cpoint = self.read.point(centre["point"], f"{path}.centre.point", n)
+        self._krawczyk_strict(f"{path}.centre", cbox, cpoint, precond, at([], ar.num(tc)))
+        nc, wc = (ar.enclose(p, at(ar.intervals(cbox), ar.num(tc)), {}) for p in q_terms)
+        qc = nc / wc if _excludes_zero(wc) else None
+        cache = {}
+        jac = [[ar.enclose(d, vals, cache) for d in row] for row in self.system.J]
+        ft = [ar.enclose(p, vals, cache) for p in f_t]
+        ym = [[ar.num(v) for v in row] for row in precond]
+        m = [[(ar.one if i == j else ar.zero) - sum((ym[i][k] * jac[k][j] for k in range(n)), ar.zero)
+              for j in range(n)] for i in range(n)]
+        yb = [sum((ym[i][k] * ft[k] for k in range(n)), ar.zero) for i in range(n)]
+        mag = [_magnitude(x)[1] for x in [e for row in m for e in row] + yb]
+        if qc is None or None in mag:
+            return None
+        rho = max(sum(mag[i * n:(i + 1) * n]) for i in range(n))
+        if rho >= 1:
+            self.fail(f"{path}.preconditioner", "|I - Y J| >= 1 over the piece: no enclosure of dx/dt")
+            return None
+        r = ar.span(-max(mag[n * n:]) / (1 - rho), max(mag[n * n:]) / (1 - rho))
+        v = [ar.zero - yb[i] + sum((m[i][j] * r for j in range(n)), ar.zero) for i in range(n)]
+        d = [ar.enclose(p, vals, cache) for p in derivs]
+        dn = d[n] + sum((d[j] * v[j] for j in range(n)), ar.zero)
+        dw = d[2 * n + 1] + sum((d[n + 1 + j] * v[j] for j in range(n)), ar.zero)
+        return qc + (dn - q * dw) / den * (ar.span(*t) - ar.num(tc))

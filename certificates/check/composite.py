@@ -1,0 +1,37 @@
+"""Kind composite: a conjunction of full certificates."""
+
+from __future__ import annotations
+
+from .reading import FORMAT, LimitExceeded, _Invalid, _header, _object
+
+
+class CompositeKind:
+    """Methods of the document checker (document._Check) for kind composite."""
+
+    def _kind_composite(self, data) -> None:
+        data = _object(data, "data", ("parts", "combine"))
+        if data["combine"] != "all":
+            raise _Invalid("data.combine", f"expected 'all', got {str(data['combine'])[:40]!r}")
+        parts = self.read.count(data["parts"], "data.parts", "parts")
+        if not parts:
+            raise _Invalid("data.parts", "a composite needs at least one part")
+        if self.depth + 1 > self.limits.max_composite_depth:
+            raise LimitExceeded("data.parts", "composite nesting depth", self.depth + 1, self.limits.max_composite_depth)
+        established = []
+        for k, part in enumerate(parts):
+            path = f"data.parts[{k}]"
+            if not isinstance(part, dict) or part.get("format") != FORMAT:
+                raise _Invalid(path, f"a part is a full {FORMAT} document")
+            child = type(self)(part, self.limits, self.read.budget, self.depth + 1, self.read.work)
+            try:
+                child.run()
+            except _Invalid as exc:
+                child.fail(exc.path, exc.message)
+            for reason in child.reasons:
+                self.fail(path, reason)
+            self.extra_failures += child.extra_failures
+            header = _header(part)
+            self.part_assumptions += [f"{path}: {a}" for a in child.assumptions + child.part_assumptions]
+            self.part_assumptions += [f"{path}: (stated by the producer) {a}" for a in header["unverified_assumptions"]]
+            established.append(f"[{k}] {child.established}")
+        self.conclude({"kind": "all"}, {"PROVED"}, "every part holds: " + "; ".join(established))
