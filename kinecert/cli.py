@@ -2,8 +2,9 @@
 
 This is the one place that wires the packages together: design files are parsed and decided by
 verify/, certificates are written by certificates/canonical and re-checked by certificates/check.
-Exit status: 2 for bad input or usage, else 1 if some verdict differs from its claim's ``expect``
-(or, for recheck, some certificate is invalid), else 0.
+Exit status: 2 for bad input or usage (or an internal error), else 1 if some verdict differs from
+its claim's ``expect`` (or, for recheck, some certificate is invalid), else 0. Everything printed
+from an input goes through report.printable (no input can add lines or terminal commands).
 """
 
 from __future__ import annotations
@@ -16,6 +17,8 @@ from pathlib import Path
 from typing import Sequence
 
 from kinecert import __version__
+
+from .report import printable
 
 EXIT_OK, EXIT_MISMATCH, EXIT_BAD = 0, 1, 2
 
@@ -63,20 +66,56 @@ def _precision(text: str) -> int:
     return value
 
 
+CHECK_EPILOG = """\
+budgets: --seconds, --max-boxes and --max-prec are caps. A claim may set its own seconds, max_boxes
+  and max_prec; the budget it gets is the smaller of its own and the command line's (the default
+  when an option is not given: {seconds} seconds, {boxes} boxes, {prec} bits). Branch-and-prune also
+  stops when the boxes it holds (processed or queued) exceed max_boxes plus one batch, since such a
+  search could not finish within its box budget; the reason then says so.
+
+certificates: DIR/<name>.<claim id>.<kind>.json, where <name> is the design file's stem (x for
+  a/x.toml). When several inputs of one run share a stem (ignoring case), each of them is named
+  after as many of its parent folders as tell them apart (one when none does), joined by '~'
+  (a/x.toml -> a~x, b/x.toml -> b~x); a name that is still taken (the same file given twice, or
+  another input already named so) gets the suffix ~2, ~3, ... in input order. A file's
+  certificates are written only once all its claims were decided without an input error, each
+  to a temporary file in DIR then renamed over the final name (never a partial certificate).
+
+exit status: 2 if some input was bad or could not be checked, or a certificate could not be
+  written (the other files still run), else 1 if some verdict differs from its claim's expect,
+  else 0."""
+
+
+def _default_budgets():
+    from kinecert.verify.verdicts import Options
+
+    return Options()
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="kinecert", description="Prove or refute claims about mechanism designs "
                      "with certified interval arithmetic.")
     parser.add_argument("--version", action="version", version=f"kinecert {__version__}")
     verbs = parser.add_subparsers(dest="verb", metavar="VERB", parser_class=_Parser)
 
-    check = verbs.add_parser("check", help="decide every claim of design files and write certificates")
+    base = _default_budgets()
+    check = verbs.add_parser(
+        "check", help="decide every claim of design files and write certificates",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Decide every claim of the design files and write a certificate for each PROVED or "
+                    "REFUTED claim.",
+        epilog=CHECK_EPILOG.format(seconds=f"{base.seconds:g}", boxes=base.max_boxes, prec=base.max_prec))
     check.add_argument("paths", nargs="+", metavar="PATH", help="design files or folders (every *.toml below)")
     check.add_argument("--json", action="store_true", help="JSON lines on stdout, one object per file")
-    check.add_argument("--out", default="kinecert-out", metavar="DIR", help="certificate folder (default ./kinecert-out)")
+    check.add_argument("--out", default="kinecert-out", metavar="DIR",
+                       help="certificate folder (default ./kinecert-out; names: see below)")
     check.add_argument("--quiet", action="store_true", help="no progress bar")
-    check.add_argument("--seconds", type=_positive_float, default=None, help="time budget per claim")
-    check.add_argument("--max-boxes", type=_positive_int, default=None, help="box budget per claim")
-    check.add_argument("--max-prec", type=_precision, default=None, help="precision cap in bits per claim (53..4096)")
+    check.add_argument("--seconds", type=_positive_float, default=None,
+                       help=f"time budget per claim, a cap (default {base.seconds:g})")
+    check.add_argument("--max-boxes", type=_positive_int, default=None,
+                       help=f"box budget per claim, a cap (default {base.max_boxes})")
+    check.add_argument("--max-prec", type=_precision, default=None,
+                       help=f"precision cap in bits per claim (53..4096; default {base.max_prec})")
 
     validate = verbs.add_parser("validate", help="parse and check design files only (no proofs)")
     validate.add_argument("paths", nargs="+", metavar="PATH")
@@ -100,11 +139,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    for stream in (sys.stdout, sys.stderr):  # a name the terminal cannot encode is escaped, not a traceback
+        if hasattr(stream, "reconfigure"):
+            stream.reconfigure(errors="backslashreplace")
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
     except UsageError as exc:
-        print(f"kinecert: error: {exc}", file=sys.stderr)
+        print(f"kinecert: error: {printable(exc)}", file=sys.stderr)
         return EXIT_BAD
     except SystemExit as exc:  # --help / --version
         return int(exc.code or 0)
@@ -133,14 +175,20 @@ def main(argv: Sequence[str] | None = None) -> int:
 
             return run_search(args)
     except UsageError as exc:
-        print(f"kinecert: error: {exc}", file=sys.stderr)
+        print(f"kinecert: error: {printable(exc)}", file=sys.stderr)
         return EXIT_BAD
     except BadInput as exc:
-        print(f"kinecert: {exc}", file=sys.stderr)
+        print(f"kinecert: {printable(exc)}", file=sys.stderr)
         return EXIT_BAD
     except KeyboardInterrupt:
         print("kinecert: interrupted", file=sys.stderr)
         return 130
+    except Exception as exc:  # a bug, never a verdict: exit 2 (not 1, which reads as a verdict mismatch)
+        if os.environ.get("KINECERT_DEBUG"):
+            raise
+        print(f"kinecert: internal error ({type(exc).__name__}: {printable(exc)}); "
+              "set KINECERT_DEBUG=1 for the traceback", file=sys.stderr)
+        return EXIT_BAD
     return EXIT_BAD
 
 
@@ -177,8 +225,21 @@ def relative(path: str | os.PathLike) -> str:
     return os.path.relpath(os.path.abspath(path), os.getcwd())
 
 
+# json.dumps escapes the C0 controls but keeps these raw; they end a line for str.splitlines and for some
+# terminals and editors, so a JSON line must not carry them (they can only occur inside JSON strings)
+_JSON_LINE_BREAKS = {"\u0085": "\\u0085", "\u2028": "\\u2028", "\u2029": "\\u2029"}
+
+
+def json_line(obj) -> str:
+    """One JSON object on one line: no raw line break of any kind, whatever the strings in ``obj`` hold."""
+    text = json.dumps(obj, ensure_ascii=False, sort_keys=False)
+    for raw, escaped in _JSON_LINE_BREAKS.items():
+        text = text.replace(raw, escaped)
+    return text
+
+
 def emit_json(obj) -> None:
-    sys.stdout.write(json.dumps(obj, ensure_ascii=False, sort_keys=False) + "\n")
+    sys.stdout.write(json_line(obj) + "\n")
     sys.stdout.flush()
 
 

@@ -653,5 +653,7 @@ def plot_linkage_design(design, output: str | Path) -> int:
         raise BadInput(f"{output}: cannot write the PNG: {exc.strerror or exc}") from None
     status = "complete" if data.complete else f"{100 * data.fraction:.1f} % of the driver range"
     times = ", ".join(f"{k} {v:.2f} s" for k, v in data.timings.items())
-    print(f"wrote {output} ({len(data.branch.pieces)} certified pieces, {status}; {times})")
+    from kinecert.report import printable
+
+    print(f"wrote {printable(output)} ({len(data.branch.pieces)} certified pieces, {status}; {times})")
     return EXIT_OK

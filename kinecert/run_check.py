@@ -1,9 +1,19 @@
-"""``kinecert check`` and ``kinecert validate``: decide (or only parse) design files."""
+"""``kinecert check`` and ``kinecert validate``: decide (or only parse) design files.
+
+Each input file is handled on its own: bad input (or an unexpected failure while deciding it) is
+reported for that file (exit 2) and the run goes on with the next file. A file's certificates are
+written only once every claim of it has been decided, each atomically (write_certificate: a
+temporary file in the same folder, then os.replace), so a bad file writes none and an interrupted
+run never leaves a partial certificate. Certificate names: :func:`certificate_names`.
+"""
 
 from __future__ import annotations
 
+import os
 import sys
+import traceback
 from pathlib import Path
+from typing import Sequence
 
 from kinecert.certificates.canonical import write_certificate
 from kinecert.verify.check_linkage import decide_linkage_claim
@@ -13,13 +23,33 @@ from kinecert.verify.errors import InputError
 from kinecert.verify.verdicts import ClaimResult, Options
 
 from .cli import EXIT_BAD, EXIT_MISMATCH, EXIT_OK, design_files, emit_json, relative
-from .report import claim_table, progress
+from .report import claim_table, printable, progress
 
 _DECIDERS = {"kinecert.robot/1": decide_robot_claim, "kinecert.linkage/1": decide_linkage_claim}
 
 
-def _error_record(path: Path, exc: InputError) -> dict:
-    return {"file": str(path), "error": {"field": exc.field, "message": exc.detail}}
+def _error_record(path: Path, field: str | None, message: str) -> dict:
+    return {"file": str(path), "error": {"field": field, "message": message}}
+
+
+def _input_error_record(path: Path, exc: InputError) -> dict:
+    return _error_record(path, exc.field, exc.detail)
+
+
+def _unexpected_record(path: Path, exc: Exception) -> dict:
+    """An exception that is not an InputError: still this file's failure only (exit 2, the run goes on)."""
+    if os.environ.get("KINECERT_DEBUG"):
+        traceback.print_exception(exc, file=sys.stderr)
+    if isinstance(exc, RecursionError):
+        message = "the input is nested too deeply to be processed"
+    elif isinstance(exc, MemoryError):
+        message = "out of memory while processing this file"
+    else:
+        detail = str(exc)
+        detail = detail if len(detail) <= 200 else detail[:197] + "..."
+        message = (f"internal error ({type(exc).__name__}: {detail}); this input could not be checked "
+                   "(set KINECERT_DEBUG=1 for the traceback)")
+    return _error_record(path, None, message)
 
 
 def decide(design: Design, options: Options) -> list[ClaimResult]:
@@ -27,23 +57,102 @@ def decide(design: Design, options: Options) -> list[ClaimResult]:
     return [decider(design, claim, options) for claim in design.claims]
 
 
+def certificate_names(files: Sequence[Path]) -> list[str]:
+    """The name each input's certificates start with: ``DIR/<name>.<claim id>.<kind>.json``.
+
+    Deterministic and unique within one run (compared ignoring case, as some file systems do):
+    <name> is the file's stem (``x`` for ``a/x.toml``); when several inputs share a stem, each of
+    them is named after as many of its parent folders (of its absolute path) as tell them apart
+    (one when none does), joined by ``~`` (``a/x.toml`` -> ``a~x``, ``b/x.toml`` -> ``b~x``, ``p/a/x.toml`` and
+    ``q/a/x.toml`` -> ``p~a~x`` and ``q~a~x``); a name that is still taken (the same file given
+    twice, or an input whose stem is already that name) gets the suffix ``~2``, ``~3``, ... in input
+    order.
+    """
+    stems = [f.stem for f in files]
+    parents = [Path(os.path.abspath(f)).parent.parts[1:][::-1] for f in files]  # nearest folder first
+    groups: dict[str, list[int]] = {}
+    for i, stem in enumerate(stems):
+        groups.setdefault(stem.casefold(), []).append(i)
+    names = list(stems)
+    for members in groups.values():
+        if len(members) < 2:
+            continue
+        def folded(k: int) -> dict[int, str]:
+            return {i: "~".join([*reversed(parents[i][:k]), stems[i]]) for i in members}
+
+        deepest = max(len(parents[i]) for i in members)
+        depth = next((k for k in range(1, deepest + 1)
+                      if len({c.casefold() for c in folded(k).values()}) == len(members)), 1)
+        for i, name in folded(depth).items():
+            names[i] = name
+    taken: set[str] = set()
+    unique = []
+    for name in names:
+        final, n = name, 1
+        while final.casefold() in taken:
+            n += 1
+            final = f"{name}~{n}"
+        taken.add(final.casefold())
+        unique.append(final)
+    return unique
+
+
+def _write_certificates(results: list[ClaimResult], out_dir: Path, name: str) -> dict[int, str]:
+    """Write every certificate of one file (after all its claims were decided); their paths by claim index.
+
+    All or none: if one cannot be written, those of the same file written before it are removed.
+    """
+    written: dict[int, Path] = {}
+    try:
+        for result in results:
+            if result.certificate is not None:
+                out_dir.mkdir(parents=True, exist_ok=True)
+                target = out_dir / f"{name}.{result.index}.{result.kind}.json"
+                write_certificate(result.certificate, target)
+                written[result.index] = target
+    except BaseException:
+        for target in written.values():
+            try:
+                target.unlink()
+            except OSError:
+                pass
+        raise
+    return {index: relative(target) for index, target in written.items()}
+
+
 def run_check(args) -> int:
     files = design_files(args.paths)
-    base = Options()
-    options = Options(args.seconds or base.seconds, args.max_boxes or base.max_boxes,
-                      args.max_prec or base.max_prec)
+    names = certificate_names(files)
+    # the command line's budgets (else the defaults) are caps: Options.for_claim gives each claim the
+    # smaller of its own budget and these
+    default = Options()
+    options = Options(args.seconds or default.seconds, args.max_boxes or default.max_boxes,
+                      args.max_prec or default.max_prec)
     out_dir = Path(args.out)
     bad = mismatch = False
     rows = []
     show_progress = not args.json and not args.quiet and sys.stderr.isatty()
     with progress(show_progress, len(files)) as advance:
-        for path in files:
+        for path, name in zip(files, names):
+            record = None
             try:
                 design = load_design(relative(path))  # certificates name inputs relative to the cwd
                 results = decide(design, options)
             except InputError as exc:
+                record = _input_error_record(path, exc)
+            except Exception as exc:  # noqa: BLE001 -- one file's failure must not end the run
+                record = _unexpected_record(path, exc)
+            else:
+                try:
+                    certificates = _write_certificates(results, out_dir, name)
+                except OSError as exc:  # the certificate folder or a file in it cannot be written
+                    where = exc.filename if exc.filename else out_dir
+                    record = _error_record(path, None, f"cannot write the certificate: {where}: "
+                                                       f"{exc.strerror or exc}")
+                except Exception as exc:  # noqa: BLE001
+                    record = _unexpected_record(path, exc)
+            if record is not None:
                 bad = True
-                record = _error_record(path, exc)
                 rows.append((path, None, record))
                 if args.json:
                     emit_json(record)
@@ -51,16 +160,10 @@ def run_check(args) -> int:
                 continue
             claims = []
             for result in results:
-                cert_path = None
-                if result.certificate is not None:
-                    out_dir.mkdir(parents=True, exist_ok=True)
-                    target = out_dir / f"{path.stem}.{result.index}.{result.kind}.json"
-                    write_certificate(result.certificate, target)
-                    cert_path = relative(target)
                 mismatch |= not result.as_expected
                 claims.append({"id": result.index, "kind": result.kind, "verdict": result.verdict.value,
                                "expect": result.expect.value, "reason": result.reason,
-                               "figures": result.figures, "certificate": cert_path})
+                               "figures": result.figures, "certificate": certificates.get(result.index)})
             record = {"file": str(path), "format": design.format, "name": design.name, "claims": claims}
             rows.append((path, design, record))
             if args.json:
@@ -78,15 +181,23 @@ def run_validate(args) -> int:
         try:
             design = load_design(path)
         except InputError as exc:
+            record = _input_error_record(path, exc)
+        except Exception as exc:  # noqa: BLE001 -- one file's failure must not end the run
+            record = _unexpected_record(path, exc)
+        else:
+            record = None
+        if record is not None:
             bad = True
             if args.json:
-                emit_json(_error_record(path, exc))
+                emit_json(record)
             else:
-                print(f"{exc}", file=sys.stdout)
+                err = record["error"]
+                where = f"{err['field']}: " if err["field"] else ""
+                print(printable(f"{path}: {where}{err['message']}"), file=sys.stdout)
             continue
         if args.json:
             emit_json({"file": str(path), "format": design.format, "name": design.name,
                        "claims": [{"id": c.index, "kind": c.kind, "expect": c.expect.value} for c in design.claims]})
         else:
-            print(f"{path}: ok ({design.format}, {len(design.claims)} claims)")
+            print(printable(f"{path}: ok ({design.format}, {len(design.claims)} claims)"))
     return EXIT_BAD if bad else EXIT_OK

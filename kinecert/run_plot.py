@@ -9,6 +9,7 @@ from kinecert.verify.branch_and_prune import solve_all
 from kinecert.verify.robot import forward_kinematics
 
 from .cli import EXIT_OK, BadInput
+from .report import printable
 
 PLOT_FORMATS = ("kinecert.linkage/1", "kinecert.robot/1")
 
@@ -59,5 +60,5 @@ def run_plot(args) -> int:
     ax.legend(fontsize=7)
     fig.savefig(out, dpi=120)
     plt.close(fig)
-    print(f"wrote {out}")
+    print(f"wrote {printable(out)}")
     return EXIT_OK

@@ -9,7 +9,7 @@ Every box of a tree that starts at the domain ends in one of:
 - ``contract``: the Krawczyk image K(B) ∩ B (every root in B lies in it) replaces B, or is empty;
 - ``root``: the box lies inside the Krawczyk box X_j of a certified root r_j (the unique root of X_j);
 - ``split``: two halves cover the box;
-- ``undecided``: a budget ran out (boxes, seconds, minimum width).
+- ``undecided``: a budget ran out (boxes processed, boxes held, seconds, minimum width).
 
 If no box is undecided, the roots of F in the domain are exactly the certified r_j whose enclosures lie
 in the domain, and they are distinct because their enclosures are pairwise disjoint; a root whose
@@ -42,17 +42,31 @@ from .projection_np import PASSES, ProjectionContractor
 
 @dataclass(frozen=True)
 class Budget:
-    """Limits of one search: boxes processed, wall-clock seconds, smallest width worth bisecting."""
+    """Limits of one search: boxes processed, boxes held, wall-clock seconds, smallest width worth bisecting.
+
+    ``max_held`` is the memory cap: the search stops (UNDECIDED, the reason names max_held) when the
+    boxes it holds, processed plus queued, exceed it. None (the default) means max_boxes plus one
+    batch: a complete search processes every box it ever queued, and the last batch starts below
+    max_boxes, so a search holding more boxes than that could not finish within its box budget; the
+    derived cap never stops a search that would have been decided, it stops a hopeless one early.
+    """
 
     max_boxes: int = 200_000
     seconds: float = 120.0
     min_width: fmpq = fmpq(1, 2 ** 40)
+    max_held: int | None = None
 
     def __post_init__(self):
         if not (isinstance(self.max_boxes, int) and self.max_boxes > 0):
             raise InputError(f"max_boxes must be a positive integer, got {self.max_boxes!r}", field="max_boxes")
         if not (self.seconds > 0 and np.isfinite(self.seconds)):
             raise InputError(f"seconds must be positive and finite, got {self.seconds!r}", field="seconds")
+        if self.max_held is not None and not (isinstance(self.max_held, int) and self.max_held > 0):
+            raise InputError(f"max_held must be a positive integer or None, got {self.max_held!r}", field="max_held")
+
+    def held_cap(self, batch: int) -> int:
+        """The memory cap in boxes held (processed + queued) for a search screening ``batch`` boxes at a time."""
+        return self.max_held if self.max_held is not None else self.max_boxes + batch
 
 
 @dataclass(frozen=True)
@@ -164,10 +178,13 @@ class _Solver:
     def run(self) -> SolveResult:
         start = time.monotonic()
         queue = deque([self._new(self.domain)])
+        held_cap = self.budget.held_cap(self.batch)
         while queue:
-            if self.count >= self.budget.max_boxes or time.monotonic() - start > self.budget.seconds:
+            held = self.count + len(queue)
+            if (self.count >= self.budget.max_boxes or time.monotonic() - start > self.budget.seconds
+                    or held > held_cap):
                 self.reason = ("box budget exhausted" if self.count >= self.budget.max_boxes
-                               else "time budget exhausted")
+                               else "time budget exhausted" if held <= held_cap else self._held_reason(held, held_cap))
                 self.undecided.extend(queue)
                 for ident in queue:
                     self.nodes[ident] = ("undecided",)
@@ -185,6 +202,12 @@ class _Solver:
             self.reason = self._count_reason()
         return SolveResult(self.domain, self.parameters, self.prec, self.roots, tree, undecided,
                            self.excluded_volume, self.count, time.monotonic() - start, self.reason)
+
+    def _held_reason(self, held: int, cap: int) -> str:
+        why = (f" (max_boxes {self.budget.max_boxes} + one batch of {self.batch}: a search holding more "
+               "could not finish within its box budget)" if self.budget.max_held is None else "")
+        # ends with "exhausted", as the other budgets' reasons do (callers stop their precision ladder on it)
+        return f"memory cap: {held} boxes held (processed or queued) exceed max_held = {cap}{why}; box budget exhausted"
 
     def _count_reason(self) -> str | None:
         """Pairwise disjointness of the distinct roots' enclosures (else the count is undecided)."""

@@ -1,13 +1,16 @@
 """Reading design files (TOML): exact numbers, strict fields, and dispatch on the ``format`` key.
 
-Floats are read as decimals (``parse_float=Decimal``) so ``0.1`` means 1/10. Every error is a
-DesignError naming the file, the field (a dotted path such as ``legs[1].length``) and the value.
+Floats are read as decimals (``parse_float=numbers.toml_float``, a Decimal) so ``0.1`` means 1/10. Every
+error is a DesignError naming the file, the field (a dotted path such as ``legs[1].length``) and the
+value. Bounds on the file itself: :func:`read_toml`; on numbers: verify/numbers.py; a claim's own
+``seconds`` within [1e-6, 1e308] (MIN_SECONDS, MAX_SECONDS).
 """
 
 from __future__ import annotations
 
-import decimal
 import hashlib
+import re
+import sys
 import tomllib
 from dataclasses import dataclass
 from fractions import Fraction
@@ -15,12 +18,14 @@ from pathlib import Path
 from typing import Any, Callable, Iterable
 
 from .errors import DesignError, InputError
-from .numbers import Surd, parse_number, parse_rational
+from .numbers import Surd, parse_number, parse_rational, toml_float
 from .precision import DEFAULT_PREC, MAX_PREC
 from .verdicts import Verdict
 
 MAX_FILE_BYTES = 4 * 1024 * 1024
 CLAIM_COMMON = ("kind", "expect", "seconds", "max_boxes", "max_prec")
+# a claim's own time budget: a finite positive float (the command line's --seconds caps it anyway)
+MIN_SECONDS, MAX_SECONDS = Fraction(1, 10 ** 6), Fraction(10 ** 308)
 
 
 @dataclass
@@ -52,7 +57,13 @@ class Design:
 
 
 def read_toml(path: str | Path) -> tuple[dict, bytes]:
-    """Load a TOML file with exact decimals; DesignError (naming the file) if unreadable."""
+    """Load a TOML file with exact decimals; DesignError (naming the file) if unreadable.
+
+    Bounds (bad input beyond them): at most MAX_FILE_BYTES bytes; arrays and tables nested at most
+    MAX_NESTING deep (also through dotted keys); integers of at most ``sys.get_int_max_str_digits()``
+    digits (Python's limit for exact integer text, 4300 by default; numbers.py refuses more than
+    4000 digits in any number anyway).
+    """
     p = Path(path)
     try:
         data = p.read_bytes()
@@ -61,12 +72,88 @@ def read_toml(path: str | Path) -> tuple[dict, bytes]:
     if len(data) > MAX_FILE_BYTES:
         raise DesignError(f"file is larger than {MAX_FILE_BYTES} bytes", file=str(path))
     try:
-        doc = tomllib.loads(data.decode("utf-8"), parse_float=decimal.Decimal)
+        text = data.decode("utf-8")
     except UnicodeDecodeError:
         raise DesignError("the file is not UTF-8 text", file=str(path)) from None
+    try:
+        doc = tomllib.loads(text, parse_float=toml_float)
     except tomllib.TOMLDecodeError as exc:
         raise DesignError(f"not valid TOML: {exc}", file=str(path)) from None
+    except RecursionError:  # tomllib parses nested arrays and inline tables recursively
+        raise DesignError(f"the nesting of arrays and tables is too deep (at most {MAX_NESTING} levels)",
+                          file=str(path)) from None
+    except ValueError:  # an integer longer than Python's int-string limit (the only other ValueError)
+        raise _long_integer_error(text, str(path)) from None
+    _check_nesting(doc, str(path))
     return doc, data
+
+
+MAX_NESTING = 32  # levels of arrays and tables below the top level; a design needs four at most
+
+
+def _check_nesting(doc: dict, path: str) -> None:
+    """DesignError naming the first field nested deeper than MAX_NESTING (iterative: no recursion)."""
+    stack = [(doc, "", 0)]
+    while stack:
+        value, where, depth = stack.pop()
+        if depth > MAX_NESTING:
+            raise DesignError(f"the nesting of arrays and tables is too deep (at most {MAX_NESTING} levels)",
+                              field=_short_field(where), file=path)
+        if isinstance(value, dict):
+            stack.extend((v, f"{where}.{k}" if where else str(k), depth + 1) for k, v in value.items())
+        elif isinstance(value, list):
+            stack.extend((v, f"{where}[{i}]", depth + 1) for i, v in enumerate(value))
+
+
+def _short_field(where: str) -> str:
+    return where if len(where) <= 200 else where[:197] + "..."
+
+
+_INTEGER_TOKEN = re.compile(r"(?<![0-9A-Za-z_.])[+-]?[0-9][0-9_]*")
+
+
+def _digits(token: str) -> int:
+    return sum(ch.isdigit() for ch in token)
+
+
+def _long_integer_error(text: str, path: str) -> DesignError:
+    """The error for an integer beyond Python's int-string limit, naming its line and its field.
+
+    The field is found by parsing the file again with one long digit run replaced by a marker string
+    (and the other long ones by 0); a run inside a string then breaks the TOML, and the next is tried.
+    """
+    limit = sys.get_int_max_str_digits()
+    long_ones = [m for m in _INTEGER_TOKEN.finditer(text) if limit and _digits(m.group()) > limit]
+    if not long_ones:
+        return DesignError("not valid TOML: a value is out of range", file=path)
+
+    def error(k: int, field: str | None) -> DesignError:
+        m = long_ones[k]
+        line = text.count("\n", 0, m.start()) + 1
+        return DesignError(f"line {line}: an integer of {_digits(m.group())} digits (at most {limit})",
+                           field=field, file=path)
+
+    marker = f"kinecert-long-integer-{hashlib.sha256(text.encode()).hexdigest()[:16]}"
+    for k in range(min(len(long_ones), 8)):
+        pieces, end = [], 0
+        for j, m in enumerate(long_ones):
+            pieces += [text[end:m.start()], f'"{marker}"' if j == k else "0"]
+            end = m.end()
+        pieces.append(text[end:])
+        try:
+            doc = tomllib.loads("".join(pieces), parse_float=toml_float)
+        except (ValueError, RecursionError):  # this run was not an integer (inside a string, ...)
+            continue
+        stack = [(doc, "")]
+        while stack:
+            value, where = stack.pop()
+            if isinstance(value, dict):
+                stack.extend((v, f"{where}.{key}" if where else str(key)) for key, v in value.items())
+            elif isinstance(value, list):
+                stack.extend((v, f"{where}[{i}]") for i, v in enumerate(value))
+            elif value == marker:
+                return error(k, _short_field(where))
+    return error(0, None)
 
 
 class Fields:
@@ -174,9 +261,10 @@ def parse_claims(top: Fields, extra_fields: dict[str, tuple[str, ...]]) -> list[
         expect = Verdict(f.string("expect", "PROVED", choices=[v.value for v in Verdict]))
         seconds = None
         if f.has("seconds"):
-            s = f.rational("seconds")
-            if s <= 0:
-                raise DesignError(f"expected a positive number of seconds, got {s}", field=f.path("seconds"))
+            s = parse_rational(f.raw("seconds"), f.path("seconds"), magnitude=None)  # bounded just below
+            if not MIN_SECONDS <= s <= MAX_SECONDS:
+                raise DesignError(f"expected a number of seconds in [1e-6, 1e308], got {_show_number(s)}",
+                                  field=f.path("seconds"))
             seconds = float(s)
         max_boxes = f.integer("max_boxes", None, minimum=1) if f.has("max_boxes") else None
         max_prec = f.integer("max_prec", None, minimum=DEFAULT_PREC) if f.has("max_prec") else None
@@ -224,6 +312,12 @@ def load_design(path: str | Path) -> Design:
     except InputError as exc:
         raise exc.in_file(str(path)) from None
     return Design(str(path), fmt, name, model, claims, hashlib.sha256(data).hexdigest())
+
+
+def _show_number(q: Fraction) -> str:
+    """A rational for a message: exact when short, else its magnitude."""
+    text = str(q)
+    return text if len(text) <= 40 else f"a number of about 1e{len(str(abs(q.numerator))) - len(str(q.denominator))}"
 
 
 def _show(value: Any) -> str:

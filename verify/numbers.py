@@ -6,6 +6,14 @@ holding an integer, a decimal, a rational, or a sum of terms ``q``, ``q*sqrt(r)`
 ``sum_i c_i * sqrt(m_i)`` with rational ``c_i`` and distinct square-free integers ``m_i >= 1``.
 Since square roots of distinct square-free integers are linearly independent over Q, the
 representation is unique, so zero tests and rationality tests are exact.
+
+Bounds (a number beyond them is bad input, a NumberError naming the field): a string of at most
+``_MAX_DIGITS`` (4000) characters; a TOML integer or float of at most 4000 digits; a decimal exponent
+of at most ``_MAX_EXPONENT`` (1000) in absolute value; a radicand of at most
+``_MAX_RADICAND_DIGITS`` (40) digits in its numerator and denominator; and, unless the caller asks
+otherwise (``magnitude=None``), every term ``q`` or ``q*sqrt(r)`` of the value of magnitude 0 or
+within [10^-MAX_MAGNITUDE, 10^MAX_MAGNITUDE] = [1e-50, 1e50], so that the models built from design
+numbers stay far inside the range of floats (their hints and screens use floats).
 """
 
 from __future__ import annotations
@@ -35,14 +43,51 @@ _MAX_EXPONENT = 1000  # |decimal exponent|: "1e999999" would build a million-dig
 _MAX_RADICAND_DIGITS = 40
 
 
+# the magnitude of a design number (each nonzero term of it): [10^-MAX_MAGNITUDE, 10^MAX_MAGNITUDE]
+MAX_MAGNITUDE = 50
+_MAX_INTEGER = 10 ** _MAX_DIGITS
+
+
 class _RadicandTooLarge(Exception):
     pass
 
 
+class _ExponentTooLarge(ValueError):
+    pass
+
+
+class UnreadableFloat:
+    """A TOML float that Decimal cannot hold or that is absurdly long; :func:`parse_number` refuses it."""
+
+    __slots__ = ("text",)
+
+    def __init__(self, text: str):
+        self.text = text
+
+    def __repr__(self) -> str:
+        if len(self.text) <= 40:
+            return self.text
+        return f"{self.text[:20]}...{self.text[-10:]} ({len(self.text)} characters)"
+
+
+def toml_float(text: str):
+    """``parse_float`` for tomllib: the float written, exactly, as a Decimal; an :class:`UnreadableFloat`
+    (refused later, naming its field) when it is longer than the grammar allows or its exponent is
+    beyond what Decimal holds."""
+    if len(text) > _MAX_DIGITS + 8:  # digits, a sign, a point, an exponent: refuse before any conversion
+        return UnreadableFloat(text)
+    try:
+        return decimal.Decimal(text)
+    except (decimal.InvalidOperation, ValueError):
+        return UnreadableFloat(text)
+
+
 def _decimal(text: str) -> Fraction:
     number = decimal.Decimal(text)
-    if not number.is_finite() or abs(number.adjusted()) > _MAX_EXPONENT:
+    if not number.is_finite():
         raise ValueError(text)
+    if abs(number.adjusted()) > _MAX_EXPONENT:
+        raise _ExponentTooLarge(text)
     return Fraction(number)
 
 
@@ -232,35 +277,73 @@ def _coerce(value: Any) -> Surd:
     raise TypeError(f"cannot use {value!r} as an exact number")
 
 
-def parse_number(value: Any, field: str) -> Surd:
+def parse_number(value: Any, field: str, *, magnitude: int | None = MAX_MAGNITUDE) -> Surd:
     """Read one design-file number exactly; raise NumberError naming ``field`` and the value.
 
-    Accepts int, decimal.Decimal (TOML floats read with ``parse_float=Decimal``), Fraction, float
-    (read as its shortest decimal representation, i.e. what was written), and strings of the grammar.
+    Accepts int, decimal.Decimal (TOML floats read with ``parse_float=Decimal`` or :func:`toml_float`),
+    Fraction, float (read as its shortest decimal representation, i.e. what was written), and strings
+    of the grammar; within the bounds of the module docstring (``magnitude``: the bound on each
+    nonzero term, 10^-magnitude <= |term| <= 10^magnitude; None for no bound beyond the grammar's).
     """
+    number = _parse_any(value, field)
+    if magnitude is not None and not _moderate(number, magnitude):
+        raise NumberError(f"expected a number of magnitude 0 or within [1e-{magnitude}, 1e{magnitude}] "
+                          f"(every term of it), got {_short(value)}", field=field)
+    return number
+
+
+def _parse_any(value: Any, field: str) -> Surd:
     if isinstance(value, bool):
         raise NumberError(f"expected a number, got the boolean {value!r}", field=field)
     if isinstance(value, int):
+        if abs(value) >= _MAX_INTEGER:
+            raise NumberError(f"expected a number of at most {_MAX_DIGITS} digits, got an integer of "
+                              f"{value.bit_length() * 30103 // 100000 + 1} digits or so", field=field)
         return Surd.rational(value)
     if isinstance(value, Fraction):
         return Surd.rational(value)
     if isinstance(value, float):
         value = decimal.Decimal(repr(value))
+    if isinstance(value, UnreadableFloat):
+        raise NumberError(f"expected a finite number of at most {_MAX_DIGITS} digits with an exponent of at "
+                          f"most {_MAX_EXPONENT}, got {value!r}", field=field)
     if isinstance(value, decimal.Decimal):
+        if value.is_finite() and len(value.as_tuple().digits) > _MAX_DIGITS:
+            raise NumberError(f"expected a number of at most {_MAX_DIGITS} digits, got one of "
+                              f"{len(value.as_tuple().digits)} digits", field=field)
         try:
             return Surd.rational(_decimal(str(value)))
+        except _ExponentTooLarge:
+            raise NumberError(f"expected a number with a decimal exponent of at most {_MAX_EXPONENT} in absolute "
+                              f"value, got {_short(value)}", field=field) from None
         except ValueError:
-            raise NumberError(f"expected a finite number of moderate size, got {value}", field=field) from None
+            raise NumberError(f"expected a finite number of moderate size, got {_short(value)}", field=field) from None
     if isinstance(value, str):
         return _parse_string(value, field)
-    raise NumberError(f"expected a number, got {type(value).__name__} {value!r}", field=field)
+    raise NumberError(f"expected a number, got {type(value).__name__} {_short(value)}", field=field)
 
 
-def parse_rational(value: Any, field: str) -> Fraction:
+def _moderate(number: Surd, magnitude: int) -> bool:
+    """Every term c*sqrt(m) within [10^-magnitude, 10^magnitude] in absolute value (exact: c^2 m against 10^±2k)."""
+    big = 10 ** (2 * magnitude)
+    for m, c in number._terms.items():
+        square = c * c * m
+        if not Fraction(1, big) <= square <= big:
+            return False
+    return True
+
+
+def _short(value: Any) -> str:
+    """The value for a message, shortened: a hostile value is never echoed in full."""
+    text = str(value) if isinstance(value, decimal.Decimal) else repr(value)
+    return text if len(text) <= 60 else f"{text[:30]}...{text[-15:]} ({len(text)} characters)"
+
+
+def parse_rational(value: Any, field: str, *, magnitude: int | None = MAX_MAGNITUDE) -> Fraction:
     """Read a number that must be rational (e.g. a driver range or a tolerance)."""
-    number = parse_number(value, field)
+    number = parse_number(value, field, magnitude=magnitude)
     if not number.is_rational():
-        raise NumberError(f"expected a rational number, got irrational {value!r}", field=field)
+        raise NumberError(f"expected a rational number, got irrational {_short(value)}", field=field)
     return number.as_rational()
 
 
@@ -285,6 +368,9 @@ def _parse_string(text: str, field: str) -> Surd:
     try:
         for sign, term in terms:
             total = total + _parse_term(term) * sign
+    except _ExponentTooLarge:
+        raise NumberError(f"expected a number with decimal exponents of at most {_MAX_EXPONENT} in absolute value, "
+                          f"got {_short(text)}", field=field) from None
     except (ValueError, ZeroDivisionError, decimal.InvalidOperation):
         raise NumberError(f"expected a number, got {text!r}", field=field) from None
     except _RadicandTooLarge:

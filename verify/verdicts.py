@@ -47,7 +47,12 @@ class ClaimResult:
 
 @dataclass(frozen=True)
 class Options:
-    """Budgets for one claim (the command line's, overridden by the claim's own)."""
+    """Budgets for one claim: caps (the command line's, else these defaults) that a claim may only lower.
+
+    A claim's own ``seconds``, ``max_boxes`` or ``max_prec`` (designfile.Claim) applies when it is
+    smaller than these; a claim asking for more gets these (see :meth:`for_claim`). So ``kinecert
+    check --seconds 5`` spends at most 5 seconds per claim, whatever the design file says.
+    """
 
     seconds: float = 120.0
     max_boxes: int = 500_000
@@ -55,6 +60,10 @@ class Options:
     prec: int = DEFAULT_PREC
 
     def for_claim(self, claim) -> "Options":
-        """These budgets, overridden by a designfile.Claim's own (seconds, max_boxes, max_prec)."""
-        return Options(claim.seconds or self.seconds, claim.max_boxes or self.max_boxes,
-                       claim.max_prec or self.max_prec, self.prec)
+        """The budgets of a designfile.Claim: for each of seconds, max_boxes and max_prec, the smaller of
+        the claim's own (when it sets one) and these."""
+        def capped(own, cap):
+            return cap if own is None else min(own, cap)
+
+        return Options(capped(claim.seconds, self.seconds), capped(claim.max_boxes, self.max_boxes),
+                       capped(claim.max_prec, self.max_prec), self.prec)

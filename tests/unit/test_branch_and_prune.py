@@ -118,6 +118,34 @@ def test_budgets_stop_the_search_honestly():
     assert not result.complete and result.count is None
 
 
+def test_the_memory_cap_stops_a_search_holding_too_many_boxes():
+    """max_held caps the boxes held (processed + queued); the reason names it; the paving stays honest."""
+    system = PolySystem.from_strings(["x^2 + y^2 - 1", "x^2 + y^2 - 1"], ["x", "y"])  # a curve of roots
+    result = solve_all(system, B((-2, 2), (-2, 2)), budget=Budget(max_boxes=10 ** 6, max_held=500), batch=64)
+    assert not result.complete and result.count is None
+    assert "memory cap" in result.reason and "max_held = 500" in result.reason
+    assert result.reason.endswith("exhausted")  # as every budget's reason (check_robot's precision ladder)
+    assert result.boxes < 500
+    assert_paving(system, result)
+    # derived from max_boxes: max_boxes + one batch
+    result = solve_all(system, B((-2, 2), (-2, 2)), budget=Budget(max_boxes=400), batch=64)
+    assert "max_held = 464" in result.reason and "max_boxes 400 + one batch of 64" in result.reason
+    with pytest.raises(InputError):
+        Budget(max_held=0)
+
+
+@pytest.mark.parametrize("max_boxes", [40, 60, 100, 1000])
+def test_the_derived_memory_cap_never_stops_a_search_that_would_finish(max_boxes):
+    """A complete search processes every box it queued, the last batch starting below max_boxes: with
+    max_held = max_boxes + batch, the searches that finish within max_boxes are the same with or without it."""
+    system = PolySystem.from_strings(["x^2 + y^2 - 1", "x - y"], ["x", "y"])
+    uncapped = solve_all(system, B((-2, 2), (-2, 2)), budget=Budget(max_boxes=max_boxes, max_held=10 ** 9), batch=8)
+    derived = solve_all(system, B((-2, 2), (-2, 2)), budget=Budget(max_boxes=max_boxes), batch=8)
+    assert derived.complete == uncapped.complete
+    if uncapped.complete:
+        assert derived.count == uncapped.count == 2 and derived.tree == uncapped.tree
+
+
 def test_three_rpr_forward_kinematics_regression_oracle():
     """Planar 3-RPR: base (0,0), (10,0), (3,10); platform (0,0), (4,0), (2,2); squared legs 50, 26, 25.
 

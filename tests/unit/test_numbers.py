@@ -12,7 +12,7 @@ from hypothesis import example, given, strategies as st
 
 from kinecert.verify import strategies as kst
 from kinecert.verify.errors import InputError, NumberError, PrecisionError
-from kinecert.verify.numbers import Surd, parse_number, parse_rational
+from kinecert.verify.numbers import Surd, parse_number, parse_rational, toml_float
 from kinecert.verify.testing import assert_brackets, assert_encloses, assert_tight
 
 IV = mpmath.ctx_iv.MPIntervalContext()
@@ -117,6 +117,40 @@ def test_overlong_numbers_are_refused():
         parse_number("1" * 5000, "f")
 
 
+@pytest.mark.parametrize("value, message", [
+    ("1e999999999", "exponent"), ("sqrt(1e100000)", "exponent"), (decimal.Decimal("1e2000"), "exponent"),
+    (toml_float("1e999999999999999999999"), "exponent"), (toml_float("0." + "3" * 10 ** 6), "digits"),
+    (decimal.Decimal("0." + "3" * 4001), "4000 digits"), (10 ** 4001, "4000 digits"),
+    ("1e51", "magnitude"), ("-1e51", "magnitude"), ("1e-51", "magnitude"), (10 ** 51, "magnitude"),
+    ("1/" + "9" * 100, "magnitude"), ("1e50*sqrt(2)", "magnitude"), ("1 + 1e-51*sqrt(2)", "magnitude"),
+    (1e300, "magnitude"), (5e-324, "magnitude"),
+])
+def test_hostile_numbers_are_bad_input_with_a_reason(value, message):
+    with pytest.raises(NumberError) as err:
+        parse_number(value, "legs[0].length")
+    assert err.value.field == "legs[0].length" and message in err.value.detail
+    assert len(err.value.detail) < 300
+
+
+@pytest.mark.parametrize("text", ["1e50", "-1e50", "1e-50", "1e49*sqrt(99)", "-0", "-0.0", "0", "sqrt(0)"])
+def test_the_magnitude_bounds_are_inclusive_and_zero_is_a_number(text):
+    assert parse_number(text, "f") == parse_number(text, "f", magnitude=None)
+    assert parse_number(decimal.Decimal("-0.0"), "f").is_zero()
+
+
+def test_the_magnitude_bound_can_be_lifted_by_the_caller():
+    assert parse_rational("1e300", "seconds", magnitude=None) == 10 ** 300
+    assert parse_number(1e300, "f", magnitude=None) == Fraction(repr(1e300))
+    with pytest.raises(NumberError):  # the grammar's own bounds stay
+        parse_number("1e1001", "f", magnitude=None)
+
+
+def test_toml_float_is_exact_or_refused_later():
+    assert toml_float("0.1") == decimal.Decimal("0.1")
+    assert repr(toml_float("1e999999999999999999999")) == "1e999999999999999999999"
+    assert "(1000002 characters)" in repr(toml_float("0." + "3" * 10 ** 6))
+
+
 # Surd arithmetic ---------------------------------------------------------------------------------
 def test_surd_identities_are_exact():
     r2, r3, r6 = sqrt_(2), sqrt_(3), sqrt_(6)
@@ -183,14 +217,14 @@ def test_rationals_round_trip_exactly(q):
 
 
 @given(st.decimals(allow_nan=False, allow_infinity=False, places=None, min_value=-10 ** 20, max_value=10 ** 20))
-def test_decimal_strings_and_decimals_are_exact(d):
-    assert parse_number(str(d), "f") == Fraction(d)
-    assert parse_number(d, "f") == Fraction(d)
+def test_decimal_strings_and_decimals_are_exact(d):  # exactness of the grammar: no magnitude bound here
+    assert parse_number(str(d), "f", magnitude=None) == Fraction(d)
+    assert parse_number(d, "f", magnitude=None) == Fraction(d)
 
 
 @given(st.floats(allow_nan=False, allow_infinity=False, width=64))
 def test_floats_mean_their_shortest_repr(x):
-    assert parse_number(x, "f") == Fraction(repr(x))
+    assert parse_number(x, "f", magnitude=None) == Fraction(repr(x))
 
 
 _SQUAREFREE = [1, 2, 3, 5, 6, 7, 10, 11]
