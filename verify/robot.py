@@ -67,6 +67,11 @@ class Robot:
         return ([v for p in self.platform for v in p] + [v for leg in self.legs for v in leg.base]
                 + [leg.length for leg in self.legs])
 
+    def radicands(self) -> list[int]:
+        """The square roots √m the model needs: those of the coordinates and lengths, and of the squared
+        lengths (√2 + √3 squares to 5 + 2√6)."""
+        return radicands(self.lengths() + [leg.length * leg.length for leg in self.legs])
+
     def size(self) -> float:
         """A length scale of the robot: its largest |coordinate| or length (> 0: lengths are positive)."""
         return max(abs(float(v)) for v in self.lengths())
@@ -180,7 +185,7 @@ def forward_kinematics(robot: Robot, scale: Fraction | int = 1) -> ForwardKinema
     if scale <= 0:
         raise ValueError(f"the scale must be positive, got {scale}")
     inv = Fraction(1) / scale
-    rads = radicands(robot.lengths())
+    rads = robot.radicands()
     rad_names = [radical_name(m) for m in rads]
     variables = ["x", "y", "c", "s"] + rad_names
     ctx = PolySystem.make_context(variables)
@@ -266,14 +271,15 @@ def certificate_design(robot: Robot, scale: Fraction | int) -> dict:
     The checker rebuilds the system of :func:`forward_kinematics` (robot, scale) from it: platform and
     base coordinates and lengths as texts over ``radicals``, the workspace, θ range and scale L.
     """
-    rads = radicands(robot.lengths())
+    rads = robot.radicands()
     text = lambda v: _surd_text(v, rads)  # noqa: E731
     theta = "all" if robot.theta is None else [rational_text(t) for t in robot.theta]
     return {
         "format": "kinecert.robot/1", "name": robot.name, "architecture": robot.architecture,
         "radicals": {radical_name(m): m for m in rads},
         "platform": [[text(px), text(py)] for px, py in robot.platform],
-        "legs": [{"base": [text(leg.base[0]), text(leg.base[1])], "length": text(leg.length)} for leg in robot.legs],
+        "legs": [{"base": [text(leg.base[0]), text(leg.base[1])], "length_squared": text(leg.length * leg.length)}
+                 for leg in robot.legs],
         "workspace": {"x": [rational_text(v) for v in robot.x_range], "y": [rational_text(v) for v in robot.y_range],
                       "theta": theta},
         "unit": "rad",

@@ -17,7 +17,7 @@ Models (written independently of verify/, from the formats' specification):
   ground points and not the crank bar; a x + b y + c (1 + τ²)^k per slide; E - K (two equations) for an attached crank point.
   Bars between ground points must hold exactly; the crank bar's length must be the driver's.
 * robot (``kinecert.robot/1``, Bamberger, Shoham & Wolf eq. (1) at zero clearance): with every length
-  divided by the certificate's ``scale`` L, |(x, y) + R(c, s) p_i/L - b_i/L|² - (l_i/L)² = 0
+  divided by the certificate's ``scale`` L, |(x, y) + R(c, s) p_i/L - b_i/L|² - l_i²/L² = 0
   (i = 1, 2, 3), R(c, s) = [[c, -s], [s, c]], and c² + s² - 1 = 0.
 Numbers in ``design`` are polynomial texts over the radical unknowns listed in ``design.radicals``.
 """
@@ -347,13 +347,13 @@ def robot_model(design: dict, names: list, variables: list, number, rational, ch
     legs = _list(d["legs"], "design.legs", 3)
     equations = []
     for i, ((qx, qy), leg) in enumerate(zip(platform, legs)):
-        leg = _obj(leg, f"design.legs[{i}]", ("base", "length"))
+        leg = _obj(leg, f"design.legs[{i}]", ("base", "length_squared"))
         bx, by = rd.pair(leg["base"], f"design.legs[{i}].base")
-        l = P.scale(rd.number(leg["length"], f"design.legs[{i}].length"), inv)
+        l2 = P.scale(rd.number(leg["length_squared"], f"design.legs[{i}].length_squared"), inv * inv)
         qx, qy, bx, by = (P.scale(v, inv) for v in (qx, qy, bx, by))
         ex = P.sub(P.add(x, P.mul(c, qx), P.scale(P.mul(s, qy), -1)), bx)
         ey = P.sub(P.add(y, P.mul(s, qx), P.mul(c, qy)), by)
-        equations.append(P.sub(P.add(P.mul(ex, ex), P.mul(ey, ey)), P.mul(l, l)))
+        equations.append(P.sub(P.add(P.mul(ex, ex), P.mul(ey, ey)), l2))
     equations.append(P.sub(P.add(P.mul(c, c), P.mul(s, s)), P.const(1)))
     equations += rd.radical_equations()
     ws = _obj(d["workspace"], "design.workspace", ("x", "y", "theta"))

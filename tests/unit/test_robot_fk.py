@@ -163,10 +163,11 @@ def rebuilt_equations(design: dict, variables: list[str]) -> list:
 
     equations = []
     for (px, py), leg in zip(design["platform"], design["legs"]):
-        qx, qy, bx, by, l = (number(t) for t in (px, py, *leg["base"], leg["length"]))
+        qx, qy, bx, by = (number(t) for t in (px, py, *leg["base"]))
+        l2 = number(leg["length_squared"]) * fmpq(inv.numerator, inv.denominator)
         ex = x + c * qx - s * qy - bx
         ey = y + s * qx + c * qy - by
-        equations.append(ex * ex + ey * ey - l * l)
+        equations.append(ex * ex + ey * ey - l2)
     equations.append(c * c + s * s - 1)
     equations += [gens[variables.index(name)] ** 2 - m for name, m in radicals.items()]
     return [reduce_radicals(eq, variables, radicals) for eq in equations]
@@ -212,7 +213,7 @@ def check_design_contract(doc: dict) -> None:
     assert design["architecture"] in ("3-RPR", "3-PRR")
     assert all(name == f"sqrt{m}" and isinstance(m, int) and m >= 2 for name, m in design["radicals"].items())
     assert len(design["platform"]) == 3 and all(len(p) == 2 for p in design["platform"])
-    assert len(design["legs"]) == 3 and all(set(leg) == {"base", "length"} for leg in design["legs"])
+    assert len(design["legs"]) == 3 and all(set(leg) == {"base", "length_squared"} for leg in design["legs"])
     ws = design["workspace"]
     assert set(ws) == {"x", "y", "theta"}
     scale = parse_rational(design["scale"])
@@ -248,11 +249,11 @@ def test_design_texts_are_exact():
     design = certificate_design(robot, 16)
     assert design["radicals"] == {"sqrt3": 3}
     assert design["platform"][0] == ["-1", "sqrt3"]
-    assert design["legs"][1] == {"base": ["-5*sqrt3", "-5"], "length": "9"}
+    assert design["legs"][1] == {"base": ["-5*sqrt3", "-5"], "length_squared": "81"}
     assert design["workspace"] == {"x": ["-20", "20"], "y": ["-20", "20"], "theta": "all"}
     assert design["scale"] == "16"
     _, fk_robot, _ = parse_robot(tomllib.loads(FK), "fk.toml")
-    assert [leg["length"] for leg in certificate_design(fk_robot, 1)["legs"]] == ["5*sqrt2", "sqrt26", "5"]
+    assert [leg["length_squared"] for leg in certificate_design(fk_robot, 1)["legs"]] == ["50", "26", "25"]
 
 
 @pytest.fixture(scope="module")
@@ -272,3 +273,22 @@ def test_the_contract_comparison_notices_a_changed_design(fk_certificate, edit):
     edit(doc["design"])
     with pytest.raises(AssertionError):
         check_design_contract(doc)
+
+
+def test_a_leg_length_with_two_radicals_is_modelled_and_its_certificate_checks(tmp_path):
+    """(√2 + √3)² = 5 + 2√6: the model adjoins √6 too; the design carries squared lengths."""
+    from kinecert.certificates.canonical import seal
+    from kinecert.certificates.check import check_document
+    from kinecert.verify.check_robot import decide_robot_claim
+    from kinecert.verify.designfile import Design
+    from kinecert.verify.verdicts import Options
+
+    doc = tomllib.loads(FK)
+    doc["legs"][0]["length"] = "sqrt(2)+sqrt(3)"
+    name, robot, claims = parse_robot(doc, "surd.toml")
+    assert "sqrt6" in certificate_design(robot, 1)["radicals"]
+    result = decide_robot_claim(Design("surd.toml", doc["format"], name, robot, claims, "0" * 64), claims[0],
+                                Options(seconds=30))
+    assert result.certificate is not None, result.reason
+    report = check_document(seal(result.certificate))
+    assert report.valid, report.reasons
