@@ -4,7 +4,7 @@ and a re-check of the whole certificate catalog (issue 3, "Benchmark").
 For every kind the producer and the checker are timed interleaved in one run:
 
 - producer: the verify/ search or proof *and* the certificate document built by the builder of
-  ``kinecert.verify.proofs`` (what a user pays to obtain the certificate);
+  ``kinecert.verify.solve.proofs`` (what a user pays to obtain the certificate);
 - checker: ``check_document(seal(doc))`` (``kinecert.certificates.check``, which imports neither
   verify/ nor search/; the seal is a deep copy and one SHA-256, small next to the check);
 - for the paving also ``check_file(path)`` on the canonical bytes written by ``write_certificate``
@@ -58,16 +58,16 @@ from flint import fmpq  # noqa: E402
 from kinecert.certificates.canonical import canonical_bytes, seal, write_certificate  # noqa: E402
 from kinecert.certificates.check import check_document, check_file, recheck_paths  # noqa: E402
 from kinecert.verify import proofs  # noqa: E402
-from kinecert.verify.box import Box  # noqa: E402
-from kinecert.verify.branch_and_prune import solve_all  # noqa: E402
-from kinecert.verify.composite import combine  # noqa: E402
-from kinecert.verify.connectivity import CONNECTED, SEPARATED, decide_connectivity  # noqa: E402
-from kinecert.verify.exact_rank import exact_rank  # noqa: E402
-from kinecert.verify.identity import prove_membership  # noqa: E402
-from kinecert.verify.krawczyk import certify_root  # noqa: E402
-from kinecert.verify.parametric import follow_branch  # noqa: E402
-from kinecert.verify.polynomial import PolySystem  # noqa: E402
-from kinecert.verify.range_bound import bound_range  # noqa: E402
+from kinecert.verify.arith.box import Box  # noqa: E402
+from kinecert.verify.solve.branch_and_prune import solve_all  # noqa: E402
+from kinecert.verify.solve.composite import combine  # noqa: E402
+from kinecert.verify.solve.connectivity import CONNECTED, SEPARATED, decide_connectivity  # noqa: E402
+from kinecert.verify.solve.exact_rank import exact_rank  # noqa: E402
+from kinecert.verify.solve.identity import prove_membership  # noqa: E402
+from kinecert.verify.solve.krawczyk import certify_root  # noqa: E402
+from kinecert.verify.solve.parametric import follow_branch  # noqa: E402
+from kinecert.verify.arith.polynomial import PolySystem  # noqa: E402
+from kinecert.verify.solve.range_bound import bound_range  # noqa: E402
 
 NAME = "checker"
 DESCRIPTION = ("Independent checker vs producer per certificate kind (check_document(seal(doc)) vs "
@@ -301,7 +301,7 @@ def measure_catalog(reps: int) -> dict:
 def run(reps: int, quick: bool) -> dict:
     payload = harness.base_payload(NAME, DESCRIPTION, reps, quick)
     payload["settings"].update({
-        "producer": "verify/ proof + kinecert.verify.proofs builder (unsealed document)",
+        "producer": "verify/ proof + kinecert.verify.solve.proofs builder (unsealed document)",
         "checker": "kinecert.certificates.check.check_document(kinecert.certificates.canonical.seal(doc))",
         "check_file": "check_file(path) on the canonical bytes written by write_certificate (paving only)",
         "size": "len(canonical_bytes(seal(doc)))",

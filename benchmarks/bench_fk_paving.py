@@ -30,8 +30,8 @@ import harness  # noqa: E402
 import systems  # noqa: E402
 from peers import codac_fk  # noqa: E402
 
-from kinecert.verify.box import Box  # noqa: E402
-from kinecert.verify.branch_and_prune import Budget, solve_all  # noqa: E402
+from kinecert.verify.arith.box import Box  # noqa: E402
+from kinecert.verify.solve.branch_and_prune import Budget, solve_all  # noqa: E402
 
 NAME = "fk_paving"
 DESCRIPTION = ("Branch-and-prune over the 3-RPR FK workspace (theta all): kinecert solve_all "

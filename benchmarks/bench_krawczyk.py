@@ -36,7 +36,7 @@ import harness  # noqa: E402
 import systems  # noqa: E402
 from peers.mpmath_krawczyk import IntervalSystem, certify_root_iv  # noqa: E402
 
-from kinecert.verify.krawczyk import certify_root  # noqa: E402
+from kinecert.verify.solve.krawczyk import certify_root  # noqa: E402
 
 NAME = "krawczyk"
 DESCRIPTION = ("Krawczyk certification time per root from a float approximation (perturbed by 1e-8): "

@@ -1,7 +1,7 @@
 """Benchmark 5: time per straight-line verdict for the linkage catalog (examples/linkages), against a float
 peer (numpy/scipy) measured interleaved in the same run, and the independent checker's time per certificate.
 
-- kinecert: ``load_design`` + every claim decided (verify/check_linkage.py: the certified branch, the
+- kinecert: ``load_design`` + every claim decided (verify/linkages/check.py: the certified branch, the
   exact tower-norm proof or the certified deviation bound to 1e-9 relative, and the certificate);
   the time per verdict is the file's time divided by its number of claims (the branch is shared).
 - float peer (what a float-only tool answers, without any guarantee): the branch followed by Newton
@@ -28,11 +28,11 @@ import numpy as np  # noqa: E402
 
 from kinecert.certificates.canonical import seal  # noqa: E402
 from kinecert.certificates.check import check_document  # noqa: E402
-from kinecert.verify.check_linkage import decide_linkage_claim  # noqa: E402
+from kinecert.verify.linkages.check import decide_linkage_claim  # noqa: E402
 from kinecert.verify.verdicts import Options  # noqa: E402
-from kinecert.verify.designfile import load_design  # noqa: E402
-from kinecert.verify.hints import newton_float  # noqa: E402
-from kinecert.verify.linkage import point_values  # noqa: E402
+from kinecert.formats import load_design  # noqa: E402
+from kinecert.verify.solve.hints import newton_float  # noqa: E402
+from kinecert.verify.linkages.model import point_values  # noqa: E402
 
 NAME = "linkages"
 DESCRIPTION = "Time per straight-line verdict for examples/linkages vs a float (numpy/scipy) peer"
@@ -132,7 +132,7 @@ def run(reps: int, quick: bool) -> dict:
     if not quick:
         import time
 
-        from kinecert.verify.family_proof import prove_dijksman_family
+        from kinecert.verify.linkages.family_proof import prove_dijksman_family
 
         t0 = time.perf_counter()
         fam = prove_dijksman_family()

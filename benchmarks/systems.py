@@ -293,7 +293,7 @@ def planted_quadratic(n: int, seed: int = 2024) -> BenchSystem:
 
 # the same equations three ways ---------------------------------------------------------------------
 def kinecert_system(bs: BenchSystem):
-    from kinecert.verify.polynomial import PolySystem
+    from kinecert.verify.arith.polynomial import PolySystem
 
     return PolySystem.from_strings(bs.equations, bs.variables)
 

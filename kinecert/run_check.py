@@ -16,16 +16,13 @@ from pathlib import Path
 from typing import Sequence
 
 from kinecert.certificates.canonical import write_certificate
-from kinecert.verify.check_linkage import decide_linkage_claim
-from kinecert.verify.check_robot import decide_robot_claim
-from kinecert.verify.designfile import Design, load_design
+from kinecert.verify.designfile import Design
 from kinecert.verify.errors import InputError
 from kinecert.verify.verdicts import ClaimResult, Options
 
-from .cli import EXIT_BAD, EXIT_MISMATCH, EXIT_OK, design_files, emit_json, relative
+from .formats import FORMATS, load_design
+from .output import EXIT_BAD, EXIT_MISMATCH, EXIT_OK, design_files, emit_json, relative
 from .report import claim_table, printable, progress
-
-_DECIDERS = {"kinecert.robot/1": decide_robot_claim, "kinecert.linkage/1": decide_linkage_claim}
 
 
 def _error_record(path: Path, field: str | None, message: str) -> dict:
@@ -53,7 +50,7 @@ def _unexpected_record(path: Path, exc: Exception) -> dict:
 
 
 def decide(design: Design, options: Options) -> list[ClaimResult]:
-    decider = _DECIDERS[design.format]
+    decider = FORMATS[design.format].decide
     return [decider(design, claim, options) for claim in design.claims]
 
 

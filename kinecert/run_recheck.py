@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from kinecert.certificates.check import recheck_paths
 
-from .cli import EXIT_BAD, EXIT_MISMATCH, EXIT_OK, emit_json
+from .output import EXIT_BAD, EXIT_MISMATCH, EXIT_OK, emit_json
 from .report import printable
 
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import math
 
 from kinecert.search.multistart import multistart
-from kinecert.verify.robot import forward_kinematics
+from kinecert.verify.robots.model import forward_kinematics
 
-from .cli import EXIT_OK, emit_json, robot_design
+from .output import EXIT_OK, emit_json, robot_design
 
 
 def run_search(args) -> int:

@@ -9,10 +9,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from kinecert.verify.box import Box
-from kinecert.verify.fpmode import in_round_to_nearest
-from kinecert.verify.hints import newton_float
-from kinecert.verify.polynomial import PolySystem
+
+from kinecert.verify.arith.box import Box
+from kinecert.verify.arith.fpmode import in_round_to_nearest
+from kinecert.verify.arith.polynomial import PolySystem
+from kinecert.verify.solve.hints import newton_float
 
 
 @dataclass(frozen=True)
@@ -34,7 +35,7 @@ def multistart(system: PolySystem, domain: Box, starts: int = 1000, seed: int = 
     hi = np.array([float(v) for v in domain.hi])
     scale = float(np.max(hi - lo))
     found: list[list] = []
-    from kinecert.verify.hints import float_systems
+    from kinecert.verify.solve.hints import float_systems
 
     fs = float_systems(system)
     for _ in range(starts):

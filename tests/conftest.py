@@ -74,7 +74,7 @@ def _flint_precision_guard():
     errors the test (a change left by the test body fails it, see pytest_runtest_call).
 
     DESIGN.md: precision is explicit; ``ctx.prec`` may be set only inside a context manager
-    (``kinecert.verify.precision.workprec``), so no test can leak a precision into the next one.
+    (``kinecert.verify.arith.precision.workprec``), so no test can leak a precision into the next one.
     """
     saved = ctx.prec
     yield

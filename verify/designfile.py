@@ -2,7 +2,7 @@
 
 Floats are read as decimals (``parse_float=numbers.toml_float``, a Decimal) so ``0.1`` means 1/10. Every
 error is a DesignError naming the file, the field (a dotted path such as ``legs[1].length``) and the
-value. Bounds on the file itself: :func:`read_toml`; on numbers: verify/numbers.py; a claim's own
+value. Bounds on the file itself: :func:`read_toml`; on numbers: verify/arith/numbers.py; a claim's own
 ``seconds`` within [1e-6, 1e308] (MIN_SECONDS, MAX_SECONDS).
 """
 
@@ -15,11 +15,11 @@ import tomllib
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
-from typing import Any, Callable, Iterable
+from typing import Any, Callable, Iterable, Mapping
 
+from .arith.numbers import Surd, parse_number, parse_rational, toml_float
+from .arith.precision import DEFAULT_PREC, MAX_PREC
 from .errors import DesignError, InputError
-from .numbers import Surd, parse_number, parse_rational, toml_float
-from .precision import DEFAULT_PREC, MAX_PREC
 from .verdicts import Verdict
 
 MAX_FILE_BYTES = 4 * 1024 * 1024
@@ -277,38 +277,22 @@ def parse_claims(top: Fields, extra_fields: dict[str, tuple[str, ...]]) -> list[
     return claims
 
 
-_PARSERS: dict[str, Callable[[dict, str], tuple[str, Any, list[Claim]]]] = {}
+Parser = Callable[[dict, str], tuple[str, Any, list[Claim]]]
+"""A design format's parser: ``(doc, path) -> (name, model, claims)``, raising InputError on bad input."""
 
 
-def register_format(name: str):
-    """Decorator: register a parser ``(doc, path) -> (name, model, claims)`` for a design format."""
-    def wrap(func):
-        _PARSERS[name] = func
-        return func
-    return wrap
-
-
-def supported_formats() -> list[str]:
-    _load_parsers()
-    return sorted(_PARSERS)
-
-
-def _load_parsers() -> None:
-    from . import linkage, robot  # noqa: F401  (register kinecert.linkage/1 and kinecert.robot/1)
-
-
-def load_design(path: str | Path) -> Design:
-    """Parse and validate one design file (no proofs). Raises InputError naming file and field."""
-    _load_parsers()
+def load_design(path: str | Path, parsers: Mapping[str, Parser]) -> Design:
+    """Parse and validate one design file (no proofs) with the parser of its ``format`` in ``parsers``
+    (an explicit table: kinecert/formats.py). Raises InputError naming file and field."""
     doc, data = read_toml(path)
     try:
         fmt = doc.get("format")
         if fmt is None:
             raise DesignError("missing required field", field="format")
-        if not isinstance(fmt, str) or fmt not in _PARSERS:
-            raise DesignError(f"unsupported format {fmt!r} (supported: {', '.join(sorted(_PARSERS))})",
+        if not isinstance(fmt, str) or fmt not in parsers:
+            raise DesignError(f"unsupported format {fmt!r} (supported: {', '.join(sorted(parsers))})",
                               field="format")
-        name, model, claims = _PARSERS[fmt](doc, str(path))
+        name, model, claims = parsers[fmt](doc, str(path))
     except InputError as exc:
         raise exc.in_file(str(path)) from None
     return Design(str(path), fmt, name, model, claims, hashlib.sha256(data).hexdigest())

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from flint import arb, fmpq
 
-from .arbfun import arb_endpoints
+from .arith.arbfun import arb_endpoints
 
 DIGITS = 17
 

@@ -2,8 +2,8 @@
 points, polynomials, and polynomial systems whose roots are known exactly.
 
 Import them as ``from kinecert.verify import strategies as kst``. Every value they draw is exact
-(``flint.fmpq`` numbers, :class:`~kinecert.verify.box.Box` objects with rational endpoints,
-``fmpq_mpoly`` polynomials, :class:`~kinecert.verify.polynomial.PolySystem` systems), so a property
+(``flint.fmpq`` numbers, :class:`~kinecert.verify.arith.box.Box` objects with rational endpoints,
+``fmpq_mpoly`` polynomials, :class:`~kinecert.verify.arith.polynomial.PolySystem` systems), so a property
 can compare against the truth with exact arithmetic instead of a tolerance. Strategies shrink towards
 small integers, narrow boxes and few terms. Arguments that cannot produce a value raise
 ``hypothesis.errors.InvalidArgument`` naming the argument and repeating its value.
@@ -25,7 +25,7 @@ Example::
 
     from hypothesis import given
     from kinecert.verify import strategies as kst
-    from kinecert.verify.branch_and_prune import solve_all
+    from kinecert.verify.solve.branch_and_prune import solve_all
     from kinecert.verify.testing import assert_all_roots
 
     @given(kst.systems_with_all_roots_known(dim=2))
@@ -42,9 +42,9 @@ from flint import fmpq, fmpq_mpoly
 from hypothesis import strategies as st
 from hypothesis.errors import InvalidArgument
 
-from .arbfun import to_fmpq
-from .box import Box
-from .polynomial import PolySystem
+from .arith.arbfun import to_fmpq
+from .arith.box import Box
+from .arith.polynomial import PolySystem
 
 __all__ = [
     "PlantedSystem",

@@ -4,11 +4,11 @@ independent checks (200-digit Newton with mpmath) of certified roots, branches a
 Each helper raises ``AssertionError`` with a message that repeats the values involved, so a failing
 property shows what was enclosed, by what, and by how much it missed. Comparisons are exact: enclosure
 endpoints are read as rationals (an Arb ball as mid -+ rad, an ``mpmath.mpf`` as its binary value),
-and an exact value may be irrational (a :class:`~kinecert.verify.numbers.Surd`, or a string of the
+and an exact value may be irrational (a :class:`~kinecert.verify.arith.numbers.Surd`, or a string of the
 number grammar such as ``"sqrt(2)/2"``), compared exactly.
 
 Enclosures accepted: an ``arb`` ball; a pair ``(lo, hi)`` of exact numbers; an ``mpmath`` interval
-(``iv.mpf``); a :class:`~kinecert.verify.box.Box`; a sequence of scalar enclosures (a vector); anything
+(``iv.mpf``); a :class:`~kinecert.verify.arith.box.Box`; a sequence of scalar enclosures (a vector); anything
 with an ``enclosure`` attribute holding one of these (``RootResult``, ``CertifiedRoot``).
 Exact values accepted: int, ``Fraction``, ``fmpq``, ``fmpz``, ``Decimal``, finite ``mpmath.mpf``,
 ``Surd``, a grammar string; a tuple or list of them for a box or vector. Python floats are refused:
@@ -28,10 +28,10 @@ from typing import Any, Sequence
 import mpmath
 from flint import arb, fmpq, fmpz
 
-from .arbfun import arb_endpoints
-from .box import Box
-from .numbers import Surd, parse_number
-from .polynomial import PolySystem
+from .arith.arbfun import arb_endpoints
+from .arith.box import Box
+from .arith.numbers import Surd, parse_number
+from .arith.polynomial import PolySystem
 
 __all__ = [
     "assert_encloses",

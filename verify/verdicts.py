@@ -7,7 +7,7 @@ import enum
 from dataclasses import dataclass, field
 from typing import Any
 
-from .precision import DEFAULT_PREC
+from .arith.precision import DEFAULT_PREC
 
 
 class Verdict(str, enum.Enum):

@@ -191,7 +191,7 @@ class _Arith:
         return total
 
     def project(self, system, box, params, passes: int):
-        """The projection contraction of verify/projection_np.py; the contracted box, or None if empty.
+        """The projection contraction of verify/solve/projection_np.py; the contracted box, or None if empty.
 
         For each equation and each term t_k = c * prod x^a with an unknown v of exponent 1 or 2 whose
         cofactor R = t_k / v^e excludes 0, every root has v^e in -(sum of the other terms) / R. The

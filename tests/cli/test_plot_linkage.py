@@ -1,4 +1,4 @@
-"""``kinecert plot`` for linkages (kinecert/plot_linkage.py): the PNG, bad input, a dead centre, and the
+"""``kinecert plot`` for linkages (kinecert/plots/linkages.py): the PNG, bad input, a dead centre, and the
 certified enclosures drawn (containment of 50-digit reference positions, and tightness)."""
 
 from __future__ import annotations
@@ -13,10 +13,10 @@ from pathlib import Path
 import mpmath
 import numpy as np
 import pytest
-from kinecert.verify.linkage import parse_linkage
+from kinecert.verify.linkages.model import parse_linkage
 from PIL import Image
 
-from kinecert.plot_linkage import linkage_plot_data, plot_linkage
+from kinecert.plots.linkages import linkage_plot_data, plot_linkage
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -372,8 +372,8 @@ def test_oracle_sanity():
 from flint import fmpq, fmpq_mat, fmpq_mpoly_ctx  # noqa: E402
 
 from kinecert.certificates.canonical import parse_polynomial, seal_digest  # noqa: E402
-from kinecert.verify.identity import expand  # noqa: E402
-from kinecert.verify.polynomial import parse_polynomial as flint_polynomial  # noqa: E402
+from kinecert.verify.solve.identity import expand  # noqa: E402
+from kinecert.verify.arith.polynomial import parse_polynomial as flint_polynomial  # noqa: E402
 
 KEYWORDS = {"+", "-", "*", "^", "split", "out", "maybe", "all"}
 

@@ -1,7 +1,7 @@
 """Inclusion, tightness and strict brackets of both evaluation engines over random polynomials and boxes.
 
 Engines: Arb natural form and centred (mean-value) form via PolySystem, and the outward-rounded float64
-engine FloatIntervalEvaluator (verify/interval_np.py). The truth: exact rational values at exact sampled
+engine FloatIntervalEvaluator (verify/arith/interval_np.py). The truth: exact rational values at exact sampled
 points (cross-checked by an independent 60-digit mpmath evaluation of the exact terms), and 100-digit
 mpmath interval references at irrational points.
 """
@@ -16,12 +16,12 @@ from flint import fmpq
 from hypothesis import example, given, settings, strategies as st
 
 from kinecert.verify import strategies as kst
-from kinecert.verify.arbfun import arb_endpoints
-from kinecert.verify.box import Box
-from kinecert.verify.interval_np import FloatIntervalEvaluator
-from kinecert.verify.numbers import Surd
-from kinecert.verify.polynomial import PolySystem
-from kinecert.verify.precision import workprec
+from kinecert.verify.arith.arbfun import arb_endpoints
+from kinecert.verify.arith.box import Box
+from kinecert.verify.arith.interval_np import FloatIntervalEvaluator
+from kinecert.verify.arith.numbers import Surd
+from kinecert.verify.arith.polynomial import PolySystem
+from kinecert.verify.arith.precision import workprec
 from kinecert.verify.testing import assert_brackets, assert_encloses
 
 NAMES = ("x", "y", "z")
@@ -206,7 +206,7 @@ def test_assertion_helpers_pass_and_fail_with_clear_messages():
     import pytest
     from flint import arb
 
-    from kinecert.verify.krawczyk import certify_root
+    from kinecert.verify.solve.krawczyk import certify_root
     from kinecert.verify.testing import assert_certified_root, assert_tight
 
     ball = arb(fmpq(1, 3))

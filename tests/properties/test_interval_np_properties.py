@@ -10,7 +10,7 @@ from flint import fmpq
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
-from kinecert.verify.interval_np import FloatIntervalEvaluator, exclude_mask
+from kinecert.verify.arith.interval_np import FloatIntervalEvaluator, exclude_mask
 
 SETTINGS = settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 

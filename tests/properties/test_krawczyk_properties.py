@@ -16,10 +16,10 @@ from flint import fmpq, fmpq_mat
 from hypothesis import given, settings, strategies as st
 
 from kinecert.verify import strategies as kst
-from kinecert.verify.box import Box
+from kinecert.verify.arith.box import Box
 from kinecert.verify.errors import InputError
-from kinecert.verify.krawczyk import Status, certify_box, certify_root, krawczyk_image, krawczyk_test
-from kinecert.verify.polynomial import PolySystem
+from kinecert.verify.solve.krawczyk import Status, certify_box, certify_root, krawczyk_image, krawczyk_test
+from kinecert.verify.arith.polynomial import PolySystem
 from kinecert.verify.testing import assert_certified_root, assert_encloses, assert_tight
 
 FEW = settings(max_examples=max(5, settings.default.max_examples // 2))

@@ -16,9 +16,9 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from linkage_texts import peaucellier_text
 
-from kinecert.verify.check_linkage import decide_linkage_claim
+from kinecert.verify.linkages.check import decide_linkage_claim
 from kinecert.verify.designfile import Design
-from kinecert.verify.linkage import parse_linkage
+from kinecert.verify.linkages.model import parse_linkage
 from kinecert.verify.verdicts import Options, Verdict
 
 FEW = max(5, settings.default.max_examples // 4)

@@ -15,11 +15,11 @@ from hypothesis import strategies as st
 
 from kinecert.certificates.canonical import seal
 from kinecert.certificates.check import check_document
-from kinecert.verify.check_linkage import decide_linkage_claim
+from kinecert.verify.linkages.check import decide_linkage_claim
 from kinecert.verify.designfile import Design
-from kinecert.verify.families import dijksman_design, dijksman_instances
-from kinecert.verify.linkage import parse_linkage, tracer_position
-from kinecert.verify.polynomial import TermList
+from kinecert.verify.linkages.families import dijksman_design, dijksman_instances
+from kinecert.verify.linkages.model import parse_linkage, tracer_position
+from kinecert.verify.arith.polynomial import TermList
 from kinecert.verify.verdicts import Options, Verdict
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -17,10 +17,10 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from kinecert.certificates.canonical import parse_polynomial
-from kinecert.verify.check_robot import decide_robot_claim
+from kinecert.verify.robots.check import decide_robot_claim
 from kinecert.verify.designfile import Design
-from kinecert.verify.numbers import Surd
-from kinecert.verify.robot import Leg, Robot, certificate_design, forward_kinematics, parse_robot
+from kinecert.verify.arith.numbers import Surd
+from kinecert.verify.robots.model import Leg, Robot, certificate_design, forward_kinematics, parse_robot
 from kinecert.verify.verdicts import Options, Verdict
 from tests.unit.test_robot_fk import (
     check_design_contract,

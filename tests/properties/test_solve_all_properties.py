@@ -12,8 +12,8 @@ from flint import fmpq, fmpq_mat
 from hypothesis import given, settings, strategies as st
 
 from kinecert.verify import strategies as kst
-from kinecert.verify.box import Box
-from kinecert.verify.branch_and_prune import Budget, solve_all
+from kinecert.verify.arith.box import Box
+from kinecert.verify.solve.branch_and_prune import Budget, solve_all
 from kinecert.verify.testing import assert_all_roots, assert_certified_root, assert_paving
 
 FEW = settings(max_examples=max(5, settings.default.max_examples // 2))

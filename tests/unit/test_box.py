@@ -1,4 +1,4 @@
-"""Boxes with exact rational endpoints (verify/box.py): construction, bad input, set operations, text."""
+"""Boxes with exact rational endpoints (verify/arith/box.py): construction, bad input, set operations, text."""
 
 from __future__ import annotations
 
@@ -9,9 +9,9 @@ from flint import arb, fmpq
 from hypothesis import example, given, strategies as st
 
 from kinecert.verify import strategies as kst
-from kinecert.verify.box import Box
+from kinecert.verify.arith.box import Box
 from kinecert.verify.errors import BoxError, InputError
-from kinecert.verify.precision import workprec
+from kinecert.verify.arith.precision import workprec
 from kinecert.verify.testing import assert_encloses
 
 B = Box.from_intervals

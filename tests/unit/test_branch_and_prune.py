@@ -1,4 +1,4 @@
-"""Branch-and-prune (verify/branch_and_prune.py): all roots in a box and a proof there are no others.
+"""Branch-and-prune (verify/solve/branch_and_prune.py): all roots in a box and a proof there are no others.
 
 Known systems with exactly known roots; the tree of every result is replayed exactly (testing.assert_paving).
 Random planted systems are in tests/properties/test_solve_all_properties.py.
@@ -10,12 +10,12 @@ import mpmath
 import pytest
 from flint import fmpq
 
-from kinecert.verify.box import Box
-from kinecert.verify.branch_and_prune import Budget, solve_all
+from kinecert.verify.arith.box import Box
+from kinecert.verify.solve.branch_and_prune import Budget, solve_all
 from kinecert.verify.errors import BoxError, InputError, PrecisionError, SystemError_
-from kinecert.verify.numbers import parse_number
-from kinecert.verify.polynomial import PolySystem
-from kinecert.verify.precision import MAX_PREC
+from kinecert.verify.arith.numbers import parse_number
+from kinecert.verify.arith.polynomial import PolySystem
+from kinecert.verify.arith.precision import MAX_PREC
 from kinecert.verify.testing import (assert_all_roots, assert_brackets, assert_certified_root, assert_encloses,
                                      assert_paving)
 

@@ -18,8 +18,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from kinecert.verify.hints import newton_float
-from kinecert.verify.linkage import assemble, branch, parse_linkage, point_values
+from kinecert.verify.solve.hints import newton_float
+from kinecert.verify.linkages.model import assemble, branch, parse_linkage, point_values
 
 ROOT = Path(__file__).resolve().parents[2]
 FILES = sorted((ROOT / "examples" / "linkages").glob("*.toml"))

@@ -1,4 +1,4 @@
-"""verify/check_linkage.py: verdict paths of straight-line claims (inferred lines, no-line refutation,
+"""verify/linkages/check.py: verdict paths of straight-line claims (inferred lines, no-line refutation,
 irrational lines, sub-ranges)."""
 
 from __future__ import annotations
@@ -14,9 +14,9 @@ import pytest
 
 from kinecert.certificates.canonical import seal
 from kinecert.certificates.check import check_document
-from kinecert.verify.check_linkage import decide_linkage_claim
+from kinecert.verify.linkages.check import decide_linkage_claim
 from kinecert.verify.designfile import Design
-from kinecert.verify.linkage import parse_linkage
+from kinecert.verify.linkages.model import parse_linkage
 from kinecert.verify.verdicts import Options, Verdict
 
 LINKAGES = Path(__file__).resolve().parents[2] / "examples" / "linkages"

@@ -26,9 +26,9 @@ from kinecert.certificates.canonical import (
     seal,
 )
 from kinecert.certificates.check import Limits, check_document
-from kinecert.verify.linkage import assemble, branch, parse_linkage, tracer_position
-from kinecert.verify.polynomial import TermList
-from kinecert.verify.proofs import branch_certificate, provenance
+from kinecert.verify.linkages.model import assemble, branch, parse_linkage, tracer_position
+from kinecert.verify.arith.polynomial import TermList
+from kinecert.verify.solve.proofs import branch_certificate, provenance
 from mpmath.ctx_iv import MPIntervalContext
 
 from linkage_texts import PEAUCELLIER as _DESIGN_EXAMPLE  # noqa: E402  (tests/ is on sys.path)

@@ -1,4 +1,4 @@
-"""verify/composite.py: combining certificates of different kinds into one claim."""
+"""verify/solve/composite.py: combining certificates of different kinds into one claim."""
 
 from __future__ import annotations
 
@@ -9,13 +9,13 @@ import pytest
 from kinecert.certificates.canonical import canonical_bytes, seal
 from kinecert.certificates.check import check_document
 from kinecert.verify import proofs
-from kinecert.verify.box import Box
-from kinecert.verify.composite import MAX_DEPTH, combine, depth
-from kinecert.verify.connectivity import decide_connectivity
+from kinecert.verify.arith.box import Box
+from kinecert.verify.solve.composite import MAX_DEPTH, combine, depth
+from kinecert.verify.solve.connectivity import decide_connectivity
 from kinecert.verify.errors import InputError
-from kinecert.verify.exact_rank import exact_rank
-from kinecert.verify.identity import prove_equal
-from kinecert.verify.polynomial import PolySystem
+from kinecert.verify.solve.exact_rank import exact_rank
+from kinecert.verify.solve.identity import prove_equal
+from kinecert.verify.arith.polynomial import PolySystem
 
 
 def _parts():

@@ -1,4 +1,4 @@
-"""verify/connectivity.py: separation (outer paving) and merge (inner chain) certificates for
+"""verify/solve/connectivity.py: separation (outer paving) and merge (inner chain) certificates for
 S = {x in D : g_j(x, p) <= 0}, checked by the independent checker.
 
 The running example: g = (x^2 - 1)^2 + y^2 - eps. For eps < 1 the set is two blobs around (+-1, 0)
@@ -12,11 +12,11 @@ from flint import fmpq
 from kinecert.certificates.canonical import canonical_bytes, seal
 from kinecert.certificates.check import check_document
 from kinecert.verify import proofs
-from kinecert.verify.box import Box
-from kinecert.verify.connectivity import (CONNECTED, SEPARATED, UNDECIDED, ConnectivityBudget,
+from kinecert.verify.arith.box import Box
+from kinecert.verify.solve.connectivity import (CONNECTED, SEPARATED, UNDECIDED, ConnectivityBudget,
                                           decide_connectivity)
 from kinecert.verify.errors import InputError
-from kinecert.verify.polynomial import PolySystem
+from kinecert.verify.arith.polynomial import PolySystem
 
 DOMAIN = Box.from_intervals([(-2, 2), (-2, 2)])
 SEEDS = [(-1, 0), (1, 0)]

@@ -1,4 +1,4 @@
-"""Certified maximum distance of a tracer to a line along a branch (verify/deviation.py) and its
+"""Certified maximum distance of a tracer to a line along a branch (verify/linkages/deviation.py) and its
 certificate kind "branch-max" (certificates/check/branch_max.py)."""
 
 from __future__ import annotations
@@ -13,20 +13,20 @@ import pytest
 from flint import fmpq
 from kinecert.certificates.canonical import seal
 from kinecert.certificates.check import check_document
-from kinecert.verify.deviation import (
+from kinecert.verify.linkages.deviation import (
     branch_max_certificate,
     deviation_witness,
     max_deviation,
     noncollinear_witnesses,
 )
-from kinecert.verify.linkage import (
+from kinecert.verify.linkages.model import (
     TAU,
     assemble,
     branch,
     parse_linkage,
     tracer_position,
 )
-from kinecert.verify.proofs import provenance
+from kinecert.verify.solve.proofs import provenance
 
 from tests.unit.test_certificates_schema import SCHEMA, errors
 

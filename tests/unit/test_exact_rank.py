@@ -1,4 +1,4 @@
-"""verify/exact_rank.py: exact rank with flint, its witnesses, screw systems, and ``rank`` certificates."""
+"""verify/solve/exact_rank.py: exact rank with flint, its witnesses, screw systems, and ``rank`` certificates."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from kinecert.certificates.canonical import canonical_bytes, seal
 from kinecert.certificates.check import check_document
 from kinecert.verify import proofs
 from kinecert.verify.errors import InputError
-from kinecert.verify.exact_rank import exact_rank, reciprocal_screws
+from kinecert.verify.solve.exact_rank import exact_rank, reciprocal_screws
 
 PROV = proofs.provenance()
 

@@ -1,4 +1,4 @@
-"""The exclusion test and its certificate (verify/exclusion.py, proofs.exclusion_certificate)."""
+"""The exclusion test and its certificate (verify/solve/exclusion.py, proofs.exclusion_certificate)."""
 
 from __future__ import annotations
 
@@ -6,11 +6,11 @@ import pytest
 from kinecert.certificates.canonical import seal
 from kinecert.certificates.check import check_document
 from kinecert.verify import proofs
-from kinecert.verify.box import Box
+from kinecert.verify.arith.box import Box
 from kinecert.verify.errors import InputError
-from kinecert.verify.exclusion import exclude
-from kinecert.verify.krawczyk import Status
-from kinecert.verify.polynomial import PolySystem
+from kinecert.verify.solve.exclusion import exclude
+from kinecert.verify.solve.krawczyk import Status
+from kinecert.verify.arith.polynomial import PolySystem
 
 CIRCLE_LINE = PolySystem.from_strings(["x^2 + y^2 - 1", "x - y"], ["x", "y"])
 

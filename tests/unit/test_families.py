@@ -1,4 +1,4 @@
-"""verify/families.py: Dijksman's six-bars (Luo & Dai, case (e)) as kinecert.linkage/1 documents.
+"""verify/linkages/families.py: Dijksman's six-bars (Luo & Dai, case (e)) as kinecert.linkage/1 documents.
 
 The tracer is checked against the document's exact line independently of kinecert's model: each
 sampled configuration is rebuilt dyad by dyad from the document's numbers in mpmath at 50 digits (the
@@ -15,9 +15,9 @@ import numpy as np
 import pytest
 from hypothesis import example, given, settings
 
-from kinecert.verify.families import dijksman_design, dijksman_instances, dijksman_parameters
-from kinecert.verify.hints import newton_float
-from kinecert.verify.linkage import assemble, parse_linkage, point_values
+from kinecert.verify.linkages.families import dijksman_design, dijksman_instances, dijksman_parameters
+from kinecert.verify.solve.hints import newton_float
+from kinecert.verify.linkages.model import assemble, parse_linkage, point_values
 
 DIGITS = 50
 

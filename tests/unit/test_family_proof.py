@@ -1,8 +1,8 @@
-"""verify/family_proof.py: the symbolic Dijksman-family identity (slow: about 30 s)."""
+"""verify/linkages/family_proof.py: the symbolic Dijksman-family identity (slow: about 30 s)."""
 
 import pytest
 
-from kinecert.verify.family_proof import prove_dijksman_family
+from kinecert.verify.linkages.family_proof import prove_dijksman_family
 
 
 @pytest.mark.slow

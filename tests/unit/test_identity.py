@@ -1,4 +1,4 @@
-"""verify/identity.py: exact identities with flint, written as ``identity`` certificates the checker accepts;
+"""verify/solve/identity.py: exact identities with flint, written as ``identity`` certificates the checker accepts;
 false identities get no certificate."""
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from kinecert.certificates.canonical import canonical_bytes, seal
 from kinecert.certificates.check import check_document
 from kinecert.verify import proofs
 from kinecert.verify.errors import InputError
-from kinecert.verify.identity import expand, prove_equal, prove_membership, prove_zero, refute_zero, to_json
+from kinecert.verify.solve.identity import expand, prove_equal, prove_membership, prove_zero, refute_zero, to_json
 
 PROV = proofs.provenance({"examples/hand.toml": "0" * 64})
 

@@ -11,7 +11,7 @@ from flint import fmpq, fmpz
 
 from kinecert.verify import interval_np
 from kinecert.verify.errors import BoxError, InputError, NumberError, SystemError_
-from kinecert.verify.interval_np import FloatIntervalEvaluator, exclude_mask, outward_float_bounds
+from kinecert.verify.arith.interval_np import FloatIntervalEvaluator, exclude_mask, outward_float_bounds
 
 DBL_MAX = np.finfo(np.float64).max
 

@@ -1,4 +1,4 @@
-"""Krawczyk existence-and-uniqueness test, certify_root and its precision ladder (verify/krawczyk.py).
+"""Krawczyk existence-and-uniqueness test, certify_root and its precision ladder (verify/solve/krawczyk.py).
 
 Numerics are asserted three ways: containment of the true root, tightness, strict brackets against a
 high-precision mpmath reference; certified roots are re-checked by 200-digit Newton (testing.py).
@@ -17,12 +17,12 @@ import numpy as np
 import pytest
 from flint import fmpq
 
-from kinecert.verify.box import Box
+from kinecert.verify.arith.box import Box
 from kinecert.verify.errors import BoxError, InputError, PrecisionError, SystemError_
-from kinecert.verify.krawczyk import Status, certify_box, certify_root, krawczyk_image, krawczyk_test
-from kinecert.verify.numbers import Surd, parse_number
-from kinecert.verify.polynomial import PolySystem
-from kinecert.verify.precision import MAX_PREC, MIN_PREC
+from kinecert.verify.solve.krawczyk import Status, certify_box, certify_root, krawczyk_image, krawczyk_test
+from kinecert.verify.arith.numbers import Surd, parse_number
+from kinecert.verify.arith.polynomial import PolySystem
+from kinecert.verify.arith.precision import MAX_PREC, MIN_PREC
 from kinecert.verify.testing import assert_brackets, assert_certified_root, assert_encloses, assert_tight
 
 IV = mpmath.ctx_iv.MPIntervalContext()
@@ -164,8 +164,8 @@ def test_the_ladder_certifies_the_cluster_and_separates_its_roots():
 WILKINSON_SCRIPT = textwrap.dedent("""
     import resource, sys
     resource.setrlimit(resource.RLIMIT_AS, (1 << 31, 1 << 31))
-    from kinecert.verify.polynomial import PolySystem
-    from kinecert.verify.krawczyk import certify_root
+    from kinecert.verify.arith.polynomial import PolySystem
+    from kinecert.verify.solve.krawczyk import certify_root
     w = PolySystem.from_strings(["*".join(f"(x - {k})" for k in range(1, 21))], ["x"])
     low = certify_root(w, [15.0001], max_prec=53)
     high = certify_root(w, [15.0001], max_prec=424)

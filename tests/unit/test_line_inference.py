@@ -1,4 +1,4 @@
-"""verify/line_inference.py and the no-line paths of verify/check_linkage.py (issue 8): the line of an
+"""verify/linkages/line_inference.py and the no-line paths of verify/linkages/check.py (issue 8): the line of an
 exact claim given without one is inferred from certified tracer positions and only PROVED exactly; a
 missed or wrong guess of the line is never evidence against straightness (REFUTED only by three
 certified non-collinear positions); a tolerance claim without a line is never REFUTED."""
@@ -14,11 +14,11 @@ import pytest
 from flint import arb, fmpq
 
 from kinecert.verify import check_linkage
-from kinecert.verify.check_linkage import decide_linkage_claim
+from kinecert.verify.linkages.check import decide_linkage_claim
 from kinecert.verify.designfile import Design
-from kinecert.verify.line_inference import recognise, simplest_rational
-from kinecert.verify.linkage import parse_linkage
-from kinecert.verify.precision import workprec
+from kinecert.verify.linkages.line_inference import recognise, simplest_rational
+from kinecert.verify.linkages.model import parse_linkage
+from kinecert.verify.arith.precision import workprec
 from kinecert.verify.verdicts import Options, Verdict
 
 LINKAGES = Path(__file__).resolve().parents[2] / "examples" / "linkages"
@@ -147,7 +147,7 @@ def test_a_line_beyond_the_denominator_bound_is_undecided_not_refuted():
 def test_a_wrong_inferred_line_is_never_evidence_against_straightness(monkeypatch):
     """The issue-8 bug: the old float recognition guessed x = 1620117/479992, found the tracer 7.4e-14
     off it and said REFUTED. A wrong guess now ends in UNDECIDED (the tracer is straight)."""
-    from kinecert.verify.line_inference import LineInference
+    from kinecert.verify.linkages.line_inference import LineInference
 
     def wrong(br, tracer, t_range):
         return LineInference((Fraction(1), Fraction(0), Fraction(-1620117, 479992)), "forced by the test")

@@ -1,4 +1,4 @@
-"""Planar linkages (verify/linkage.py): parsing and validation, the polynomial model, assembly, branch."""
+"""Planar linkages (verify/linkages/model.py): parsing and validation, the polynomial model, assembly, branch."""
 
 from __future__ import annotations
 
@@ -11,10 +11,10 @@ from fractions import Fraction
 import mpmath
 import pytest
 from flint import arb, fmpq
-from kinecert.verify.box import Box
+from kinecert.verify.arith.box import Box
 from kinecert.verify.errors import DesignError, InputError
-from kinecert.verify.krawczyk import certify_root
-from kinecert.verify.linkage import (
+from kinecert.verify.solve.krawczyk import certify_root
+from kinecert.verify.linkages.model import (
     TAU,
     assemble,
     branch,
@@ -23,7 +23,7 @@ from kinecert.verify.linkage import (
     tau_interval,
     tracer_position,
 )
-from kinecert.verify.precision import workprec
+from kinecert.verify.arith.precision import workprec
 
 from linkage_texts import PEAUCELLIER  # noqa: E402  (tests/ is on sys.path)
 

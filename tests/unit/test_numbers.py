@@ -1,4 +1,4 @@
-"""The number grammar of DESIGN.md ("Numbers in input files") and exact Surd arithmetic (verify/numbers.py)."""
+"""The number grammar of DESIGN.md ("Numbers in input files") and exact Surd arithmetic (verify/arith/numbers.py)."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from hypothesis import example, given, strategies as st
 
 from kinecert.verify import strategies as kst
 from kinecert.verify.errors import InputError, NumberError, PrecisionError
-from kinecert.verify.numbers import Surd, parse_number, parse_rational, toml_float
+from kinecert.verify.arith.numbers import Surd, parse_number, parse_rational, toml_float
 from kinecert.verify.testing import assert_brackets, assert_encloses, assert_tight
 
 IV = mpmath.ctx_iv.MPIntervalContext()

@@ -1,4 +1,4 @@
-"""Certified continuous branches by chained parametric Krawczyk pieces (verify/parametric.py)."""
+"""Certified continuous branches by chained parametric Krawczyk pieces (verify/solve/parametric.py)."""
 
 from __future__ import annotations
 
@@ -11,10 +11,10 @@ from hypothesis import given, settings, strategies as st
 
 from kinecert.verify import strategies as kst
 from kinecert.verify.errors import InputError, PrecisionError, SystemError_
-from kinecert.verify.numbers import Surd
-from kinecert.verify.parametric import follow_branch
-from kinecert.verify.polynomial import PolySystem
-from kinecert.verify.precision import MAX_PREC
+from kinecert.verify.arith.numbers import Surd
+from kinecert.verify.solve.parametric import follow_branch
+from kinecert.verify.arith.polynomial import PolySystem
+from kinecert.verify.arith.precision import MAX_PREC
 from kinecert.verify.testing import assert_certified_branch, assert_encloses
 
 CIRCLE = PolySystem.from_strings(["x^2 + y^2 - 1", "y - t"], ["x", "y"], ["t"])

@@ -1,4 +1,4 @@
-"""Exact polynomial systems (verify/polynomial.py): parsing, structure, exact and Arb evaluation, bad input.
+"""Exact polynomial systems (verify/arith/polynomial.py): parsing, structure, exact and Arb evaluation, bad input.
 
 The random inclusion properties of both engines are in tests/properties/test_enclosures.py.
 """
@@ -10,11 +10,11 @@ from flint import arb, fmpq
 from hypothesis import given, strategies as st
 
 from kinecert.verify import strategies as kst
-from kinecert.verify.arbfun import arb_from_interval, arb_pow
-from kinecert.verify.box import Box
+from kinecert.verify.arith.arbfun import arb_from_interval, arb_pow
+from kinecert.verify.arith.box import Box
 from kinecert.verify.errors import InputError, SystemError_
-from kinecert.verify.polynomial import PolySystem, parse_polynomial
-from kinecert.verify.precision import workprec
+from kinecert.verify.arith.polynomial import PolySystem, parse_polynomial
+from kinecert.verify.arith.precision import workprec
 from kinecert.verify.testing import assert_encloses, assert_tight
 
 
@@ -150,7 +150,7 @@ def test_precision_is_the_callers():
     assert coarse.rad() > fine.rad()
 
 
-# arb_pow (verify/arbfun.py) ------------------------------------------------------------------------
+# arb_pow (verify/arith/arbfun.py) ------------------------------------------------------------------------
 @given(kst.rationals(max_denominator=16, bound=3), kst.rationals(max_denominator=16, min_value=0, max_value=2),
        st.integers(0, 9))
 def test_arb_pow_encloses_every_power_and_keeps_even_powers_non_negative(centre, radius, k):
@@ -177,7 +177,7 @@ def test_the_suite_fails_a_test_that_leaks_flint_precision(tmp_path):
     shutil.copy(Path(__file__).resolve().parents[1] / "conftest.py", tmp_path / "conftest.py")
     (tmp_path / "test_leak.py").write_text(
         "from flint import ctx\n"
-        "from kinecert.verify.precision import workprec\n\n"
+        "from kinecert.verify.arith.precision import workprec\n\n"
         "def test_leaks():\n    ctx.prec = 200\n\n"
         "def test_scoped():\n    with workprec(200):\n        pass\n")
     proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", str(tmp_path)],

@@ -12,12 +12,12 @@ from flint import fmpq
 from kinecert.certificates.canonical import canonical_bytes, seal
 from kinecert.certificates.check import check_document
 from kinecert.verify import proofs
-from kinecert.verify.box import Box
-from kinecert.verify.branch_and_prune import solve_all
-from kinecert.verify.krawczyk import certify_root
-from kinecert.verify.parametric import follow_branch
-from kinecert.verify.polynomial import PolySystem
-from kinecert.verify.range_bound import bound_range
+from kinecert.verify.arith.box import Box
+from kinecert.verify.solve.branch_and_prune import solve_all
+from kinecert.verify.solve.krawczyk import certify_root
+from kinecert.verify.solve.parametric import follow_branch
+from kinecert.verify.arith.polynomial import PolySystem
+from kinecert.verify.solve.range_bound import bound_range
 
 CIRCLE_HYPERBOLA = PolySystem.from_strings(["x^2 + y^2 - 4", "x*y - 1"], ["x", "y"])
 

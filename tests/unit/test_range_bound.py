@@ -1,4 +1,4 @@
-"""Rigorous range bounding (verify/range_bound.py): enclosures of max and min of a polynomial over a box.
+"""Rigorous range bounding (verify/solve/range_bound.py): enclosures of max and min of a polynomial over a box.
 
 Asserted three ways: the analytic extremum lies in [lo, hi] (containment), hi - lo meets the tolerance
 (tightness), and an irrational extremum is strictly bracketed by [lo, hi] against a 100-digit reference.
@@ -12,12 +12,12 @@ from flint import fmpq
 from hypothesis import given, settings, strategies as st
 
 from kinecert.verify import strategies as kst
-from kinecert.verify.box import Box
+from kinecert.verify.arith.box import Box
 from kinecert.verify.errors import InputError, PrecisionError
-from kinecert.verify.numbers import parse_number
-from kinecert.verify.polynomial import PolySystem
-from kinecert.verify.precision import MAX_PREC
-from kinecert.verify.range_bound import bound_range
+from kinecert.verify.arith.numbers import parse_number
+from kinecert.verify.arith.polynomial import PolySystem
+from kinecert.verify.arith.precision import MAX_PREC
+from kinecert.verify.solve.range_bound import bound_range
 from kinecert.verify.testing import assert_brackets, assert_encloses, assert_tight
 
 IV = mpmath.ctx_iv.MPIntervalContext()

@@ -1,4 +1,4 @@
-"""Robot forward kinematics (verify/robot.py, verify/check_robot.py): θ ranges placed 2π-periodically,
+"""Robot forward kinematics (verify/robots/model.py, verify/robots/check.py): θ ranges placed 2π-periodically,
 the scale normalisation, and the certificate's design block (the contract with the checker)."""
 
 from __future__ import annotations
@@ -14,11 +14,11 @@ import pytest
 from flint import arb, fmpq, fmpq_mpoly_ctx
 
 from kinecert.certificates.canonical import parse_polynomial, parse_rational
-from kinecert.verify.check_robot import decide_robot_claim
+from kinecert.verify.robots.check import decide_robot_claim
 from kinecert.verify.designfile import Design
 from kinecert.verify.errors import DesignError
-from kinecert.verify.precision import workprec
-from kinecert.verify.robot import (
+from kinecert.verify.arith.precision import workprec
+from kinecert.verify.robots.model import (
     arc_placement,
     certificate_design,
     forward_kinematics,
@@ -279,7 +279,7 @@ def test_a_leg_length_with_two_radicals_is_modelled_and_its_certificate_checks(t
     """(√2 + √3)² = 5 + 2√6: the model adjoins √6 too; the design carries squared lengths."""
     from kinecert.certificates.canonical import seal
     from kinecert.certificates.check import check_document
-    from kinecert.verify.check_robot import decide_robot_claim
+    from kinecert.verify.robots.check import decide_robot_claim
     from kinecert.verify.designfile import Design
     from kinecert.verify.verdicts import Options
 

@@ -1,4 +1,4 @@
-"""verify/straight_exact.py: the tower-norm proof on Peaucellier's linkage and its failures."""
+"""verify/linkages/exact.py: the tower-norm proof on Peaucellier's linkage and its failures."""
 
 from __future__ import annotations
 
@@ -7,9 +7,9 @@ from fractions import Fraction
 
 import pytest
 
-from kinecert.verify.construction import NotConstructible, plan
-from kinecert.verify.linkage import branch, parse_linkage, tracer_position
-from kinecert.verify.straight_exact import prove_on_line
+from kinecert.verify.linkages.construction import NotConstructible, plan
+from kinecert.verify.linkages.model import branch, parse_linkage, tracer_position
+from kinecert.verify.linkages.exact import prove_on_line
 
 from linkage_texts import PEAUCELLIER  # noqa: E402  (tests/ is on sys.path)
 LINE = (Fraction(1), Fraction(0), Fraction(-27, 8))

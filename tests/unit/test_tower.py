@@ -1,4 +1,4 @@
-"""verify/tower.py and verify/construction.py: ring identities, the norm, conjugates, the dyad formulas."""
+"""verify/arith/tower.py and verify/linkages/construction.py: ring identities, the norm, conjugates, the dyad formulas."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ from flint import acb, fmpq, fmpq_mpoly_ctx
 from hypothesis import given
 from hypothesis import strategies as st
 
-from kinecert.verify.construction import Step, realize
-from kinecert.verify.tower import Tower
+from kinecert.verify.linkages.construction import Step, realize
+from kinecert.verify.arith.tower import Tower
 
 CTX = fmpq_mpoly_ctx.get(("tau",), "lex")
 TAU = CTX.gens()[0]

@@ -1,0 +1,371 @@
+"""Decides the ``straight-line`` claims of a planar linkage (format kinecert.linkage/1).
+
+Every verdict is about the branch through the assembled configuration (verify/linkages/model.py), certified
+by chained parametric Krawczyk pieces over an OUTER rational enclosure of the claim's τ = tan(θ/2)
+range (from the driver range's start, so the branch is connected to the assembly):
+
+* exact claim (no tolerance), line given: PROVED by the tower-norm proof (verify/linkages/exact.py)
+  over a complete branch; REFUTED by a certified configuration of the branch whose distance to the
+  line is certainly > 0 (verify/linkages/deviation.py); otherwise UNDECIDED with the reason.
+* exact claim without a line: a line is inferred as a HYPOTHESIS (verify/linkages/line_inference.py: the
+  tracer certified at three rational τ at 256/512 bits, the line through two of them recognised as
+  the only rational line of denominators <= 10^30 in the balls) and proved as above. Only that proof
+  (PROVED) or three certified tracer positions that are certainly not collinear (REFUTED: the tracer
+  is on no line at all) decide; a distance to an inferred line is never evidence (a missed guess of
+  the line is no argument against straightness), so otherwise the verdict is UNDECIDED with what was tried.
+* tolerance claim: a certified enclosure [lo, hi] of the maximum distance over the claim range;
+  PROVED if hi <= tolerance, REFUTED if lo > tolerance. Without a line, a least-squares line is
+  fitted and used (PROVED then says "within tolerance of this line", which proves "within tolerance
+  of some line"; never REFUTED without a line: another line may be closer).
+A branch that stops at a singular configuration inside the range gives UNDECIDED (unless a
+refutation was found on the certified part) with ``branch_range_covered`` and ``singularities``.
+Bounds that hold "for every θ" are certified over the OUTER τ enclosure (a superset of the range);
+witnesses of a refutation ("at some θ") are searched in an INNER one, so they lie in the claim range.
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import numpy as np
+from flint import arb, fmpq
+
+from kinecert.certificates.canonical import rational_text
+
+from ..arith.arbfun import arb_endpoints
+from ..arith.precision import workprec
+from ..designfile import Claim, Design
+from ..figures import decimal_down, decimal_up, enclosure
+from ..solve.hints import fit_line
+from ..solve.parametric import BranchResult
+from ..solve.proofs import provenance
+from ..verdicts import ClaimResult, Options, Verdict
+from .exact import certificate as tower_certificate
+from .exact import prove_on_line
+from .line_inference import LineInference
+from .line_inference import infer_line as _infer_line
+from .model import (
+    TAU,
+    Linkage,
+    StraightLine,
+    branch,
+    certificate_design,
+    point_values,
+    tau_interval,
+    tracer_position,
+)
+
+RTOL = fmpq(1, 10 ** 9)
+ATOL = fmpq(1, 10 ** 15)
+NONCOLLINEAR_PREC = 256  # the retry of the non-collinear witnesses of a nearly straight tracer
+WITNESS_SECONDS = 10.0   # the search for a configuration off the line of an unproved exact claim
+
+
+def _deviation():
+    from . import deviation
+
+    return deviation
+
+
+def decide_linkage_claim(design: Design, claim: Claim, options: Options) -> ClaimResult:
+    linkage: Linkage = design.model
+    sl = next(c for c in linkage.claims if c.index == claim.index)
+    opts = options.for_claim(claim)
+    return _Decision(design, linkage, claim, sl, opts).run()
+
+
+class _Decision:
+    def __init__(self, design: Design, linkage: Linkage, claim: Claim, sl: StraightLine, opts: Options):
+        self.design, self.linkage, self.claim, self.sl, self.opts = design, linkage, claim, sl, opts
+        drv = linkage.driver
+        self.unit = drv.unit
+        self.tau_lo, _ = tau_interval(drv.range[0], sl.range[1], drv.unit)
+        self.claim_tau = tau_interval(sl.range[0], sl.range[1], drv.unit)                 # ⊇ the claim's τ
+        self.witness_tau = tau_interval(sl.range[0], sl.range[1], drv.unit, inner=True)   # ⊆ the claim's τ
+        self.tracer = tracer_position(linkage, sl.tracer)
+        self.figures: dict = {}
+
+    # ------------------------------------------------------------------ helpers
+    def result(self, verdict: Verdict, reason: str | None = None, certificate: dict | None = None) -> ClaimResult:
+        if certificate is not None:   # the design data the independent checker rebuilds the model from
+            certificate["design"] = certificate_design(self.linkage)
+        return ClaimResult(self.claim.index, self.claim.kind, verdict, self.claim.expect, reason=reason,
+                           figures=self.figures, certificate=certificate)
+
+    def undecided(self, reason: str) -> ClaimResult:
+        return self.result(Verdict.UNDECIDED, reason)
+
+    def cert_claim(self) -> dict:
+        """The certificate's claim: the design claim's own fields, which the independent checker compares
+        with what the data establish (it states the result in its own words)."""
+        sl = self.sl
+        return {"kind": self.claim.kind, "tracer": sl.tracer,
+                "line": None if sl.line is None else [rational_text(v.as_rational()) for v in sl.line],
+                "tolerance": None if sl.tolerance is None else rational_text(sl.tolerance),
+                "range": [rational_text(sl.range[0]), rational_text(sl.range[1])], "unit": self.unit}
+
+    def prov(self) -> dict:
+        """Provenance: the design file and the claim's index, and what the checker cannot verify."""
+        prov = provenance({self.design.path: self.design.sha256}, [
+            "the design data in the certificate are those of the design file as kinecert read it",
+            "the assembly at the first driver value is the one the design file means (chosen by kinecert "
+            "from the near positions; float Newton)"])
+        prov["source"] = {"file": self.design.path, "claim": self.claim.index}
+        return prov
+
+    def theta(self, t: fmpq, up: bool) -> str:
+        """θ = 2 atan(τ) (in the driver's unit) as an outward-rounded decimal."""
+        with workprec(128):
+            value = 2 * arb(t).atan()
+            if self.unit == "deg":
+                value = value * 180 / arb.pi()
+            lo, hi = arb_endpoints(value)
+            return decimal_up(hi, 12) if up else decimal_down(lo, 12)
+
+    def branch_figures(self, br: BranchResult) -> None:
+        """The part of the claim range the certified branch covers (an inner bound) and where it stopped."""
+        complete = br.reached >= self.claim_tau[1]
+        lo, hi = self.sl.range
+        covered_hi = str(hi) if complete else self.theta(br.reached, False)
+        if not complete and br.reached <= self.claim_tau[0]:
+            covered_hi = str(lo)
+        self.figures["branch_range_covered"] = {"lo": str(lo), "hi": covered_hi, "unit": self.unit,
+                                                "complete": complete}
+        sing = []
+        if br.singularity is not None:
+            sing.append({"lo": self.theta(br.singularity[0], False), "hi": self.theta(br.singularity[1], True),
+                         "unit": self.unit, "reason": br.reason})
+        self.figures["singularities"] = sing
+        self.figures["branch_pieces"] = len(br.pieces)
+
+    # ------------------------------------------------------------------ the decision
+    def run(self) -> ClaimResult:
+        linkage, sl = self.linkage, self.sl
+        br = self.branch = _branch(linkage, self.tau_lo, self.claim_tau[1], self.opts)
+        self.branch_figures(br)
+        if not br.pieces or br.reached <= self.claim_tau[0]:
+            return self.undecided(f"the certified branch does not reach the claim range: {br.reason}")
+        line = sl.line
+        if line is not None and not all(v.is_rational() for v in line):
+            return self.undecided("lines with irrational coefficients are not supported yet")
+        line = None if line is None else tuple(v.as_rational() for v in line)
+        if sl.tolerance is None:
+            return self.exact(br, line)
+        return self.tolerance(br, line)
+
+    def exact(self, br: BranchResult, line) -> ClaimResult:
+        if line is None:
+            return self.exact_inferred(br)
+        self.figures["line"] = {"a": str(line[0]), "b": str(line[1]), "c": str(line[2])}
+        complete = br.reached >= self.claim_tau[1]
+        proof = self.prove(br, line)
+        if proof.status == "proved" and complete:
+            return self.proved_on_line(proof, br, line)
+        if proof.status != "proved":   # look for a certified configuration off the (given) line
+            deviation = self.witness(br, line, fmpq(0))
+            if deviation is not None:
+                self.figures["max_deviation"] = {"lo": decimal_down(deviation.lo, 12),
+                                                 "hi": None if deviation.hi is None else decimal_up(deviation.hi, 12)}
+                if deviation.lo > 0:
+                    return self.refuted(deviation, line, fmpq(0))
+        if proof.status == "proved":   # exact on the covered part (the tower-norm argument needs no completeness)
+            return self.proved_on_part(br)
+        if proof.status == "off-line":
+            return self.undecided(f"{proof.reason}, but no certified configuration off the line was found "
+                                  f"(the deviation is below the certified resolution)")
+        return self.undecided(proof.reason or "no exact proof")
+
+    def exact_inferred(self, br: BranchResult) -> ClaimResult:
+        """No line given: prove an inferred line exactly, or refute by three non-collinear positions;
+        never a distance to the inferred line (it is a guess, not the claim)."""
+        guess = _infer_line(br, self.tracer, self.claim_tau)
+        self.figures["line_inference"] = guess.figures()
+        if guess.line is None:
+            return self.refute_noncollinear(br, f"no line inferred ({guess.reason})", high=guess.noncollinear)
+        line = guess.line
+        self.figures["line"] = {"a": str(line[0]), "b": str(line[1]), "c": str(line[2]), "inferred": True}
+        proof = self.prove(br, line)
+        if proof.status == "proved":
+            if br.reached >= self.claim_tau[1]:
+                return self.proved_on_line(proof, br, line)
+            return self.proved_on_part(br)
+        return self.refute_noncollinear(br, f"the inferred line {_line_text(line)} could not be proved "
+                                            f"({proof.reason or proof.status}); an inferred line is a guess, "
+                                            "no evidence against straightness", high=proof.status == "off-line")
+
+    def prove(self, br: BranchResult, line):
+        proof = prove_on_line(self.linkage, self.linkage.assembly, br, self.tracer, line)
+        self.figures["exact_method"] = proof.status if proof.status != "proved" else "tower-norm"
+        self.figures["tower_depth"] = proof.depth
+        return proof
+
+    def proved_on_line(self, proof, br: BranchResult, line) -> ClaimResult:
+        self.figures["max_deviation"] = {"lo": "0", "hi": "0"}
+        doc = tower_certificate(proof, br, self.tracer, line, self.cert_claim(), self.prov())
+        return self.result(Verdict.PROVED, certificate=doc)
+
+    def proved_on_part(self, br: BranchResult) -> ClaimResult:
+        self.figures["max_deviation"] = {"lo": "0", "hi": "0", "over": "branch_range_covered"}
+        return self.undecided(f"the tracer stays on the line along the certified part, but the branch stops "
+                              f"before the end of the claim range: {br.reason}")
+
+    def tolerance(self, br: BranchResult, line) -> ClaimResult:
+        tol = fmpq(self.sl.tolerance.numerator, self.sl.tolerance.denominator)
+        if line is None:
+            line = fitted_line(self.linkage, br, self.sl.tracer, self.claim_tau)
+            if line is None:
+                return self.undecided("no line was given and too few tracer positions were sampled to fit one")
+            self.figures["line"] = {"a": str(line[0]), "b": str(line[1]), "c": str(line[2]), "fitted": True}
+        else:
+            self.figures["line"] = {"a": str(line[0]), "b": str(line[1]), "c": str(line[2])}
+        complete = br.reached >= self.claim_tau[1]
+        if complete and self.sl.line is not None and self.on_line_at_sampled_max(br, line):
+            # the tracer may be exactly on the line, where the mean-value bound converges only as O(h²):
+            # the exact proof (distance identically 0 <= tolerance) decides at once
+            proof = self.prove(br, line)
+            if proof.status == "proved":
+                return self.proved_on_line(proof, br, line)
+        deviation = self.deviation(br, line, stop_above=None)
+        if deviation is None:
+            return self.undecided("no certified deviation bound")
+        if deviation.lo > tol and self.sl.line is None:
+            return self.undecided(f"the tracer is farther than {self.sl.tolerance} from the fitted line "
+                                  f"{_line_text(line)} (certified distance > {decimal_down(deviation.lo, 6)}); a fitted "
+                                  "line is a guess and another line may be closer, so this refutes nothing")
+        if deviation.lo > tol:   # refute with a witness inside the claim range
+            witness = self.witness(br, line, tol)
+            if witness is not None and witness.lo > tol:
+                return self.refuted(witness, line, tol)
+            return self.undecided(f"the maximum distance exceeds the tolerance {self.sl.tolerance} only at the "
+                                  "end of the claim range's outer τ enclosure: no witness inside the range")
+        if deviation.hi is not None and deviation.hi <= tol and complete:
+            doc = _deviation().branch_max_certificate(deviation, self.cert_claim(), "PROVED", self.prov(), whole=br)
+            return self.result(Verdict.PROVED, certificate=doc)
+        if not complete:
+            return self.undecided(f"the certified branch stops before the end of the claim range: {br.reason}")
+        return self.undecided(f"the certified maximum deviation [{decimal_down(deviation.lo, 6)}, "
+                              f"{decimal_up(deviation.hi, 6) if deviation.hi is not None else '?'}] straddles "
+                              f"the tolerance {self.sl.tolerance} ({deviation.reason or 'not refined further'})")
+
+    def on_line_at_sampled_max(self, br: BranchResult, line) -> bool:
+        """A hint: the certified distance at the polished sampled argmax does not exclude 0."""
+        part = restrict(br, self.claim_tau[0], self.claim_tau[1])
+        return part is not None and _deviation().deviation_witness(part.system, TAU, part, self.tracer, line).lo == 0
+
+    def deviation(self, br: BranchResult, line, stop_above):
+        part = restrict(br, self.claim_tau[0], self.claim_tau[1])
+        if part is None:
+            return None
+        result = _deviation().max_deviation(part.system, TAU, part, self.tracer, line, rtol=RTOL, atol=ATOL,
+                                            seconds=self.opts.seconds, stop_above=stop_above)
+        if result.hi is None:
+            self.figures["max_deviation"] = {"lo": decimal_down(result.lo, 12), "hi": None}
+        else:
+            self.figures["max_deviation"] = enclosure(result.lo, result.hi, 12)
+        self.figures["max_deviation_converged"] = bool(result.converged)
+        return result
+
+    def witness(self, br: BranchResult, line, tol: fmpq):
+        """A certified configuration at distance > ``tol`` from the line, INSIDE the claim range (the inner
+        τ enclosure): the polished sampled argmax first, then a short branch-and-bound search that ends
+        as soon as lo > tol. None when the branch does not reach that range."""
+        part = restrict(br, self.witness_tau[0], self.witness_tau[1])
+        if part is None:
+            return None
+        result = _deviation().deviation_witness(part.system, TAU, part, self.tracer, line)
+        if not result.lo > tol:
+            result = _deviation().max_deviation(part.system, TAU, part, self.tracer, line, rtol=RTOL, atol=ATOL,
+                                                seconds=min(self.opts.seconds, WITNESS_SECONDS), stop_above=tol)
+        return result
+
+    def refuted(self, deviation, line, tol) -> ClaimResult:
+        doc = _deviation().branch_max_certificate(deviation, self.cert_claim(), "REFUTED", self.prov(),
+                                                  whole=self.branch)
+        return self.result(Verdict.REFUTED, certificate=doc)
+
+    def refute_noncollinear(self, br: BranchResult, why: str, high: bool = False) -> ClaimResult:
+        """REFUTED by three certified tracer positions (inside the claim range) that are certainly not
+        collinear, else UNDECIDED with ``why``. ``high``: the line inference already saw three
+        non-collinear positions at high precision, so a failed 53-bit search is retried at 256 bits."""
+        part = restrict(br, self.witness_tau[0], self.witness_tau[1])
+        witnesses = None
+        if part is not None:
+            for prec in (53, NONCOLLINEAR_PREC) if high else (53,):
+                witnesses = _deviation().noncollinear_witnesses(part.system, TAU, part, self.tracer, prec=prec)
+                if witnesses is not None:
+                    break
+        if witnesses is None:
+            return self.undecided(f"{why}; no three certified non-collinear tracer positions in the claim range "
+                                  "either")
+        doc = _deviation().branch_max_certificate(witnesses, self.cert_claim(), "REFUTED", self.prov(), whole=br)
+        return self.result(Verdict.REFUTED, certificate=doc)
+
+
+def _line_text(line) -> str:
+    a, b, c = (str(v) for v in line)
+    return f"({a}) x + ({b}) y + ({c}) = 0"
+
+
+def restrict(br: BranchResult, lo: fmpq, hi: fmpq) -> BranchResult | None:
+    """The part of a certified branch over [lo, hi] ∩ [t0, reached]: pieces clipped to it (a piece's
+    Krawczyk test over a τ interval holds over every sub-interval: inclusion isotonicity). None if empty."""
+    from dataclasses import replace
+
+    lo, hi = max(lo, br.t0), min(hi, br.reached)
+    if not lo < hi:
+        return None
+    pieces = []
+    for p in br.pieces:
+        a, b = max(p.t_lo, lo), min(p.t_hi, hi)
+        if a < b:
+            pieces.append(replace(p, t_lo=a, t_hi=b))
+    return replace(br, t0=lo, t1=hi, pieces=pieces, reason=None if hi == br.t1 else br.reason)
+
+
+def _branch(linkage: Linkage, t0: fmpq, t1: fmpq, opts: Options) -> BranchResult:
+    """The certified branch from the driver start over [t0, t1], cached per linkage and range."""
+    cache = linkage.__dict__.setdefault("_branches", {})
+    key = (t0, t1)
+    if key not in cache:
+        cache[key] = branch(linkage, linkage.assembly, (t0, t1), seconds=opts.seconds)
+    return cache[key]
+
+
+# the coupler curve in floats (hints) ---------------------------------------------------------------
+def sample_tracer(linkage: Linkage, br: BranchResult, name: str, t_range) -> np.ndarray:
+    """Float tracer positions along the certified branch (Newton from each piece's point; a hint)."""
+    from ..solve.hints import newton_float
+
+    model = linkage.model
+    lo, hi = float(t_range[0]), float(t_range[1])
+    out = []
+    for piece in br.pieces:
+        a, b = float(piece.t_lo), float(piece.t_hi)
+        if b < lo or a > hi:
+            continue
+        for t in np.linspace(max(a, lo), min(b, hi), 3):
+            x, ok = newton_float(model.system, [float(v) for v in piece.point], [float(t)])
+            if ok:
+                out.append(point_values(model, x, float(t))[name])
+    return np.array(out)
+
+
+def fitted_line(linkage, br, tracer, t_range) -> tuple[Fraction, Fraction, Fraction] | None:
+    """A least-squares line through the sampled coupler curve, rounded to rationals (a hint: the
+    tolerance claim is then decided for this line; PROVED for it proves "within tolerance of some
+    line", a distance above the tolerance refutes nothing). None with fewer than two samples."""
+    pts = sample_tracer(linkage, br, tracer, t_range)
+    if len(pts) < 2:
+        return None
+    a, b, c, _ = fit_line(pts)
+    scale = max(abs(a), abs(b))
+    if not (math.isfinite(scale) and scale > 0 and math.isfinite(c)):
+        return None
+    return tuple(Fraction(v / scale).limit_denominator(10 ** 9) for v in (a, b, c))
+
+
+def infer_line(linkage, br, tracer, t_range) -> LineInference:
+    """The hypothesis line of the named tracer along ``br`` (verify/linkages/line_inference.py): ``.line`` is
+    (a, b, c) with the pivot coefficient 1, or None with ``.reason``. Only the exact proof decides."""
+    return _infer_line(br, tracer_position(linkage, tracer), t_range)

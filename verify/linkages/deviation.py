@@ -1,0 +1,621 @@
+"""Certified maximum distance from a linkage's tracer point to a line along a certified branch.
+
+Setting. ``branch`` (verify.parametric) gives pieces (T_k, X_k): for every t in T_k exactly one root
+x(t) of F(., t) lies in X_k, and these roots form one continuous branch. The tracer is (X/W, Y/W),
+X, Y, W polynomials in (x, t); the line is a x + b y + c = 0 (rational, not a = b = 0). With
+N = a X + b Y + c W and q = N / W, the distance is d(t) = |q(x(t), t)| / sqrt(a² + b²).
+
+Upper bound (branch and bound over t). A *leaf* is a sub-interval S of a piece's T_k with a box
+Z ⊂ X_k passing the parametric Krawczyk test over S (K(Z, S) in the interior of Z): Z holds exactly
+one root for every t in S, and since Z ⊂ X_k, whose only root is x(t), that root is x(t) — the
+leaf follows the branch, not some other root. Boxes are found by contraction from the parent's box
+(every root of Z lies in K(Z), so K(Z) ∩ Z still holds x(S)), intersected with the parent, so they
+stay inside X_k. On a leaf, |q| is bounded by the smaller of
+- the natural form N(Z, S) / W(Z, S), and
+- the mean-value form in t: q(c) + q'(S)(S - c), with x(c) in a Krawczyk box Zc ⊂ Z at the point
+  t = c (its root is x(c): Zc ⊂ Z), and x'(S) = -J^-1 F_t enclosed without solving a linear system:
+  with M = I - Y J(Z, S), rho = |M|_inf < 1 and beta = |Y F_t(Z, S)|_inf, every x'(t) satisfies
+  x' = -Y F_t + M x', so |x'|_inf <= r = beta / (1 - rho) and x' ∈ -Y F_t + M [-r, r]^n; then
+  q' = (N_x x' + N_t - q (W_x x' + W_t)) / W, every factor enclosed over (Z, S).
+The maximum of d over the branch range is at most the largest leaf bound (the leaves cover it).
+
+Lower bound. A witness t* (an exact rational; the sampled argmax polished by golden-section search in
+floats, plus every leaf centre found later) with a Krawczyk box at t = t* inside the piece box: its
+root is x(t*), and the lower end of |q| over that box, / sqrt(a² + b²), is <= d(t*) <= max d.
+
+Both bounds are valid at every stage; the certificate (kind ``branch-max``) replays the leaves and
+witnesses in certificates/check/branch_max.py, formula by formula (its exact-hull intervals lie inside these
+balls). Limits: the mean-value form makes the gap O(h²) for leaves of width h, so a 1e-9 relative
+gap needs few leaves; an exactly straight tracer (max d = 0) reaches hi <= atol only when the
+enclosures' O(h²) floor does — that is not guaranteed, and budget exhaustion returns converged=False.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from flint import arb, arb_mat, fmpq, fmpq_mpoly
+
+from ..arith.arbfun import arb_endpoints, arb_from_interval, float_to_fmpq, to_fmpq
+from ..arith.box import Box, _round_dyadic, dyadic_between
+from ..arith.fpmode import in_round_to_nearest
+from ..arith.polynomial import ArbProgram, PolySystem, TermList, poly_text
+from ..arith.precision import check_prec, workprec
+from ..errors import InputError
+from ..solve.hints import (
+    FloatProgram,
+    float_systems,
+    floats_to_fmpq_matrix,
+    midpoint_inverse,
+    newton_float,
+)
+from ..solve.krawczyk import krawczyk_image, widen_within
+from ..solve.parametric import BranchResult
+
+RTOL = fmpq(1, 10 ** 9)    # default relative gap hi - lo <= RTOL * hi (DESIGN.md: max_deviation figures)
+ATOL = fmpq(1, 10 ** 15)   # default absolute floor of the gap
+
+
+@dataclass(frozen=True)
+class Configuration:
+    """x(t) of the branch lies in ``box`` (K(box, t) in its interior, box inside piece ``piece``'s box)."""
+
+    t: fmpq
+    piece: int
+    box: Box
+    point: tuple[fmpq, ...]
+    preconditioner: tuple[tuple[fmpq, ...], ...]
+    lower: fmpq | None = None        # lower bound of |q| (line given), or None
+
+
+@dataclass(frozen=True)
+class Leaf:
+    """For every t in [t_lo, t_hi] (inside piece ``piece``), x(t) is the unique root in ``box``;
+    |q| <= ``upper`` there, by the natural form (``centre`` None) or the mean-value form about
+    ``centre`` (a Configuration at t = centre.t whose box lies inside ``box``)."""
+
+    piece: int
+    t_lo: fmpq
+    t_hi: fmpq
+    box: Box
+    point: tuple[fmpq, ...]
+    preconditioner: tuple[tuple[fmpq, ...], ...]
+    centre: Configuration | None
+    upper: fmpq | None
+
+
+@dataclass
+class DeviationResult:
+    """max over t in [branch.t0, branch.reached] of the distance lies in [lo, hi] (hi None: not bounded).
+
+    ``leaves`` cover the range when hi is not None; ``witnesses`` hold the configuration showing lo
+    (or, with ``line`` None, three configurations with non-collinear tracer points).
+    """
+
+    branch: BranchResult
+    tracer: tuple[fmpq_mpoly, fmpq_mpoly, fmpq_mpoly]
+    line: tuple[fmpq, fmpq, fmpq] | None
+    lo: fmpq | None
+    hi: fmpq | None
+    leaves: list[Leaf] = field(default_factory=list)
+    witnesses: list[Configuration] = field(default_factory=list)
+    converged: bool = False
+    prec: int = 53
+    seconds: float = 0.0
+    reason: str | None = None
+    argmax: fmpq | None = None
+
+
+# set-up ----------------------------------------------------------------------------------------
+def _tracer_polys(tracer) -> tuple[fmpq_mpoly, fmpq_mpoly, fmpq_mpoly]:
+    if hasattr(tracer, "homogeneous"):   # a verify.linkage.PointPoly
+        return tracer.homogeneous
+    try:
+        X, Y, W = tracer
+    except (TypeError, ValueError):
+        raise InputError(f"the tracer must be a PointPoly or (X, Y, W), got {tracer!r}", field="tracer") from None
+    return X, Y, W
+
+
+def _line(line) -> tuple[fmpq, fmpq, fmpq]:
+    try:
+        a, b, c = (to_fmpq(v) for v in line)
+    except (TypeError, ValueError):
+        raise InputError(f"the line must be three exact rationals [a, b, c], got {line!r}", field="line") from None
+    if a == 0 and b == 0:
+        raise InputError(f"a and b of a line a x + b y + c = 0 cannot both be 0, got {line!r}", field="line")
+    return a, b, c
+
+
+class _Model:
+    """Compiled programs: F_t, N and W and their derivatives, float tracer evaluation (hints)."""
+
+    def __init__(self, system: PolySystem, parameter: str, tracer, line):
+        if system.parameters != (parameter,):
+            raise InputError(f"the system must have exactly the one parameter {parameter!r}", field="parameters")
+        self.system = system
+        self.n = n = system.nvars
+        X, Y, W = self.tracer = _tracer_polys(tracer)
+        ctx = system.context
+        if any(not isinstance(p, fmpq_mpoly) or p.context() is not ctx for p in (X, Y, W)):
+            raise InputError("the tracer polynomials must be over the system's context", field="tracer")
+        self.line = None if line is None else _line(line)
+        names = len(system.names)
+        self.xyw = ArbProgram([TermList.of(p) for p in (X, Y, W)], names)
+        self.xyw_float = FloatProgram([TermList.of(p) for p in (X, Y, W)], names)
+        self.f_t = ArbProgram([TermList.of(row[0]) for row in system.parameter_jacobian], names)
+        if self.line is not None:
+            a, b, c = self.line
+            N = a * X + b * Y + c * W
+            self.n2 = a * a + b * b
+            self.nw = ArbProgram([TermList.of(N), TermList.of(W)], names)
+            self.derivs = ArbProgram([TermList.of(p.derivative(v)) for p in (N, W) for v in range(n + 1)], names)
+
+    # float hints
+    def solve_float(self, x0, t: float):
+        x, ok = newton_float(self.system, x0, [t])
+        return x, ok and bool(np.all(np.isfinite(x)))
+
+    def q_float(self, x, t: float) -> float:
+        X, Y, W = self.xyw_float(np.concatenate([x, [t]]))
+        a, b, c = (float(v) for v in self.line)
+        return abs(a * X + b * Y + c * W) / (abs(W) * math.sqrt(float(self.n2)))
+
+    def preconditioner(self, x, t: float):
+        inv = midpoint_inverse(float_systems(self.system).jacobian(np.asarray(x, dtype=float), np.array([t])))
+        return None if inv is None else tuple(map(tuple, floats_to_fmpq_matrix(inv)))
+
+
+def _tbox(t_lo: fmpq, t_hi: fmpq) -> Box:
+    return Box((t_lo,), (t_hi,))
+
+
+def _upper_abs(x: arb) -> fmpq | None:
+    if not x.is_finite():
+        return None
+    lo, hi = arb_endpoints(x)
+    return max(abs(lo), abs(hi))
+
+
+def _lower_abs(x: arb) -> fmpq:
+    if not x.is_finite():
+        return fmpq(0)
+    lo, hi = arb_endpoints(x)
+    return fmpq(0) if lo <= 0 <= hi else min(abs(lo), abs(hi))
+
+
+# certified boxes -------------------------------------------------------------------------------
+def _contract(model: _Model, outer: Box, t_lo: fmpq, t_hi: fmpq, precond, prec: int, rounds: int = 3,
+              point=None):
+    """A box Z ⊂ ``outer`` with K(Z, [t_lo, t_hi]) in the interior of Z, or None; returns (Z, y, Y).
+
+    ``outer`` must hold x(t) for t in the interval: then so does every K(Z) ∩ Z below (K(Z) holds every
+    root of Z), and a certified Z inside a branch piece's box holds x(t) as its unique root. The first
+    test uses ``point`` (default the dyadic midpoint) and ``precond`` (default the float inverse of
+    J at the midpoint); each further round re-centres and tests the contracted box, while it gains.
+    """
+    tb = _tbox(t_lo, t_hi)
+    Y = precond
+    if Y is None:
+        Y = model.preconditioner([float(v) for v in outer.midpoint()], float((t_lo + t_hi) / 2))
+        if Y is None:
+            return None
+    current, best = outer, None
+    y = point if point is not None and outer.contains_point(point) else outer.dyadic_midpoint()
+    for _ in range(rounds):
+        image = krawczyk_image(model.system, current, y, Y, tb, prec)
+        if not all(b.is_finite() for b in image):
+            return best
+        K = Box.from_arbs(image)
+        if current.contains_interior(K):
+            if best is not None and not current.width() * 2 < best[0].width():
+                return (current, y, Y)
+            best = (current, y, Y)
+        met = K.intersection(current)
+        if met is None:
+            return best
+        nxt = widen_within(met, current, prec)
+        if nxt is None or nxt == current:
+            return best
+        current = nxt
+        y = current.dyadic_midpoint()
+    return best
+
+
+def _configuration(model: _Model, outer: Box, piece: int, t: fmpq, prec: int, precond=None) -> Configuration | None:
+    """A certified box for x(t) inside ``outer`` (which holds x(t)), tightened to the rounding level."""
+    found = _contract(model, outer, t, t, precond, prec, rounds=5)
+    if found is None:
+        return None
+    if precond is None:   # again with the inverse Jacobian at the float root: quadratic contraction
+        xs, ok = model.solve_float([float(v) for v in found[0].midpoint()], float(t))
+        Y = model.preconditioner(xs, float(t)) if ok else None
+        if Y is not None:
+            point = tuple(float_to_fmpq(float(v)) for v in xs)
+            found = _contract(model, found[0], t, t, Y, prec, rounds=4, point=point) or found
+    box, y, Y = found
+    lower = None
+    if model.line is not None:
+        with workprec(prec):
+            num, den = model.nw(box.to_arbs() + [arb(t)])
+            lower = _lower_abs(num / den) if (den > 0 or den < 0) else fmpq(0)
+    return Configuration(t, piece, box, tuple(y), tuple(tuple(r) for r in Y), lower)
+
+
+def _interval(lo: fmpq, hi: fmpq) -> arb:
+    return arb_from_interval(lo, hi)
+
+
+def _bound(model: _Model, box: Box, t_lo: fmpq, t_hi: fmpq, Y, centre: Configuration | None):
+    """(natural upper, centred upper) of |q| over the leaf, at the caller's precision (None: no bound).
+
+    The formulas are those of certificates/check/branch_max.py (_kind_branch_max, _centred), in the same order.
+    """
+    n = model.n
+    T = _interval(t_lo, t_hi)
+    vals = box.to_arbs() + [T]
+    num, den = model.nw(vals)
+    if not (den > 0 or den < 0):
+        return None, None
+    q = num / den
+    natural = _upper_abs(q)
+    if centre is None:
+        return natural, None
+    tc = centre.t
+    nc, wc = model.nw(centre.box.to_arbs() + [arb(tc)])
+    if not (wc > 0 or wc < 0):
+        return natural, None
+    qc = nc / wc
+    jac = model.system.jacobian_arb(vals)
+    ft = model.f_t(vals)
+    ym = [[arb(v) for v in row] for row in Y]
+    m = [[arb(1 if i == j else 0) - sum((ym[i][k] * jac[k, j] for k in range(n)), arb(0)) for j in range(n)]
+         for i in range(n)]
+    yb = [sum((ym[i][k] * ft[k] for k in range(n)), arb(0)) for i in range(n)]
+    mags = [_upper_abs(x) for x in [e for row in m for e in row] + yb]
+    if any(v is None for v in mags):
+        return natural, None
+    rho = max(sum(mags[i * n:(i + 1) * n]) for i in range(n))
+    if rho >= 1:
+        return natural, None
+    beta = max(mags[n * n:])
+    r = beta / (1 - rho)
+    R = _interval(-r, r)
+    v = [arb(0) - yb[i] + sum((m[i][j] * R for j in range(n)), arb(0)) for i in range(n)]
+    d = model.derivs(vals)
+    dn = d[n] + sum((d[j] * v[j] for j in range(n)), arb(0))
+    dw = d[2 * n + 1] + sum((d[n + 1 + j] * v[j] for j in range(n)), arb(0))
+    cent = qc + (dn - q * dw) / den * (T - arb(tc))
+    return natural, _upper_abs(cent)
+
+
+def _leaf(model: _Model, piece: int, parent: Leaf, t_lo: fmpq, t_hi: fmpq, prec: int) -> Leaf | None:
+    """A child of ``parent`` over [t_lo, t_hi] (inside it): contracted from the parent's box with the
+    float inverse Jacobian at the (float) root at the centre t, with the mean-value form when that
+    bound is the smaller. A fresh preconditioner keeps |I - Y J| of the order of the leaf's size, so
+    that the mean-value form's error is O(h²)."""
+    tc = dyadic_between(t_lo, t_hi)
+    xc, ok = model.solve_float([float(v) for v in parent.box.midpoint()], float(tc))
+    point = tuple(float_to_fmpq(float(v)) for v in xc) if ok else None
+    Y = model.preconditioner(xc, float(tc)) if ok else None
+    found = _contract(model, parent.box, t_lo, t_hi, Y, prec, point=point) if Y is not None else None
+    if found is None:   # the float root may have jumped: the parent's own point and preconditioner
+        found = _contract(model, parent.box, t_lo, t_hi, parent.preconditioner, prec, point=parent.point)
+    if found is None:
+        return None
+    box, y, Y = found
+    Y = tuple(tuple(r) for r in Y)
+    centre = _configuration(model, box, piece, tc, prec, precond=Y)
+    with workprec(prec):
+        natural, centred = _bound(model, box, t_lo, t_hi, Y, centre)
+    if centred is not None and (natural is None or centred < natural):
+        return Leaf(piece, t_lo, t_hi, box, tuple(y), Y, centre, centred)
+    return Leaf(piece, t_lo, t_hi, box, tuple(y), Y, None, natural)
+
+
+def _piece_leaf(model: _Model, k: int, piece, prec: int) -> Leaf | None:
+    """The branch piece itself as a leaf (its box already passes over its t interval), natural form."""
+    Y = tuple(tuple(r) for r in piece.preconditioner)
+    with workprec(prec):
+        natural, _ = _bound(model, piece.box, piece.t_lo, piece.t_hi, Y, None)
+    if natural is None:
+        return None
+    return Leaf(k, piece.t_lo, piece.t_hi, piece.box, tuple(piece.point), Y, None, natural)
+
+
+# distances ------------------------------------------------------------------------------------
+def _distance(q_bound: fmpq, n2: fmpq, up: bool) -> fmpq:
+    """A dyadic d with d² n2 >= q² (up) or d² n2 <= q² (down), close to q / sqrt(n2)."""
+    if q_bound == 0:
+        return fmpq(0)
+    with workprec(128):
+        ends = arb_endpoints(arb(q_bound) / arb(n2).sqrt())
+    d = _round_dyadic(ends[1] if up else ends[0], 64, down=not up)
+    while (d * d * n2 < q_bound * q_bound) if up else (d * d * n2 > q_bound * q_bound):  # never in practice
+        d = d * (1 + fmpq(1, 2 ** 60)) if up else d * (1 - fmpq(1, 2 ** 60))
+    return max(d, fmpq(0))
+
+
+# sampling and the witness ----------------------------------------------------------------------
+def _samples(model: _Model, branch: BranchResult, count: int = 160):
+    """Float samples (t, x, d, piece) at ``count`` + 1 equally spaced t along the branch: Newton from
+    the box midpoint of the piece holding t (hints only)."""
+    out = []
+    span = branch.reached - branch.t0
+    k = 0
+    for i in range(count + 1):
+        t = branch.t0 + span * fmpq(i, count)
+        while branch.pieces[k].t_hi < t:
+            k += 1
+        x0 = [float(v) for v in branch.pieces[k].box.midpoint()]
+        xs, ok = model.solve_float(x0, float(t))
+        if ok and branch.pieces[k].box.inflate(fmpq(1, 2)).contains_point([float_to_fmpq(v) for v in xs]):
+            out.append((float(t), xs, model.q_float(xs, float(t)), k))
+    return out
+
+
+def _polish(model: _Model, branch: BranchResult, t: float, x, k: int, h: float) -> tuple[float, int]:
+    """Golden-section search for the argmax of the float distance on [t - h, t + h] (a hint)."""
+    lo, hi = max(t - h, float(branch.t0)), min(t + h, float(branch.reached))
+    g = (math.sqrt(5) - 1) / 2
+
+    def f(s):
+        xs, ok = model.solve_float(x, s)
+        return model.q_float(xs, s) if ok else -math.inf
+
+    a, b = lo + (1 - g) * (hi - lo), lo + g * (hi - lo)
+    fa, fb = f(a), f(b)
+    for _ in range(80):
+        if fa >= fb:
+            hi, b, fb = b, a, fa
+            a = lo + (1 - g) * (hi - lo)
+            fa = f(a)
+        else:
+            lo, a, fa = a, b, fb
+            b = lo + g * (hi - lo)
+            fb = f(b)
+        if hi - lo <= 1e-14 * (1 + abs(lo)):
+            break
+    return (a + b) / 2, k
+
+
+def _witness_at(model: _Model, branch: BranchResult, t: fmpq, prec: int) -> Configuration | None:
+    for k, piece in enumerate(branch.pieces):
+        if piece.t_lo <= t <= piece.t_hi:
+            return _configuration(model, piece.box, k, t, prec)
+    return None
+
+
+def _best_witness(model: _Model, branch: BranchResult, prec: int) -> Configuration | None:
+    samples = _samples(model, branch)
+    if not samples:
+        return None
+    i = max(range(len(samples)), key=lambda j: samples[j][2])
+    t, x, _, k = samples[i]
+    neighbours = [s[0] for s in samples[max(i - 1, 0):i + 2]]
+    h = max(max(abs(s - t) for s in neighbours), 1e-12)
+    t_star, _ = _polish(model, branch, t, x, k, h)
+    t_star = min(max(t_star, float(branch.t0)), float(branch.reached))
+    candidates = [_round_dyadic(float_to_fmpq(t_star), 53, down=True), float_to_fmpq(t)]
+    found = [w for w in (_witness_at(model, branch, c, prec) for c in candidates) if w is not None]
+    return max(found, key=lambda w: w.lower) if found else None
+
+
+def _check_branch(branch: BranchResult, parameter: str) -> None:
+    if not branch.pieces:
+        raise InputError("the branch has no certified piece", field="branch")
+    if branch.parameter != parameter:
+        raise InputError(f"the branch is over {branch.parameter!r}, not {parameter!r}", field="parameter")
+
+
+# the public functions -------------------------------------------------------------------------
+@in_round_to_nearest
+def max_deviation(system: PolySystem, parameter: str, branch: BranchResult, tracer, line, *,
+                  rtol=RTOL, atol=ATOL, prec: int = 53, seconds: float = 60.0,
+                  stop_above=None) -> DeviationResult:
+    """Certified enclosure [lo, hi] of max over t in [branch.t0, branch.reached] of the tracer's distance
+    to ``line``, refined until hi - lo <= max(atol, rtol * hi) (``converged``) or the time budget ends.
+
+    ``stop_above`` (a rational, e.g. a claim's tolerance; 0 for an exact claim): stop as soon as
+    lo > stop_above (a refutation; hi may then be None) or hi <= stop_above. Bounds are valid either way.
+    """
+    check_prec(prec)
+    _check_branch(branch, parameter)
+    model = _Model(system, parameter, tracer, line)
+    rtol, atol = to_fmpq(rtol), to_fmpq(atol)
+    stop = None if stop_above is None else to_fmpq(stop_above)
+    began = time.monotonic()
+    result = DeviationResult(branch, model.tracer, model.line, fmpq(0), None, prec=prec)
+    best = _best_witness(model, branch, prec)
+    lo_q = fmpq(0)
+    if best is not None:
+        result.witnesses = [best]
+        result.argmax = best.t
+        lo_q = best.lower
+
+    def finish(reason=None):
+        result.lo = _distance(lo_q, model.n2, up=False)
+        result.seconds = time.monotonic() - began
+        result.reason = reason
+        return result
+
+    if stop is not None and _distance(lo_q, model.n2, up=False) > stop:
+        return finish()
+    heap, counter = [], 0
+    for k, piece in enumerate(branch.pieces):
+        leaf = _piece_leaf(model, k, piece, prec)
+        if leaf is None:
+            return finish(f"the tracer's W is not shown non-zero on branch piece {k}")
+        heap.append((-leaf.upper, counter, leaf))
+        counter += 1
+    heapq.heapify(heap)
+    stuck = set()
+    while True:
+        hi_q = -heap[0][0]
+        hi, lo = _distance(hi_q, model.n2, up=True), _distance(lo_q, model.n2, up=False)
+        if hi - lo <= max(atol, rtol * hi):
+            result.converged = True
+            break
+        if stop is not None and (lo > stop or hi <= stop):
+            break
+        if time.monotonic() - began > seconds:
+            result.reason = "time budget exhausted"
+            break
+        _, ident, leaf = heapq.heappop(heap)
+        mid = dyadic_between(leaf.t_lo, leaf.t_hi)
+        children = [_leaf(model, leaf.piece, leaf, a, b, prec) for a, b in ((leaf.t_lo, mid), (mid, leaf.t_hi))]
+        if any(c is None or c.upper is None for c in children) or ident in stuck:
+            heapq.heappush(heap, (-leaf.upper, ident, leaf))
+            result.reason = "a leaf could not be split (precision floor or singular configuration)"
+            break
+        for c in children:
+            if c.centre is not None and c.centre.lower is not None and c.centre.lower > lo_q:
+                lo_q = c.centre.lower
+                result.witnesses = [c.centre]
+                result.argmax = c.centre.t
+            heapq.heappush(heap, (-c.upper, counter, c))
+            if c.upper >= leaf.upper and c.t_hi - c.t_lo < fmpq(1, 2 ** 50) * (1 + abs(c.t_lo)):
+                stuck.add(counter)
+            counter += 1
+    result.leaves = sorted((item[2] for item in heap), key=lambda leaf: leaf.t_lo)
+    result.hi = _distance(max(leaf.upper for leaf in result.leaves), model.n2, up=True)
+    finish(result.reason)
+    return result
+
+
+@in_round_to_nearest
+def deviation_witness(system: PolySystem, parameter: str, branch: BranchResult, tracer, line, *,
+                      prec: int = 53) -> DeviationResult:
+    """A lower bound only: one certified configuration at the (polished) sampled argmax; hi is None.
+
+    lo > 0 refutes an exact straight-line claim; lo > tolerance refutes a tolerance claim.
+    """
+    check_prec(prec)
+    _check_branch(branch, parameter)
+    began = time.monotonic()
+    model = _Model(system, parameter, tracer, line)
+    best = _best_witness(model, branch, prec)
+    lo_q = fmpq(0) if best is None else best.lower
+    return DeviationResult(branch, model.tracer, model.line, _distance(lo_q, model.n2, up=False), None,
+                           witnesses=[] if best is None else [best], prec=prec,
+                           seconds=time.monotonic() - began, argmax=None if best is None else best.t,
+                           reason=None if best is not None else "no certified configuration")
+
+
+@in_round_to_nearest
+def noncollinear_witnesses(system: PolySystem, parameter: str, branch: BranchResult, tracer, *,
+                           prec: int = 53) -> DeviationResult | None:
+    """Three certified configurations whose tracer points are certainly not collinear (the determinant
+    of the homogeneous points [X, Y, W] excludes 0, every W excludes 0): the tracer is on no line.
+
+    None when no such triple was found among the samples (undecided, not a proof of straightness).
+    """
+    check_prec(prec)
+    _check_branch(branch, parameter)
+    began = time.monotonic()
+    model = _Model(system, parameter, tracer, None)
+    pts = []
+    for k, piece in enumerate(branch.pieces):
+        x = np.array([float(v) for v in piece.box.midpoint()])
+        for i in range(5):
+            t = float(piece.t_lo + (piece.t_hi - piece.t_lo) * fmpq(i, 4))
+            xs, ok = model.solve_float(x, t)
+            if ok:
+                x = xs
+                X, Y, W = model.xyw_float(np.concatenate([xs, [t]]))
+                pts.append((t, k, (X / W, Y / W)))
+    if len(pts) < 3:
+        return None
+    first, last = pts[0], pts[-1]
+    (x1, y1), (x2, y2) = first[2], last[2]
+
+    def area(p):
+        return abs((x2 - x1) * (p[2][1] - y1) - (y2 - y1) * (p[2][0] - x1))
+
+    middle = max(pts[1:-1], key=area, default=None)
+    if middle is None or area(middle) == 0:
+        return None
+    configs = []
+    for t, k, _ in (first, middle, last):
+        tq = _round_dyadic(float_to_fmpq(t), 53, down=True)
+        piece = branch.pieces[k]
+        tq = min(max(tq, piece.t_lo), piece.t_hi)
+        c = _configuration(model, piece.box, k, tq, prec)
+        if c is None:
+            return None
+        configs.append(c)
+    with workprec(prec):
+        rows = [model.xyw(c.box.to_arbs() + [arb(c.t)]) for c in configs]
+        if not all(r[2] > 0 or r[2] < 0 for r in rows):
+            return None
+        det = arb_mat([list(r) for r in rows]).det()
+        if not (det > 0 or det < 0):
+            return None
+    return DeviationResult(branch, model.tracer, None, None, None, witnesses=configs, converged=True, prec=prec,
+                           seconds=time.monotonic() - began)
+
+
+# the certificate -----------------------------------------------------------------------------
+def branch_max_certificate(result: DeviationResult, claim: dict | None, verdict: str, prov: dict,
+                           whole: BranchResult | None = None) -> dict:
+    """Kind ``branch-max``: the branch (kind branch's data), the tracer, the line, the bound, the leaves
+    and the witnesses (certificates/check/ re-verifies every one). With ``line`` None: the three
+    non-collinear witnesses. ``claim["tolerance"]`` (a rational text), when present, must agree with
+    the verdict: PROVED needs hi <= tolerance, REFUTED lo > tolerance.
+
+    ``data.range`` is the t range the bound is about: ``result.branch``'s. With ``whole`` (the branch
+    that ``result.branch`` was clipped from, e.g. the chain from a linkage's assembled start), the
+    certificate holds the whole chain and the leaves and witnesses refer to its pieces."""
+    from ..solve.proofs import _box, _document, _matrix, _point, _q, branch_certificate
+    from ..solve.proofs import check_prec as cert_prec
+
+    if result.line is not None and (claim or {}).get("tolerance") is not None:
+        tol = to_fmpq(_fraction(claim["tolerance"]))
+        if (verdict == "PROVED" and (result.hi is None or result.hi > tol)) or \
+                (verdict == "REFUTED" and not result.lo > tol):
+            raise ValueError(f"verdict {verdict} does not follow from [{result.lo}, {result.hi}] and tolerance {tol}")
+    part = result.branch
+    chain = whole if whole is not None else part
+    offset = 0
+    if whole is not None:   # the clipped pieces are whole's pieces from ``offset`` on, in order
+        offset = next(k for k, p in enumerate(whole.pieces) if p.t_hi > part.t0)
+        for k, p in enumerate(part.pieces):
+            q = whole.pieces[offset + k]
+            if not (q.t_lo <= p.t_lo and p.t_hi <= q.t_hi and q.box == p.box):
+                raise ValueError("result.branch is not a clipping of ``whole``")
+    branch_data = branch_certificate(chain, None, "PROVED", prov)["data"]
+    system = chain.system
+    texts = [poly_text(p, system.names) for p in result.tracer]
+
+    def config(c: Configuration) -> dict:
+        return {"t": _q(c.t), "piece": c.piece + offset, "box": _box(c.box), "point": _point(c.point),
+                "preconditioner": _matrix(c.preconditioner)}
+
+    leaves = []
+    if result.line is not None and result.hi is not None:
+        for leaf in result.leaves:
+            centre = None if leaf.centre is None else {"t": _q(leaf.centre.t), "box": _box(leaf.centre.box),
+                                                       "point": _point(leaf.centre.point)}
+            leaves.append({"piece": leaf.piece + offset, "t": [_q(leaf.t_lo), _q(leaf.t_hi)], "box": _box(leaf.box),
+                           "point": _point(leaf.point), "preconditioner": _matrix(leaf.preconditioner),
+                           "centre": centre})
+    data = {"prec": cert_prec(result.prec), "branch": branch_data, "range": [_q(part.t0), _q(part.reached)],
+            "tracer": texts,
+            "line": None if result.line is None else [_q(v) for v in result.line],
+            "bound": None if result.line is None else [_q(result.lo), None if result.hi is None else _q(result.hi)],
+            "pieces": leaves, "witnesses": [config(c) for c in result.witnesses]}
+    method = {"name": "branch-and-bound over t",
+              "steps": "re-certified parametric Krawczyk sub-pieces; natural and mean-value forms in t "
+                       "(dx/dt = -J^-1 F_t enclosed); Krawczyk witnesses"}
+    return _document("branch-max", claim, verdict, system, method, data, prov)
+
+
+def _fraction(value):
+    from fractions import Fraction
+
+    return Fraction(value) if isinstance(value, str) else value
+

@@ -1,0 +1,700 @@
+"""Planar bar-and-joint linkages (format ``kinecert.linkage/1``): parsing, the polynomial model,
+assembly near the given positions, and the certified branch over the driver range.
+
+Model (DESIGN.md, "Planar linkage"). Points are joints (fixed, or free with a ``near`` position) and
+attached points E = U + u (V - U) + v rot90(V - U), rot90(x, y) = (-y, x), rigid with a bar "U-V".
+Points whose position follows from fixed joints alone (fixed joints, and attached points hanging on
+bars between such points) are *ground* points: their exact coordinates are Surds, bars between two
+of them are checked exactly (squared lengths compared as Surds) and are not constraints.
+
+Polynomial system. Unknowns are the coordinates ``x_J, y_J`` of the free joints other than the crank
+point, plus one unknown ``sqrtm`` per square root sqrt(m) occurring in the data (with the equation
+sqrtm² - m = 0, as in verify/robots/model.py), so that every coefficient is rational. The one parameter is
+``tau`` = tan(θ/2), θ the crank angle from +x; the crank point is
+
+    K(τ) = pivot + r ((1 - τ²), 2τ) / (1 + τ²),
+
+which replaces the crank bar (its constraint holds identically). Each point is carried as
+(X, Y, k) meaning (X, Y) / (1 + τ²)^k with polynomial X, Y; every constraint (bar: |P - Q|² - L² = 0;
+slide: a x + b y + c = 0; an attached crank point: E = K) is multiplied through by the power of
+(1 + τ²) that clears its denominators. Since 1 + τ² > 0 for real τ, this adds no real solutions:
+the real zero set of the polynomial system is exactly the configuration space at angle θ.
+
+dof. 2·(free joints) − (bars and slides not between ground points) must be 1; the driver removes it,
+and the system in the unknowns above is then square (the crank point is a free joint: two unknowns
+and one bar fewer; an attached crank point: two equations E = K instead of its bar).
+
+Driver range. Stored exactly as written: rationals in radians (``unit = "rad"``, the default) or in
+degrees (``unit = "deg"``: rational degrees, θ = value·π/180, never rounded to radians). The range
+must be increasing and shorter than 2π (360°), decided exactly (π is irrational, so an Arb comparison
+at a rising precision decides it). ``tau_interval`` turns a θ range into an OUTER rational enclosure
+of the τ range: the branch certified over it covers slightly more than the driver range, never less.
+
+Nothing here is a proof claim by itself: ``assemble`` uses float Newton (a hint) and a float SVD
+(a hint-level regularity check); ``branch`` returns verify.parametric's certified BranchResult.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+from fractions import Fraction
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+from flint import arb, fmpq, fmpq_mpoly
+
+from kinecert.certificates.canonical import rational_text
+
+from ..arith.arbfun import arb_endpoints, to_fmpq
+from ..arith.box import _round_dyadic
+from ..arith.numbers import Surd, parse_number
+from ..arith.polynomial import PolySystem, TermList, poly_text
+from ..arith.precision import workprec
+from ..arith.radicals import lift as lift_surd
+from ..arith.radicals import radical_equation, radical_name, radicands
+from ..designfile import Claim, Fields, increasing_interval, number_pair, parse_claims
+from ..errors import DesignError
+from ..solve.hints import FloatProgram, newton_float
+from ..solve.parametric import BranchResult, follow_branch
+
+FORMAT = "kinecert.linkage/1"
+NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z", re.ASCII)
+TAU = "tau"
+ASSEMBLY_TOLERANCE = 0.05   # Newton must land within 5 % of the linkage size of the near positions
+RANK_THRESHOLD = 1e-9       # relative singular-value threshold of the (hint-level) rank check
+STRAIGHT_LINE_FIELDS = ("tracer", "line", "tolerance", "range")
+
+
+# the model ------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Joint:
+    name: str
+    fixed: tuple[Surd, Surd] | None
+    near: tuple[float, float] | None
+
+    @property
+    def is_fixed(self) -> bool:
+        return self.fixed is not None
+
+
+@dataclass(frozen=True)
+class Bar:
+    a: str
+    b: str
+    length: Surd
+
+    @property
+    def key(self) -> str:
+        return f"{self.a}-{self.b}"
+
+
+@dataclass(frozen=True)
+class Attached:
+    """E = U + u (V - U) + v rot90(V - U), (U, V) = ``on`` in the order written."""
+
+    name: str
+    on: tuple[str, str]
+    u: Surd
+    v: Surd
+
+
+@dataclass(frozen=True)
+class Slide:
+    point: str
+    line: tuple[Surd, Surd, Surd]   # a x + b y + c = 0
+
+
+@dataclass(frozen=True)
+class Driver:
+    """The crank: ``point`` turns about the fixed joint ``pivot`` at distance ``length``.
+
+    ``range`` holds the exact values as written, in ``unit`` ("rad" or "deg").
+    """
+
+    pivot: str
+    point: str
+    length: Surd
+    range: tuple[Fraction, Fraction]
+    unit: str = "rad"
+
+    def tau_range(self, prec: int = 128) -> tuple[fmpq, fmpq]:
+        return tau_interval(self.range[0], self.range[1], self.unit, prec)
+
+
+@dataclass(frozen=True)
+class StraightLine:
+    """A parsed ``straight-line`` claim (range in the driver's unit; line None = to be inferred)."""
+
+    index: int
+    tracer: str
+    line: tuple[Surd, Surd, Surd] | None
+    tolerance: Fraction | None
+    range: tuple[Fraction, Fraction]
+
+
+@dataclass(eq=False)
+class Linkage:
+    name: str
+    joints: dict[str, Joint]
+    bars: tuple[Bar, ...]
+    attached: dict[str, Attached]          # in dependency order (every point after those it hangs on)
+    slides: tuple[Slide, ...]
+    driver: Driver
+    ground: dict[str, tuple[Surd, Surd]]   # exact positions of the ground points
+    claims: tuple[StraightLine, ...] = ()
+    assembly: "Assembly | None" = None
+
+    @property
+    def points(self) -> list[str]:
+        return list(self.joints) + list(self.attached)
+
+    @property
+    def free_joints(self) -> list[str]:
+        return [n for n, j in self.joints.items() if not j.is_fixed]
+
+    def bar(self, a: str, b: str) -> Bar | None:
+        for bar in self.bars:
+            if {bar.a, bar.b} == {a, b}:
+                return bar
+        return None
+
+    def size(self) -> float:
+        """A length scale: the diameter of the fixed and near positions, or the longest bar if larger."""
+        pts = [tuple(float(c) for c in j.fixed) if j.is_fixed else j.near for j in self.joints.values()]
+        diam = max((math.dist(p, q) for p in pts for q in pts), default=0.0)
+        return max([diam] + [float(b.length) for b in self.bars] + [1e-300])
+
+    def dof(self) -> int:
+        constraints = sum(1 for b in self.bars if not (b.a in self.ground and b.b in self.ground))
+        constraints += sum(1 for s in self.slides if s.point not in self.ground)
+        return 2 * len(self.free_joints) - constraints
+
+    @cached_property
+    def model(self) -> LinkageModel:
+        return build_model(self)
+
+
+# parsing --------------------------------------------------------------------------------------
+def _check_name(name: Any, where: str) -> str:
+    if not isinstance(name, str) or not NAME.match(name):
+        raise DesignError(f"invalid name {name!r} (names are [A-Za-z][A-Za-z0-9_]*)", field=where)
+    return name
+
+
+def _bar_ends(text: Any, where: str, known: set[str] | None = None) -> tuple[str, str]:
+    if not isinstance(text, str) or text.count("-") != 1:
+        raise DesignError(f"a bar is written \"X-Y\", got {text!r}", field=where)
+    a, b = (s.strip() for s in text.split("-"))
+    for end in (a, b):
+        _check_name(end, where)
+        if known is not None and end not in known:
+            raise DesignError(f"bar {text!r} names the unknown point {end!r}", field=where)
+    if a == b:
+        raise DesignError(f"a bar joins two different points, got {text!r}", field=where)
+    return a, b
+
+
+def _less_than_2pi(width: Fraction, unit: str) -> bool:
+    if unit == "deg":
+        return width < 360
+    w = fmpq(width.numerator, width.denominator)
+    prec = 64
+    while True:   # 2π is irrational: the comparison is decided at some finite precision
+        with workprec(prec):
+            diff = arb(w) - 2 * arb.pi()
+            if diff < 0:
+                return True
+            if diff > 0:
+                return False
+        prec *= 2
+
+
+def parse_linkage(doc: dict, path: str):
+    """Parse and validate a ``kinecert.linkage/1`` document; returns (name, Linkage, claims).
+
+    Validation includes the model (dof = 1) and the float assembly near the given positions with a
+    full-rank Jacobian (``assemble``; kept as ``linkage.assembly``). Raises DesignError naming the field
+    and the value.
+    """
+    top = Fields(doc, "", ("format", "name", "joints", "bars", "attached", "slides", "driver", "claims"))
+    name = top.string("name", "unnamed")
+
+    # joints
+    jt = top.raw("joints")
+    if not isinstance(jt, dict) or not jt:
+        raise DesignError("expected a non-empty table of joints", field="joints")
+    joints: dict[str, Joint] = {}
+    for jname, table in jt.items():
+        where = f"joints.{jname}"
+        _check_name(jname, where)
+        f = Fields(table, where, ("fixed", "near"))
+        if f.has("fixed") and f.has("near"):
+            raise DesignError("a joint is either fixed or free (with near), not both", field=where)
+        if f.has("fixed"):
+            joints[jname] = Joint(jname, number_pair(f.raw("fixed"), f.path("fixed")), None)
+        else:
+            if not f.has("near"):
+                raise DesignError("a free joint needs its approximate position `near = [x, y]`",
+                                  field=f.path("near"))
+            near = number_pair(f.raw("near"), f.path("near"))
+            joints[jname] = Joint(jname, None, (float(near[0]), float(near[1])))
+
+    # attached points (names first: bars may join them)
+    at = top.raw("attached", {})
+    if not isinstance(at, dict):
+        raise DesignError(f"expected a table, got {at!r}", field="attached")
+    for aname in at:
+        _check_name(aname, f"attached.{aname}")
+        if aname in joints:
+            raise DesignError(f"duplicate name {aname!r}: already a joint", field=f"attached.{aname}")
+    known = set(joints) | set(at)
+
+    # bars
+    bt = top.raw("bars")
+    if not isinstance(bt, dict) or not bt:
+        raise DesignError("expected a non-empty table of bars", field="bars")
+    bars: list[Bar] = []
+    seen: dict[frozenset, str] = {}
+    for key, value in bt.items():
+        where = f"bars.{key}"
+        a, b = _bar_ends(key, where, known)
+        pair = frozenset((a, b))
+        if pair in seen:
+            raise DesignError(f"bar {key!r} is the same bar as {seen[pair]!r} (given twice)", field=where)
+        seen[pair] = key
+        length = parse_number(value, where)
+        if length.sign() <= 0:
+            raise DesignError(f"a bar length must be positive, got {length}", field=where)
+        bars.append(Bar(a, b, length))
+
+    def listed(text: str, where: str) -> tuple[str, str]:
+        ends = _bar_ends(text, where)
+        if frozenset(ends) not in seen:
+            raise DesignError(f"{text!r} is not a listed bar", field=where)
+        return ends
+
+    raw_attached: dict[str, Attached] = {}
+    for aname, table in at.items():
+        where = f"attached.{aname}"
+        f = Fields(table, where, ("on", "u", "v"))
+        on = listed(f.string("on"), f.path("on"))
+        raw_attached[aname] = Attached(aname, on, f.number("u"), f.number("v", 0))
+    attached = _dependency_order(raw_attached)
+
+    # ground points: exact positions
+    ground: dict[str, tuple[Surd, Surd]] = {n: j.fixed for n, j in joints.items() if j.is_fixed}
+    for aname, e in attached.items():
+        if all(p in ground for p in e.on):
+            ground[aname] = _attach(ground[e.on[0]], ground[e.on[1]], e.u, e.v)
+    for bar in bars:
+        if bar.a in ground and bar.b in ground:
+            (ax, ay), (bx, by) = ground[bar.a], ground[bar.b]
+            d2 = (ax - bx) * (ax - bx) + (ay - by) * (ay - by)
+            if d2 != bar.length * bar.length:
+                raise DesignError(
+                    f"bar between ground points has length {bar.length} but their squared distance is "
+                    f"{d2} (length² = {bar.length * bar.length})", field=f"bars.{bar.key}")
+
+    # slides
+    slides = []
+    for i, table in enumerate(top.tables("slides")):
+        where = f"slides[{i}]"
+        f = Fields(table, where, ("point", "line"))
+        point = f.string("point")
+        if point not in known:
+            raise DesignError(f"unknown point {point!r}", field=f.path("point"))
+        line = _line(f.raw("line"), f.path("line"))
+        if point in ground:
+            gx, gy = ground[point]
+            if not (line[0] * gx + line[1] * gy + line[2]).is_zero():
+                raise DesignError(f"the ground point {point!r} is not on the line", field=where)
+        slides.append(Slide(point, line))
+
+    # driver
+    df = Fields(top.raw("driver"), "driver", ("crank", "range", "unit"))
+    crank_text = df.string("crank")
+    pivot, cpoint = listed(crank_text, df.path("crank"))
+    if pivot not in joints or not joints[pivot].is_fixed:
+        raise DesignError(f"the crank's first point {pivot!r} must be a fixed joint", field=df.path("crank"))
+    if cpoint in ground:
+        raise DesignError(f"the crank's second point {cpoint!r} is a ground point: it cannot turn",
+                          field=df.path("crank"))
+    unit = df.string("unit", "rad", choices=("rad", "deg"))
+    drange = increasing_interval(df.raw("range"), df.path("range"))
+    if not _less_than_2pi(drange[1] - drange[0], unit):
+        raise DesignError(f"the driver range must be shorter than 2π, got [{drange[0]}, {drange[1]}] {unit}",
+                          field=df.path("range"))
+    crank_bar = next(b for b in bars if {b.a, b.b} == {pivot, cpoint})
+    driver = Driver(pivot, cpoint, crank_bar.length, drange, unit)
+
+    claims = parse_claims(top, {"straight-line": STRAIGHT_LINE_FIELDS})
+    parsed = tuple(_straight_line(c, known, drange) for c in claims)
+    linkage = Linkage(name, joints, tuple(bars), attached, tuple(slides), driver, ground, parsed)
+    linkage.assembly = assemble(linkage)
+    return name, linkage, claims
+
+
+def _line(value: Any, where: str) -> tuple[Surd, Surd, Surd]:
+    if not isinstance(value, list) or len(value) != 3:
+        raise DesignError(f"expected a line [a, b, c] (a x + b y + c = 0), got {value!r}", field=where)
+    a, b, c = (parse_number(v, f"{where}[{k}]") for k, v in enumerate(value))
+    if a.is_zero() and b.is_zero():
+        raise DesignError(f"a and b of a line a x + b y + c = 0 cannot both be 0, got {value!r}", field=where)
+    return a, b, c
+
+
+def _straight_line(claim: Claim, known: set[str], drange) -> StraightLine:
+    f = Fields(claim.fields, f"claims[{claim.index}]", STRAIGHT_LINE_FIELDS)
+    tracer = f.string("tracer")
+    if tracer not in known:
+        raise DesignError(f"unknown point {tracer!r}", field=f.path("tracer"))
+    line = _line(f.raw("line"), f.path("line")) if f.has("line") else None
+    tol = None
+    if f.has("tolerance"):
+        tol = f.rational("tolerance")
+        if tol <= 0:
+            raise DesignError(f"a tolerance must be positive, got {tol}", field=f.path("tolerance"))
+    rng = drange
+    if f.has("range"):
+        rng = increasing_interval(f.raw("range"), f.path("range"))
+        if rng[0] < drange[0] or rng[1] > drange[1]:
+            raise DesignError(f"the claim range [{rng[0]}, {rng[1]}] is not inside the driver range "
+                              f"[{drange[0]}, {drange[1]}]", field=f.path("range"))
+    return StraightLine(claim.index, tracer, line, tol, rng)
+
+
+def _dependency_order(attached: dict[str, Attached]) -> dict[str, Attached]:
+    """Attached points ordered so that each follows the points it hangs on; DesignError on a cycle."""
+    order: dict[str, Attached] = {}
+    state: dict[str, int] = {}   # 1 = on the stack, 2 = done
+
+    def visit(n: str, trail: list[str]) -> None:
+        if state.get(n) == 2 or n not in attached:
+            return
+        if state.get(n) == 1:
+            cycle = trail[trail.index(n):] + [n]
+            raise DesignError(f"attached points form a cycle: {' -> '.join(cycle)}", field=f"attached.{n}.on")
+        state[n] = 1
+        for end in attached[n].on:
+            visit(end, trail + [n])
+        state[n] = 2
+        order[n] = attached[n]
+
+    for n in attached:
+        visit(n, [])
+    return order
+
+
+def _attach(U, V, u, v):
+    """E = U + u (V - U) + v rot90(V - U) for exact (Surd) or polynomial coordinates."""
+    dx, dy = V[0] - U[0], V[1] - U[1]
+    return U[0] + u * dx - v * dy, U[1] + u * dy + v * dx
+
+
+# the polynomial system ------------------------------------------------------------------------
+@dataclass(frozen=True)
+class PointPoly:
+    """A point (x, y) / (1 + τ²)^k with polynomial numerators over the model's context."""
+
+    x: fmpq_mpoly
+    y: fmpq_mpoly
+    k: int
+
+    @property
+    def denominator(self) -> fmpq_mpoly:
+        ctx = self.x.context()
+        tau = ctx.gens()[ctx.names().index(TAU)]
+        return (1 + tau * tau) ** self.k
+
+    @property
+    def homogeneous(self) -> tuple[fmpq_mpoly, fmpq_mpoly, fmpq_mpoly]:
+        """(X, Y, W) with the point = (X/W, Y/W), W = (1 + τ²)^k."""
+        return self.x, self.y, self.denominator
+
+
+@dataclass
+class LinkageModel:
+    """The constraint system in (unknowns; tau); ``points`` gives every point as a PointPoly.
+
+    ``equations_of`` says which design element each equation comes from ("bars.A-C", "slides[0]",
+    "driver.crank", "sqrt2"), for messages.
+    """
+
+    system: PolySystem
+    points: dict[str, PointPoly]
+    joint_unknowns: dict[str, tuple[int, int]]   # free joint -> indices of (x_J, y_J)
+    radicals: dict[str, int]                     # unknown name -> radicand m
+    equations_of: list[str] = field(default_factory=list)
+
+    @property
+    def context(self):
+        return self.system.context
+
+
+def build_model(linkage: Linkage) -> LinkageModel:
+    """The exact polynomial model (DESIGN.md; module docstring). DesignError if dof != 1."""
+    dof = linkage.dof()
+    if dof != 1:
+        raise DesignError(
+            f"2·(free joints) − (constraints not between ground points) = {dof}, expected 1 "
+            f"(a mechanism of one degree of freedom)", field="bars")
+    drv = linkage.driver
+    unknown_joints = [n for n in linkage.free_joints if n != drv.point]
+    ground = linkage.ground
+    surds = [c for p in ground.values() for c in p]
+    surds += [b.length * b.length for b in linkage.bars if not (b.a in ground and b.b in ground)]
+    surds += [drv.length]
+    surds += [x for e in linkage.attached.values() if e.name not in ground for x in (e.u, e.v)]
+    surds += [c for s in linkage.slides if s.point not in ground for c in s.line]
+    rads = radicands(surds)
+    rad_names = [radical_name(m) for m in rads]
+    variables = [f"{c}_{n}" for n in unknown_joints for c in ("x", "y")] + rad_names
+    ctx = PolySystem.make_context(variables, [TAU])
+    gens = ctx.gens()
+    tau = gens[-1]
+    w = 1 + tau * tau
+    root_of = {m: gens[2 * len(unknown_joints) + k] for k, m in enumerate(rads)}
+
+    def lift(v: Surd) -> fmpq_mpoly:
+        return lift_surd(v, ctx, root_of)
+
+    def lift_point(P: PointPoly, k: int) -> tuple[fmpq_mpoly, fmpq_mpoly]:
+        scale = w ** (k - P.k)
+        return P.x * scale, P.y * scale
+
+    points: dict[str, PointPoly] = {}
+    for n, (gx, gy) in ground.items():
+        points[n] = PointPoly(lift(gx), lift(gy), 0)
+    for i, n in enumerate(unknown_joints):
+        points[n] = PointPoly(gens[2 * i], gens[2 * i + 1], 0)
+    piv = points[drv.pivot]
+    r = lift(drv.length)
+    crank = PointPoly(piv.x * w + r * (1 - tau * tau), piv.y * w + r * 2 * tau, 1)
+    if drv.point in linkage.joints:
+        points[drv.point] = crank
+    for n, e in linkage.attached.items():
+        if n in points:
+            continue
+        U, V = points[e.on[0]], points[e.on[1]]
+        k = max(U.k, V.k)
+        x, y = _attach(lift_point(U, k), lift_point(V, k), lift(e.u), lift(e.v))
+        points[n] = PointPoly(x, y, k)
+
+    equations, origin = [], []
+    for bar in linkage.bars:
+        if (bar.a in ground and bar.b in ground) or {bar.a, bar.b} == {drv.pivot, drv.point}:
+            continue
+        P, Q = points[bar.a], points[bar.b]
+        k = max(P.k, Q.k)
+        (px, py), (qx, qy) = lift_point(P, k), lift_point(Q, k)
+        equations.append((px - qx) ** 2 + (py - qy) ** 2 - lift(bar.length * bar.length) * w ** (2 * k))
+        origin.append(f"bars.{bar.key}")
+    for i, s in enumerate(linkage.slides):
+        if s.point in ground:
+            continue
+        P = points[s.point]
+        a, b, c = (lift(v) for v in s.line)
+        equations.append(a * P.x + b * P.y + c * w ** P.k)
+        origin.append(f"slides[{i}]")
+    if drv.point in linkage.attached:
+        E = points[drv.point]
+        k = max(E.k, 1)
+        (ex, ey), (kx, ky) = lift_point(E, k), lift_point(crank, k)
+        equations += [ex - kx, ey - ky]
+        origin += ["driver.crank", "driver.crank"]
+    for m in rads:
+        equations.append(radical_equation(m, root_of[m]))
+        origin.append(radical_name(m))
+    system = PolySystem.from_polys(equations, variables, [TAU])
+    if not system.is_square:   # cannot happen when dof = 1; kept as a guard
+        raise DesignError(f"{system.neqs} equations in {system.nvars} unknowns (expected a square system)",
+                          field="bars")
+    unknowns = {n: (2 * i, 2 * i + 1) for i, n in enumerate(unknown_joints)}
+    return LinkageModel(system, points, unknowns, dict(zip(rad_names, rads)), origin)
+
+
+def certificate_design(linkage: Linkage) -> dict:
+    """The design data a certificate embeds (``design``; docs/formats.md): every number exact, as polynomial
+    text over the model's radical unknowns, so that the independent checker rebuilds ``build_model``'s
+    system from it (kinecert.certificates.models). Bars and slides between ground points, which are not
+    constraints, are left out."""
+    model = linkage.model
+    names = list(model.system.variables) + [TAU]
+    ctx = model.context
+    gens = ctx.gens()
+    root_of = {m: gens[names.index(name)] for name, m in model.radicals.items()}
+
+    def text(v: Surd) -> str:
+        return poly_text(lift_surd(v, ctx, root_of), names)
+
+    ground, drv = linkage.ground, linkage.driver
+    fixed = {n: [text(c) for c in j.fixed] for n, j in linkage.joints.items() if j.is_fixed}
+    bars = [[b.a, b.b, text(b.length * b.length)] for b in linkage.bars
+            if not (b.a in ground and b.b in ground)]
+    return {
+        "format": FORMAT, "name": linkage.name, "radicals": dict(model.radicals), "fixed": fixed,
+        "free": linkage.free_joints, "bars": bars,
+        "attached": [[e.name, e.on[0], e.on[1], text(e.u), text(e.v)] for e in linkage.attached.values()],
+        "slides": [[sl.point, *(text(c) for c in sl.line)] for sl in linkage.slides if sl.point not in ground],
+        "driver": {"pivot": drv.pivot, "point": drv.point, "length": text(drv.length),
+                   "range": [rational_text(drv.range[0]), rational_text(drv.range[1])], "unit": drv.unit},
+    }
+
+
+def tracer_position(linkage: Linkage, point_name: str) -> PointPoly:
+    """The point's coordinates as polynomials: (x, y) = (P.x, P.y) / (1 + τ²)^P.k, over the model's
+    context (unknowns of ``linkage.model.system``, then ``tau``)."""
+    try:
+        return linkage.model.points[point_name]
+    except KeyError:
+        raise DesignError(f"unknown point {point_name!r}", field="tracer") from None
+
+
+def point_values(model: LinkageModel, x: np.ndarray, tau: float) -> dict[str, tuple[float, float]]:
+    """Float positions of every point at unknowns ``x`` and parameter ``tau`` (a hint)."""
+    n = len(model.system.names)
+    vals = np.concatenate([np.asarray(x, dtype=np.float64), [tau]])
+    out = {}
+    for name, P in model.points.items():
+        prog = FloatProgram([TermList.of(P.x), TermList.of(P.y)], n)
+        px, py = prog(vals)
+        d = (1 + tau * tau) ** P.k
+        out[name] = (float(px) / d, float(py) / d)
+    return out
+
+
+def point_arb(P: PointPoly, values) -> tuple[arb, arb]:
+    """Ball enclosures of the point's coordinates over balls ``values`` (unknowns, then tau)."""
+    from ..arith.polynomial import ArbProgram
+
+    prog = ArbProgram([TermList.of(P.x), TermList.of(P.y)], len(values))
+    px, py = prog(values)
+    tau = values[-1]
+    d = arb(1)
+    for _ in range(P.k):
+        d *= 1 + tau * tau
+    return px / d, py / d
+
+
+# assembly ---------------------------------------------------------------------------------------
+@dataclass
+class Assembly:
+    """A (float, hint-level) configuration at the first driver value, near the given positions."""
+
+    model: LinkageModel
+    tau0: float
+    x: np.ndarray                       # the unknowns (joint coordinates, then square roots)
+    positions: dict[str, tuple[float, float]]
+    dof: int
+    moved: tuple[str, float]            # the joint that moved most from its near position, and by how much
+    condition: float                    # smallest / largest singular value of the Jacobian
+
+
+def _theta_float(value: Fraction, unit: str) -> float:
+    return float(value) * (math.pi / 180 if unit == "deg" else 1.0)
+
+
+def assemble(linkage: Linkage) -> Assembly:
+    """Solve the constraints at the first driver value from the near positions (float Newton, a hint).
+
+    DesignError "not assemblable near the given positions" when Newton does not converge, or lands
+    farther than 5 % of the linkage size from a near position (naming the joint that moved most);
+    "rank-deficient Jacobian (not a mechanism of one degree of freedom)" when the Jacobian in the
+    unknowns is numerically singular there (SVD, relative threshold 1e-9). dof != 1: DesignError.
+    """
+    model = linkage.model
+    drv = linkage.driver
+    theta0 = _theta_float(drv.range[0], drv.unit)
+    tau0 = math.tan(theta0 / 2)
+    start = []
+    for n in model.joint_unknowns:
+        start += list(linkage.joints[n].near)
+    start += [math.sqrt(m) for m in model.radicals.values()]
+    x, ok = newton_float(model.system, start, [tau0], iterations=60)
+    from ..solve.hints import float_systems
+
+    fs = float_systems(model.system)
+    if not ok and np.all(np.isfinite(x)):
+        # a start exactly at a singular root stops Newton (singular solve) although it is a root
+        residual = fs.residual(x, np.array([tau0]))
+        ok = bool(np.all(np.isfinite(residual))) and float(np.max(np.abs(residual))) <= \
+            1e-12 * (1 + linkage.size()) ** 2
+    if not ok or not np.all(np.isfinite(x)):
+        raise DesignError(f"not assemblable near the given positions: Newton from the near positions "
+                          f"does not converge at θ = {drv.range[0]} {drv.unit}", field="joints")
+    positions = point_values(model, x, tau0)
+    size = linkage.size()
+    moved = max(((n, math.dist(positions[n], linkage.joints[n].near)) for n in linkage.free_joints),
+                key=lambda item: item[1])
+    if moved[1] > ASSEMBLY_TOLERANCE * size:
+        raise DesignError(
+            f"not assemblable near the given positions: joint {moved[0]} would be at "
+            f"({positions[moved[0]][0]:.6g}, {positions[moved[0]][1]:.6g}), {moved[1]:.3g} from its near "
+            f"position (more than 5 % of the linkage size {size:.3g})", field=f"joints.{moved[0]}.near")
+    jac = fs.jacobian(x, np.array([tau0]))
+    sv = np.linalg.svd(jac, compute_uv=False)
+    cond = float(sv[-1] / sv[0]) if sv.size and sv[0] > 0 else 0.0
+    if not np.all(np.isfinite(sv)) or cond < RANK_THRESHOLD:
+        raise DesignError(f"rank-deficient Jacobian (not a mechanism of one degree of freedom) at "
+                          f"θ = {drv.range[0]} {drv.unit}: singular values {sv.tolist()}", field="bars")
+    return Assembly(model, tau0, x, positions, linkage.dof(), moved, cond)
+
+
+# the driver in tau = tan(theta/2) ----------------------------------------------------------------
+def tau_interval(theta_lo, theta_hi, unit: str = "rad", prec: int = 128, inner: bool = False) -> tuple[fmpq, fmpq]:
+    """Rational (dyadic) bounds lo < tan(θ_lo/2) and hi > tan(θ_hi/2): an OUTER enclosure of the τ range
+    (a superset, for claims "for every θ"); with ``inner`` lo > tan(θ_lo/2) and hi < tan(θ_hi/2), an
+    INNER one (a subset, where a witness "at some θ in the range" must lie).
+
+    θ in radians (or degrees with ``unit="deg"``), exact rationals. τ = tan(θ/2) is increasing on
+    (-π, π); the range is first shifted by a multiple of 2π (which does not change the configuration)
+    so that it lies in (-π, π), checked with Arb. A range containing an odd multiple of π (τ = ±∞)
+    raises DesignError: not supported by this parametrisation.
+    """
+    lo_q, hi_q = to_fmpq(theta_lo), to_fmpq(theta_hi)
+    if not lo_q < hi_q:
+        raise DesignError(f"expected an increasing θ range, got [{lo_q}, {hi_q}]", field="driver.range")
+    with workprec(prec):
+        pi = arb.pi()
+        scale = pi / 180 if unit == "deg" else arb(1)
+        a, b = arb(lo_q) * scale, arb(hi_q) * scale
+        k = round(float(((a + b) / 2 / (2 * pi)).mid()))
+        a, b = a - 2 * k * pi, b - 2 * k * pi
+        if not (a > -pi and b < pi):
+            raise DesignError(f"the range [{lo_q}, {hi_q}] {unit} contains (or touches) θ = π mod 2π, where "
+                              f"τ = tan(θ/2) is infinite: not supported", field="driver.range")
+        ta, tb = (a / 2).tan(), (b / 2).tan()
+        lo = arb_endpoints(ta)[1 if inner else 0]
+        hi = arb_endpoints(tb)[0 if inner else 1]
+    pad = fmpq(1, 2 ** 60)
+    sign = -1 if inner else 1
+    lo = _round_dyadic(lo - sign * pad * (1 + abs(lo)), 64, down=not inner)
+    hi = _round_dyadic(hi + sign * pad * (1 + abs(hi)), 64, down=inner)
+    return lo, hi
+
+
+def branch(linkage: Linkage, assembly: Assembly, tau_range=None, prec: int = 53,
+           seconds: float = 60.0) -> BranchResult:
+    """The certified branch (verify.parametric.follow_branch) over an exact rational τ interval.
+
+    Default ``tau_range``: ``tau_interval`` of the driver range (an outer enclosure). The start hint is
+    the assembly, continued in float steps to tau_range[0] if that differs from the assembly's τ: the
+    branch is the assembled one only when tau_range[0] is (within the outer pad of) the assembly's τ —
+    the continuation is a hint, not a proof that it stays on the same branch.
+    """
+    model = assembly.model
+    if tau_range is None:
+        tau_range = linkage.driver.tau_range()
+    t0, t1 = (to_fmpq(v) for v in tau_range)
+    x = np.array(assembly.x, dtype=np.float64)
+    target = float(t0)
+    steps = max(1, math.ceil(abs(target - assembly.tau0) / 0.01))
+    for i in range(1, steps + 1):
+        t = assembly.tau0 + (target - assembly.tau0) * i / steps
+        nx, ok = newton_float(model.system, x, [t])
+        if ok and np.all(np.isfinite(nx)):
+            x = nx
+    return follow_branch(model.system, TAU, [t0, t1], [float(v) for v in x], prec=prec, seconds=seconds)

@@ -1,0 +1,286 @@
+"""Planar parallel robots (format ``kinecert.robot/1``) and their forward-kinematics polynomial system.
+
+Model of Bamberger, Shoham & Wolf: leg i joins base point b_i to platform point i, (x, y) + R(θ) p_i,
+by a link of nominal length l_i. A 3-PRR at fixed actuation and a 3-RPR at fixed leg lengths are the
+same system. With θ written as (c, s) on c² + s² = 1, forward kinematics is the square system
+
+    |(x, y) + R(c, s) p_i - b_i|² - l_i² = 0   (i = 1, 2, 3),    c² + s² - 1 = 0,
+
+exact when every coordinate and every l_i² lies in Q(√m_1, ..., √m_k): each square root √m that
+occurs becomes one more unknown r_m with r_m² - m = 0 on a box excluding -√m, so the system keeps
+rational coefficients and a count of its roots is a count of poses.
+
+The system is solved at the robot's own size: every coordinate, length and the workspace x, y bounds
+are divided by a power of two L near the size (exact), so x, y are pose/L and the search (whose widths
+and budgets are absolute) is the same at every unit. c and s always range over the whole circle; a θ
+range only selects which roots count, by placing each root's (c, s) enclosure on the arc (mod 2π).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+
+from flint import arb, fmpq, fmpq_mpoly
+
+from kinecert.certificates.canonical import polynomial_text, rational_text
+
+from ..arith.box import Box
+from ..arith.numbers import Surd
+from ..arith.polynomial import PolySystem
+from ..arith.precision import MAX_PREC, workprec
+from ..arith.radicals import lift as lift_surd
+from ..arith.radicals import radical_equation, radical_interval, radical_name, radicands
+from ..designfile import (
+    Fields,
+    increasing_interval,
+    number_pair,
+    parse_claims,
+)
+from ..errors import DesignError
+
+ARCHITECTURES = ("3-PRR", "3-RPR", "3-RRR")
+THETA_ALL_BOUND = Fraction(9, 8)  # c, s in [-9/8, 9/8]: every root of c² + s² = 1 is interior
+
+
+@dataclass(frozen=True)
+class Leg:
+    base: tuple[Surd, Surd]
+    length: Surd
+    clearance_factor: Surd
+
+
+@dataclass(frozen=True)
+class Robot:
+    """A planar 3-leg parallel robot: platform points p_i, legs (b_i, l_i, k_i) and a workspace."""
+
+    name: str
+    architecture: str
+    platform: tuple[tuple[Surd, Surd], ...]
+    legs: tuple[Leg, ...]
+    x_range: tuple[Fraction, Fraction]
+    y_range: tuple[Fraction, Fraction]
+    theta: tuple[Fraction, Fraction] | None  # None: all angles
+
+    def lengths(self) -> list[Surd]:
+        """Every platform and base coordinate and every leg length (the numbers that carry a unit)."""
+        return ([v for p in self.platform for v in p] + [v for leg in self.legs for v in leg.base]
+                + [leg.length for leg in self.legs])
+
+    def radicands(self) -> list[int]:
+        """The square roots √m the model needs: those of the coordinates and lengths, and of the squared
+        lengths (√2 + √3 squares to 5 + 2√6)."""
+        return radicands(self.lengths() + [leg.length * leg.length for leg in self.legs])
+
+    def size(self) -> float:
+        """A length scale of the robot: its largest |coordinate| or length (> 0: lengths are positive)."""
+        return max(abs(float(v)) for v in self.lengths())
+
+
+@dataclass(frozen=True)
+class ForwardKinematics:
+    """The FK system with its domain; ``radicals`` maps each extra unknown to its radicand m."""
+
+    system: PolySystem
+    domain: Box
+    radicals: dict[str, int]
+    theta: tuple[Fraction, Fraction] | None
+    scale: Fraction = Fraction(1)  # the unknowns x, y are pose / scale
+
+
+def _point(value, where: str) -> tuple[Surd, Surd]:
+    return number_pair(value, where)
+
+
+def parse_robot(doc: dict, path: str):
+    top = Fields(doc, "", ("format", "name", "architecture", "platform", "legs", "workspace", "claims"))
+    name = top.string("name", "unnamed")
+    arch = top.string("architecture", choices=ARCHITECTURES)
+    platform = Fields(top.raw("platform"), "platform", ("points",))
+    points_raw = platform.array("points", length=3)
+    points = tuple(_point(p, f"platform.points[{i}]") for i, p in enumerate(points_raw))
+    legs_raw = top.tables("legs")
+    if len(legs_raw) != 3:
+        raise DesignError(f"expected 3 [[legs]], got {len(legs_raw)}", field="legs")
+    legs = []
+    for i, table in enumerate(legs_raw):
+        f = Fields(table, f"legs[{i}]", ("base", "length", "clearance_factor", "crank"))
+        base = _point(f.raw("base"), f.path("base"))
+        length = f.number("length")
+        if length.sign() <= 0:
+            raise DesignError(f"a leg length must be positive, got {length}", field=f.path("length"))
+        k = f.number("clearance_factor", 1)
+        if k.sign() < 0:
+            raise DesignError(f"clearance_factor must be >= 0, got {k}", field=f.path("clearance_factor"))
+        if arch == "3-RRR":
+            raise DesignError(
+                "3-RRR robots (crank elbows at angles) are not modelled by this version; "
+                "give the elbow positions as a 3-RPR (base = elbow, length = distal link)",
+                field="architecture")
+        if f.has("crank"):
+            raise DesignError("a crank is only meaningful for a 3-RRR robot", field=f.path("crank"))
+        legs.append(Leg(base, length, k))
+    ws = Fields(top.raw("workspace"), "workspace", ("x", "y", "theta"))
+    x_range = increasing_interval(ws.raw("x"), "workspace.x")
+    y_range = increasing_interval(ws.raw("y"), "workspace.y")
+    theta_raw = ws.raw("theta", "all")
+    if theta_raw == "all":
+        theta = None
+    else:
+        theta = increasing_interval(theta_raw, "workspace.theta")
+        if not _shorter_than_two_pi(theta[1] - theta[0]):
+            raise DesignError("a theta range must be shorter than 2π (use \"all\")", field="workspace.theta")
+    claims = parse_claims(top, {
+        "forward-kinematics": ("count",),
+        "clearance-merge": ("poses", "clearance"),
+        "critical-clearance": ("poses", "rel_width"),
+    })
+    for claim in claims:
+        if claim.kind == "forward-kinematics":
+            f = Fields(claim.fields, f"claims[{claim.index}]", ("count",))
+            f.integer("count", minimum=0)
+    robot = Robot(name, arch, points, tuple(legs), x_range, y_range, theta)
+    return name, robot, claims
+
+
+def _shorter_than_two_pi(width: Fraction) -> bool:
+    """width < 2π, decided exactly (2π is irrational: Arb decides at a finite precision, refused beyond
+    MAX_PREC bits as too close to 2π)."""
+    prec = 64
+    while prec <= MAX_PREC:
+        with workprec(prec):
+            gap = arb(fmpq(width.numerator, width.denominator)) - 2 * arb.pi()
+            if gap < 0 or gap > 0:
+                return bool(gap < 0)
+        prec *= 2
+    raise DesignError(f"the width of the theta range is within 2^-{MAX_PREC} of 2π: refused",
+                      field="workspace.theta")
+
+
+# the polynomial system -----------------------------------------------------------------------
+def normalising_scale(robot: Robot) -> Fraction:
+    """L = 2^k just above the robot's size: coordinates and lengths divided by L lie in (-1, 1), the
+    largest at least 1/2 (up to Arb's rounding). A 2^j-scaled robot gets 2^j L: the same system."""
+    exponent = None
+    for v in robot.lengths():
+        if v.is_zero():
+            continue
+        upper = abs(v.to_arb(64)).upper().mid()
+        man, exp = upper.man_exp()
+        e = int(exp) + int(man).bit_length()  # 2^(e-1) <= upper < 2^e
+        exponent = e if exponent is None else max(exponent, e)
+    return Fraction(2) ** exponent
+
+
+def forward_kinematics(robot: Robot, scale: Fraction | int = 1) -> ForwardKinematics:
+    """The exact FK system in unknowns (x, y, c, s, r_m...) of the robot divided by ``scale``.
+
+    Every coordinate and length is divided by L = ``scale`` (exact), so x, y are pose/L; c, s range
+    over [-9/8, 9/8] (the whole circle, also for a θ range: see :func:`arc_placement`), x, y over the
+    workspace / L, each r_m over radical_interval(m). The radicals are those of the coordinates and
+    lengths (an r_m of a length whose square is rational only has its own equation r_m² - m).
+    """
+    scale = Fraction(scale)
+    if scale <= 0:
+        raise ValueError(f"the scale must be positive, got {scale}")
+    inv = Fraction(1) / scale
+    rads = robot.radicands()
+    rad_names = [radical_name(m) for m in rads]
+    variables = ["x", "y", "c", "s"] + rad_names
+    ctx = PolySystem.make_context(variables)
+    gens = ctx.gens()
+    x, y, c, s = gens[:4]
+    root_of = {m: gens[4 + k] for k, m in enumerate(rads)}
+
+    def lift(v: Surd) -> fmpq_mpoly:
+        return lift_surd(v * inv, ctx, root_of)
+
+    equations = []
+    for (px, py), leg in zip(robot.platform, robot.legs):
+        bx, by = leg.base
+        ex = x + c * lift(px) - s * lift(py) - lift(bx)
+        ey = y + s * lift(px) + c * lift(py) - lift(by)
+        equations.append(ex * ex + ey * ey - lift_surd(leg.length * leg.length * inv * inv, ctx, root_of))
+    equations = [_reduce_radicals(eq, rads) for eq in equations]
+    equations.append(c * c + s * s - 1)
+    for m in rads:
+        equations.append(radical_equation(m, root_of[m]))
+    system = PolySystem.from_polys(equations, variables)
+    b = THETA_ALL_BOUND
+    intervals = [(robot.x_range[0] * inv, robot.x_range[1] * inv), (robot.y_range[0] * inv, robot.y_range[1] * inv),
+                 (-b, b), (-b, b)]
+    intervals += [radical_interval(m) for m in rads]
+    domain = Box.from_intervals(intervals)
+    return ForwardKinematics(system, domain, dict(zip(rad_names, rads)), robot.theta, scale)
+
+
+def _reduce_radicals(poly: fmpq_mpoly, rads: list[int]) -> fmpq_mpoly:
+    """``poly`` modulo r_m² = m (every r_m of degree <= 1): the same function where r_m = √m, tighter in Arb."""
+    if not rads:
+        return poly
+    reduced: dict[tuple[int, ...], fmpq] = {}
+    for exps, coeff in poly.terms():
+        exps = [int(e) for e in exps]
+        for k, m in enumerate(rads):
+            e = exps[4 + k]
+            coeff *= fmpq(m) ** (e // 2)
+            exps[4 + k] = e % 2
+        key = tuple(exps)
+        reduced[key] = reduced.get(key, fmpq(0)) + coeff
+    return poly.context().from_dict({e: q for e, q in reduced.items() if q != 0})
+
+
+def arc_placement(theta: tuple[Fraction, Fraction] | None, c: arb, s: arb) -> tuple[int, arb | None]:
+    """Where the angle of a point (c, s) on the unit circle, given by enclosures, lies (2π-periodically).
+
+    (1, θ) when it lies certainly on the arc [a, b] mod 2π (all angles when ``theta`` is None), with
+    θ an enclosure of its representative in [a, b] (in (-π, π] for all angles; up to θ's radius at the
+    ends); (-1, None) when it lies
+    certainly off the arc; (0, None) when the enclosures cannot decide. With m = (a+b)/2, h = (b-a)/2
+    < π and φ = θ - m in (-π, π], the point is on the arc iff cos φ = c cos m + s sin m >= cos h.
+    Rigorous at the current Arb precision.
+    """
+    if theta is None:
+        if c < 0 and not (s > 0 or s < 0):  # near θ = π: atan2's branch cut; rotate by π
+            return 1, arb.pi() + arb.atan2(-s, -c)
+        return 1, arb.atan2(s, c)
+    a, b = (arb(fmpq(t.numerator, t.denominator)) for t in theta)
+    mid, half = (a + b) / 2, (b - a) / 2
+    cos_phi = c * mid.cos() + s * mid.sin()
+    if cos_phi > half.cos():
+        sin_phi = s * mid.cos() - c * mid.sin()
+        return 1, mid + arb.atan2(sin_phi, cos_phi)  # |φ| < h < π: away from the branch cut
+    if cos_phi < half.cos():
+        return -1, None
+    return 0, None
+
+
+# the certificate's model data ---------------------------------------------------------------
+def _surd_text(value: Surd, rads: list[int]) -> str:
+    """Exact polynomial text of a number of Q(√m...) over the radical names (a rational: "p/q")."""
+    terms = []
+    for m, q in value.terms.items():
+        terms.append((tuple(int(m == r) for r in rads), q))
+    return polynomial_text(terms, [radical_name(m) for m in rads])
+
+
+def certificate_design(robot: Robot, scale: Fraction | int) -> dict:
+    """The certificate's ``design`` block (format kinecert.robot/1): the robot's exact model data.
+
+    The checker rebuilds the system of :func:`forward_kinematics` (robot, scale) from it: platform and
+    base coordinates and lengths as texts over ``radicals``, the workspace, θ range and scale L.
+    """
+    rads = robot.radicands()
+    text = lambda v: _surd_text(v, rads)  # noqa: E731
+    theta = "all" if robot.theta is None else [rational_text(t) for t in robot.theta]
+    return {
+        "format": "kinecert.robot/1", "name": robot.name, "architecture": robot.architecture,
+        "radicals": {radical_name(m): m for m in rads},
+        "platform": [[text(px), text(py)] for px, py in robot.platform],
+        "legs": [{"base": [text(leg.base[0]), text(leg.base[1])], "length_squared": text(leg.length * leg.length)}
+                 for leg in robot.legs],
+        "workspace": {"x": [rational_text(v) for v in robot.x_range], "y": [rational_text(v) for v in robot.y_range],
+                      "theta": theta},
+        "unit": "rad",
+        "scale": rational_text(Fraction(scale)),
+    }

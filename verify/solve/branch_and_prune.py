@@ -1,0 +1,561 @@
+"""Branch-and-prune: all roots of a square polynomial system in a box, and a proof that there are no others.
+
+Every box of a tree that starts at the domain ends in one of:
+- ``exclude``: some equation's natural interval enclosure over the box misses 0, or
+  ``exclude_centred``: its mean-value form at a point c of the box does (both screened in batches by
+  the outward-rounded float engine, re-checkable with any interval arithmetic);
+- ``project``: the projection contraction of verify/solve/projection_np.py replaces B by a sub-box that
+  holds every root of B, or proves B empty;
+- ``contract``: the Krawczyk image K(B) ∩ B (every root in B lies in it) replaces B, or is empty;
+- ``root``: the box lies inside the Krawczyk box X_j of a certified root r_j (the unique root of X_j);
+- ``split``: two halves cover the box;
+- ``undecided``: a budget ran out (boxes processed, boxes held, seconds, minimum width).
+
+If no box is undecided, the roots of F in the domain are exactly the certified r_j whose enclosures lie
+in the domain, and they are distinct because their enclosures are pairwise disjoint; a root whose
+enclosure straddles the domain boundary, or two enclosures that overlap without one lying in the
+other's Krawczyk box, leave the count UNDECIDED. The search is deterministic (FIFO order, fixed cuts).
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+from flint import fmpq
+
+from ..arith.arbfun import float_to_fmpq
+from ..arith.box import Box, dyadic_between
+from ..arith.centred_np import centred_enclosure, float_midpoints
+from ..arith.fpmode import in_round_to_nearest
+from ..arith.interval_np import FloatIntervalEvaluator, outward_float_bounds
+from ..arith.polynomial import PolySystem
+from ..arith.precision import check_prec
+from ..errors import BoxError, InputError
+from .hints import float_systems, floats_to_fmpq_matrix, midpoint_inverse, newton_float
+from .krawczyk import Status, certify_root, krawczyk_test, widen_within
+from .projection_np import PASSES, ProjectionContractor
+
+
+@dataclass(frozen=True)
+class Budget:
+    """Limits of one search: boxes processed, boxes held, wall-clock seconds, smallest width worth bisecting.
+
+    ``max_held`` is the memory cap: the search stops (UNDECIDED, the reason names max_held) when the
+    boxes it holds, processed plus queued, exceed it. None (the default) means max_boxes plus one
+    batch: a complete search processes every box it ever queued, and the last batch starts below
+    max_boxes, so a search holding more boxes than that could not finish within its box budget; the
+    derived cap never stops a search that would have been decided, it stops a hopeless one early.
+    """
+
+    max_boxes: int = 200_000
+    seconds: float = 120.0
+    min_width: fmpq = fmpq(1, 2 ** 40)
+    max_held: int | None = None
+
+    def __post_init__(self):
+        if not (isinstance(self.max_boxes, int) and self.max_boxes > 0):
+            raise InputError(f"max_boxes must be a positive integer, got {self.max_boxes!r}", field="max_boxes")
+        if not (self.seconds > 0 and np.isfinite(self.seconds)):
+            raise InputError(f"seconds must be positive and finite, got {self.seconds!r}", field="seconds")
+        if self.max_held is not None and not (isinstance(self.max_held, int) and self.max_held > 0):
+            raise InputError(f"max_held must be a positive integer or None, got {self.max_held!r}", field="max_held")
+
+    def held_cap(self, batch: int) -> int:
+        """The memory cap in boxes held (processed + queued) for a search screening ``batch`` boxes at a time."""
+        return self.max_held if self.max_held is not None else self.max_boxes + batch
+
+
+@dataclass(frozen=True)
+class CertifiedRoot:
+    """A root r certified by Krawczyk in ``box`` (unique there), enclosed by ``enclosure``.
+
+    ``alias_of`` is the index of an earlier root that is the same root (its enclosure lies in this
+    box); ``in_domain`` says whether the enclosure lies inside (True) or outside (False) the domain.
+    """
+
+    box: Box
+    enclosure: Box
+    point: tuple[fmpq, ...]
+    preconditioner: tuple[tuple[fmpq, ...], ...]
+    in_domain: bool
+    alias_of: int | None = None
+
+
+@dataclass
+class SolveResult:
+    """Outcome of :func:`solve_all`.
+
+    ``complete`` is True when every box was decided; then ``distinct_roots`` are ALL roots in the
+    domain. ``tree`` is the flat preorder paving (certificate grammar), ``undecided`` the boxes left.
+    """
+
+    domain: Box
+    parameters: Box | None
+    prec: int
+    roots: list[CertifiedRoot]
+    tree: list[tuple]
+    undecided: list[Box]
+    excluded_volume: fmpq
+    boxes: int
+    seconds: float
+    reason: str | None = None
+
+    @property
+    def complete(self) -> bool:
+        return not self.undecided and self.reason is None
+
+    @property
+    def distinct_roots(self) -> list[CertifiedRoot]:
+        return [r for r in self.roots if r.alias_of is None and r.in_domain]
+
+    @property
+    def count(self) -> int | None:
+        """The number of roots in the domain when it is proven, else None."""
+        return len(self.distinct_roots) if self.complete else None
+
+
+class _Solver:
+    def __init__(self, system: PolySystem, domain: Box, parameters: Box | None, prec: int, budget: Budget,
+                 batch: int, bisection: str):
+        self.system = system
+        self.bisection = bisection
+        self.cuts = 2
+        self.domain = domain
+        self.parameters = parameters
+        self.prec = prec
+        self.budget = budget
+        self.batch = batch
+        n = system.nvars
+        names = len(system.names)
+        self.f_eval = FloatIntervalEvaluator([t.as_pair() for t in system.term_lists], names)
+        self.projector = ProjectionContractor(system.term_lists, n, names)
+        self.j_eval = FloatIntervalEvaluator([t.as_pair() for t in system.jacobian_term_lists], names)
+        if parameters is not None and parameters.dim:
+            plo, phi = parameters.to_floats()
+        else:
+            plo, phi = [], []
+        self.plo = np.array(plo, dtype=np.float64)
+        self.phi = np.array(phi, dtype=np.float64)
+        self.pmid = [float(v) for v in parameters.midpoint()] if parameters is not None and parameters.dim else []
+        self.n = n
+        self.nodes: dict[int, tuple] = {}
+        self.boxes: dict[int, Box] = {}
+        self.floats: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self.roots: list[CertifiedRoot] = []
+        self.undecided: list[int] = []
+        self.excluded_volume = fmpq(0)
+        self.count = 0
+        self.reason: str | None = None
+
+    # bookkeeping ----------------------------------------------------------------------------
+    def _new(self, box: Box, floats: tuple[np.ndarray, np.ndarray] | None = None) -> int:
+        """Register a box; ``floats`` are its outward float endpoints when already known exactly."""
+        ident = len(self.boxes)
+        self.boxes[ident] = box
+        if floats is None:
+            lo, hi = box.to_floats()
+            floats = (np.array(lo), np.array(hi))
+        self.floats[ident] = floats
+        return ident
+
+    def _split(self, ident: int, box: Box, dim: int, at: fmpq) -> tuple[int, int]:
+        """Bisect, deriving the children's float endpoints from the parent's (exact when ``at`` is a float)."""
+        left, right = box.split(dim, at)
+        lo, hi = self.floats[ident]
+        f = float(at)
+        exact = float_to_fmpq(f) == at
+        down, up = (f, f) if exact else outward_float_bounds(at, at)
+        lhi = hi.copy()
+        lhi[dim] = up
+        rlo = lo.copy()
+        rlo[dim] = down
+        return self._new(left, (lo, lhi)), self._new(right, (rlo, hi))
+
+    def run(self) -> SolveResult:
+        start = time.monotonic()
+        queue = deque([self._new(self.domain)])
+        held_cap = self.budget.held_cap(self.batch)
+        while queue:
+            held = self.count + len(queue)
+            if (self.count >= self.budget.max_boxes or time.monotonic() - start > self.budget.seconds
+                    or held > held_cap):
+                self.reason = ("box budget exhausted" if self.count >= self.budget.max_boxes
+                               else "time budget exhausted" if held <= held_cap else self._held_reason(held, held_cap))
+                self.undecided.extend(queue)
+                for ident in queue:
+                    self.nodes[ident] = ("undecided",)
+                break
+            ids = [queue.popleft() for _ in range(min(self.batch, len(queue)))]
+            self.count += len(ids)
+            for ident, children in zip(ids, self._process_batch(ids)):
+                queue.extend(children)
+                del self.floats[ident]
+        tree = self._preorder()
+        undecided = [self.boxes[i] for i in self.undecided]
+        if undecided and self.reason is None:
+            self.reason = f"{len(undecided)} boxes undecided at the minimum width"
+        if self.reason is None:
+            self.reason = self._count_reason()
+        return SolveResult(self.domain, self.parameters, self.prec, self.roots, tree, undecided,
+                           self.excluded_volume, self.count, time.monotonic() - start, self.reason)
+
+    def _held_reason(self, held: int, cap: int) -> str:
+        why = (f" (max_boxes {self.budget.max_boxes} + one batch of {self.batch}: a search holding more "
+               "could not finish within its box budget)" if self.budget.max_held is None else "")
+        # ends with "exhausted", as the other budgets' reasons do (callers stop their precision ladder on it)
+        return f"memory cap: {held} boxes held (processed or queued) exceed max_held = {cap}{why}; box budget exhausted"
+
+    def _count_reason(self) -> str | None:
+        """Pairwise disjointness of the distinct roots' enclosures (else the count is undecided)."""
+        distinct = [r for r in self.roots if r.alias_of is None and r.in_domain]
+        order = sorted(range(len(distinct)), key=lambda k: distinct[k].enclosure.lo[0])
+        for a_pos, a in enumerate(order):
+            ea = distinct[a].enclosure
+            for b in order[a_pos + 1:]:
+                eb = distinct[b].enclosure
+                if eb.lo[0] > ea.hi[0]:
+                    break
+                if ea.overlaps(eb):
+                    return "two certified roots could not be separated"
+        return None
+
+    # one batch ------------------------------------------------------------------------------
+    def _float_boxes(self, ids):
+        lo = np.empty((len(ids), self.n + len(self.plo)))
+        hi = np.empty_like(lo)
+        for k, ident in enumerate(ids):
+            lo[k, :self.n], hi[k, :self.n] = self.floats[ident]
+            lo[k, self.n:], hi[k, self.n:] = self.plo, self.phi
+        return lo, hi
+
+    def _process_batch(self, ids):
+        lo, hi = self._float_boxes(ids)
+        flo, fhi = self.f_eval.evaluate(lo, hi)
+        excluded = (flo > 0) | (fhi < 0)
+        jlo, jhi = self.j_eval.evaluate(lo, hi)
+        n = self.n
+        jlo = jlo.reshape(-1, n, n)
+        jhi = jhi.reshape(-1, n, n)
+        centre = float_midpoints(lo, hi)
+        clo, chi = centred_enclosure(self.f_eval, lo, hi, centre, jlo, jhi, n)
+        excluded_centred = (clo > 0) | (chi < 0)
+        promising = _krawczyk_promising(jlo, jhi)
+        widths = hi[:, :n] - lo[:, :n]
+        with np.errstate(all="ignore"):
+            smear = np.nanmax(np.maximum(np.abs(jlo), np.abs(jhi)) * widths[:, None, :], axis=1)
+        smear = np.where(np.isfinite(smear), smear, np.inf)
+        survivors = ~(excluded.any(axis=1) | excluded_centred.any(axis=1))
+        plo, phi, pempty = self.projector.contract(lo[survivors], hi[survivors])
+        projected = {int(k): (plo[r], phi[r], bool(pempty[r])) for r, k in enumerate(np.flatnonzero(survivors))}
+        out = []
+        for k, ident in enumerate(ids):
+            box = self.boxes[ident]
+            if k in projected:
+                children = self._project(ident, box, lo[k, :n], hi[k, :n], *projected[k])
+                if children is not None:
+                    out.append(children)
+                    continue
+            if excluded[k].any():
+                eq = int(np.argmax(excluded[k]))
+                self.nodes[ident] = ("exclude", eq)
+                self.excluded_volume += box.volume()
+                out.append(())
+                continue
+            point = tuple(float_to_fmpq(float(v)) for v in centre[k, :n]) if excluded_centred[k].any() else None
+            # the float box holds the exact one; the certificate needs the centre in the exact box
+            if point is not None and box.contains_point(point):
+                eq = int(np.argmax(excluded_centred[k]))
+                self.nodes[ident] = ("exclude_centred", eq, point)
+                self.excluded_volume += box.volume()
+                out.append(())
+                continue
+            out.append(self._process_box(ident, box, bool(promising[k]), smear[k]))
+        return out
+
+    def _project(self, ident: int, box: Box, lo, hi, plo, phi, empty: bool):
+        """Record a projection node when it empties the box or shrinks it by a fifth somewhere."""
+        n = self.n
+        if empty:
+            self.nodes[ident] = ("project", None, None)
+            self.excluded_volume += box.volume()
+            return ()
+        # a little slack (2^-40 relative, inside the box): a component contracted to a few ulps
+        # would leave a later Krawczyk image no room to fit strictly inside
+        pad = 2.0 ** -40 * (1.0 + np.maximum(np.abs(plo[:n]), np.abs(phi[:n])))
+        new_lo = tuple(max(a, float_to_fmpq(float(f))) for a, f in zip(box.lo, plo[:n] - pad))
+        new_hi = tuple(min(b, float_to_fmpq(float(f))) for b, f in zip(box.hi, phi[:n] + pad))
+        if any(a > b for a, b in zip(new_lo, new_hi)):  # cannot happen: the contraction is not empty
+            return None
+        shrunk = Box._trusted(new_lo, new_hi)
+        if not any(w2 <= w1 * fmpq(4, 5) for w1, w2 in zip(box.widths(), shrunk.widths())):
+            return None
+        child = self._new(shrunk)
+        self.nodes[ident] = ("project", shrunk, child)
+        self.excluded_volume += box.volume() - shrunk.volume()
+        return (child,)
+
+    def _process_box(self, ident: int, box: Box, promising: bool, smear: np.ndarray):
+        j = self._root_containing(box)
+        if j is not None:
+            self.nodes[ident] = ("root", j)
+            return ()
+        if promising:
+            decided = self._try_krawczyk(ident, box)
+            if decided is not None:
+                return decided
+        if box.width() <= self.budget.min_width:
+            self.nodes[ident] = ("undecided",)
+            self.undecided.append(ident)
+            return ()
+        dims = self._split_dims(box, smear)
+        return self._multisect(ident, box, dims)
+
+    def _split_dims(self, box: Box, smear: np.ndarray) -> list[int]:
+        """The components to cut: the best two by smear (or width), so each level quadrisects a box.
+
+        Cutting twice per visit halves the depth of the search and doubles the boxes per batch, which
+        is what the vectorised screens are paid per call for.
+        """
+        widths = box.widths()
+        use_smear = self.bisection == "smear" and np.all(np.isfinite(smear)) and smear.max() > 0
+        order = np.argsort(-smear, kind="stable") if use_smear else \
+            sorted(range(box.dim), key=lambda i: (-widths[i], i))
+        dims = [int(d) for d in order if widths[int(d)] > 0][: self.cuts]
+        return dims or [box.widest()]
+
+    def _multisect(self, ident: int, box: Box, dims: list[int]) -> tuple[int, ...]:
+        """Cut ``box`` at the midpoints of ``dims`` in turn; the inner nodes are recorded as splits."""
+        frontier = [(ident, box)]
+        for dim in dims:
+            nxt = []
+            for node, part in frontier:
+                at = dyadic_between(part.lo[dim], part.hi[dim])
+                li, ri = self._split(node, part, dim, at)
+                self.nodes[node] = ("split", dim, at, li, ri)
+                if node != ident:
+                    del self.floats[node]  # an inner node is never screened itself
+                nxt += [(li, self.boxes[li]), (ri, self.boxes[ri])]
+            frontier = nxt
+        return tuple(node for node, _ in frontier)
+
+    def _root_containing(self, box: Box) -> int | None:
+        for j, root in enumerate(self.roots):
+            if root.box.contains(box):
+                return j
+        return None
+
+    def _try_krawczyk(self, ident: int, box: Box):
+        system = self.system
+        y = list(box.dyadic_midpoint())
+        jmid = float_systems(system).jacobian(np.array([float(v) for v in y]), np.array(self.pmid))
+        inv = midpoint_inverse(jmid)
+        if inv is None:
+            return None
+        precond = floats_to_fmpq_matrix(inv)
+        outcome = krawczyk_test(system, box, y, precond, self.parameters, self.prec)
+        if outcome.status is Status.EXCLUDED:
+            self.nodes[ident] = ("contract", tuple(y), precond, box, None)
+            self.excluded_volume += box.volume()
+            return ()
+        if outcome.status is Status.CERTIFIED:
+            j = self._register_certified_box(box, y, precond)
+            if j is not None and self.roots[j].box.contains(box):  # (a known root may come back)
+                self.nodes[ident] = ("root", j)
+                return ()
+        covered = self._cover_near_root(ident, box, y)
+        if covered is not None:
+            return covered
+        if outcome.contracted is not None:
+            # widened a little, so that a checker with other rounding still finds K ∩ B inside it
+            shrunk = widen_within(outcome.contracted, box, self.prec)
+            if shrunk is not None and shrunk != box and _shrinks(box, shrunk):
+                child = self._new(shrunk)
+                self.nodes[ident] = ("contract", tuple(y), precond, shrunk, child)
+                self.excluded_volume += box.volume() - shrunk.volume()
+                return (child,)
+        return None
+
+    def _cover_near_root(self, ident: int, box: Box, y):
+        """A root near the box (Newton hint): certify it in a Krawczyk box centred on it that covers the box.
+
+        Roots on the faces of tiles (where bisection puts them, e.g. at exact dyadic poses) can never
+        pass K(B) ⊂ int(B) for the tile itself; a centred cover can.
+        """
+        system = self.system
+        x, ok = newton_float(system, [float(v) for v in y], self.pmid)
+        if not ok:
+            return None
+        scale = float(box.width())
+        if not all(abs(float(x[i]) - float(y[i])) <= scale for i in range(self.n)):
+            return None
+        known = next((r for r in self.roots if r.alias_of is None
+                      and r.enclosure.contains_point([float_to_fmpq(float(v)) for v in x])), None)
+        if known is not None:
+            point, precond, enclosure, fallback = known.point, known.preconditioner, known.enclosure, None
+        else:
+            root = certify_root(system, list(x), self.parameters, self.prec, self.prec)
+            if not root.certified:
+                return None
+            point, precond, enclosure, fallback = root.point, root.preconditioner, root.enclosure, root.box
+        cover = _centred_cover(box, point)
+        test = krawczyk_test(system, cover, point, precond, self.parameters, self.prec) \
+            if cover.contains_point(point) else None
+        if test is not None and test.status is Status.CERTIFIED:
+            j = self._register(cover, self._self_certified(enclosure, fallback, cover, point, precond),
+                               point, precond)
+        elif fallback is not None:
+            j = self._register(fallback, enclosure, point, precond)
+        else:
+            return None
+        if j is not None and self.roots[j].box.contains(box):
+            self.nodes[ident] = ("root", j)
+            return ()
+        return None
+
+    def _self_certified(self, enclosure: Box, fallback: Box | None, box: Box, point, precond) -> Box:
+        """An enclosure of the root of ``box`` that passes the Krawczyk test itself with this data.
+
+        A tight enclosure found with another box proves nothing about ``box`` until it passes on its
+        own; else the fallback (a box that passed with this data), else ``box`` itself.
+        """
+        for candidate in (enclosure, fallback):
+            if candidate is not None and box.contains(candidate) and candidate.contains_point(point):
+                test = krawczyk_test(self.system, candidate, point, precond, self.parameters, self.prec)
+                if test.status is Status.CERTIFIED:
+                    return candidate
+        return box
+
+    def _register_certified_box(self, box: Box, y, precond) -> int | None:
+        """A box that passed Krawczyk: register it with a tight enclosure when one can be certified."""
+        root = certify_root(self.system, [float(v) for v in y], self.parameters, self.prec, self.prec)
+        if root.certified and box.contains(root.enclosure) and box.contains_point(root.point):
+            test = krawczyk_test(self.system, box, root.point, root.preconditioner, self.parameters, self.prec)
+            if test.status is Status.CERTIFIED:
+                enclosure = self._self_certified(root.enclosure, root.box, box, root.point, root.preconditioner)
+                return self._register(box, enclosure, root.point, root.preconditioner)
+        return None  # no tight enclosure inside this box: a centred cover is tried next
+
+    def _register(self, box: Box, enclosure: Box, point, precond) -> int | None:
+        """Add a certified root (or an alias of a known one); return its index, None if ambiguous.
+
+        ``enclosure`` lies in ``box`` and either contains K(box) or passes the Krawczyk test itself
+        with the same data. A box that holds a known root's enclosure is registered as its alias (the
+        checker verifies exactly that); an enclosure inside a known root's box is that root (its
+        index is returned, nothing is added).
+        """
+        alias = None
+        for j, known in enumerate(self.roots):
+            if known.alias_of is not None:
+                continue
+            if box.contains(known.enclosure):  # the known root lies in this box: the same root
+                alias = j
+                break
+            if known.box.contains(enclosure):  # this root lies in the known box: nothing new
+                return j
+            if known.enclosure.overlaps(enclosure):
+                return None
+        if self.domain.contains(enclosure):
+            inside = True
+        elif self.domain.is_disjoint(enclosure):
+            inside = False
+        else:
+            self.reason = self.reason or "a certified root lies on the boundary of the domain"
+            inside = True
+        root = CertifiedRoot(box, enclosure, tuple(point), tuple(tuple(r) for r in precond), inside, alias)
+        self.roots.append(root)
+        return len(self.roots) - 1
+
+    # the certificate tree --------------------------------------------------------------------
+    def _preorder(self) -> list[tuple]:
+        out: list[tuple] = []
+        stack = [0]
+        while stack:
+            ident = stack.pop()
+            node = self.nodes[ident]
+            kind = node[0]
+            if kind == "split":
+                out.append(("split", node[1], node[2]))
+                stack.append(node[4])
+                stack.append(node[3])
+            elif kind == "project":
+                out.append(("project", PASSES, node[1]))
+                if node[2] is not None:
+                    stack.append(node[2])
+            elif kind == "contract":
+                out.append(("contract", node[1], node[2], node[3]))
+                if node[4] is None:
+                    out.append(("exclude", -1))
+                else:
+                    stack.append(node[4])
+            else:
+                out.append(node)
+        return out
+
+
+def _centred_cover(box: Box, centre: Sequence[fmpq]) -> Box:
+    """A box centred on ``centre`` that contains ``box`` with a quarter of margin (a root hint), and is
+    never narrower than 2^-39 relative in any component."""
+    lo, hi = [], []
+    for a, b, c in zip(box.lo, box.hi, centre):
+        # at least 2^-40 relative: a component contracted to a few ulps (e.g. r with r^2 = 3) leaves
+        # the Krawczyk image no room to fit strictly inside
+        d = max(max(abs(a - c), abs(b - c)) * fmpq(5, 4), fmpq(1, 2 ** 40) * (abs(c) + 1))
+        lo.append(c - d)
+        hi.append(c + d)
+    return Box(tuple(lo), tuple(hi)).round_out(62)
+
+
+def _shrinks(box: Box, shrunk: Box) -> bool:
+    """Worth a contraction node: some component lost at least a fifth of its width."""
+    return any(w2 <= w1 * fmpq(4, 5) for w1, w2 in zip(box.widths(), shrunk.widths()))
+
+
+def _krawczyk_promising(jlo: np.ndarray, jhi: np.ndarray) -> np.ndarray:
+    """Float heuristic: ||I - Y J(B)||_inf < 1 with Y = inv(mid J(B)) (only decides whether to try)."""
+    with np.errstate(all="ignore"):
+        mid = (jlo + jhi) / 2
+        rad = (jhi - jlo) / 2
+        finite = np.all(np.isfinite(mid), axis=(1, 2)) & np.all(np.isfinite(rad), axis=(1, 2))
+        result = np.zeros(len(jlo), dtype=bool)
+        if not finite.any():
+            return result
+        m = mid[finite]
+        r = rad[finite]
+        cond = np.linalg.cond(m)
+        ok = np.isfinite(cond) & (cond < 1e12)
+        norms = np.full(len(m), np.inf)
+        if ok.any():
+            inv = np.linalg.inv(m[ok])
+            norms[ok] = np.max(np.sum(np.abs(inv) @ r[ok], axis=2), axis=1)
+        result[np.flatnonzero(finite)] = norms < 1.0
+    return result
+
+
+@in_round_to_nearest
+def solve_all(system: PolySystem, domain: Box, parameters: Box | None = None, prec: int = 53,
+              budget: Budget | None = None, batch: int = 1024, bisection: str = "smear") -> SolveResult:
+    """Find all roots of the square system in ``domain`` and prove there are no others (see module doc).
+
+    ``bisection``: "smear" (the component j maximising max_i |dF_i/dx_j(B)| * width_j, the default)
+    or "widest". ``parameters``: a box of parameter values; the result then holds for every value.
+    """
+    system.require_square("solve_all")
+    if bisection not in ("smear", "widest"):
+        raise InputError(f"bisection must be 'smear' or 'widest', got {bisection!r}", field="bisection")
+    check_prec(prec)
+    if not isinstance(domain, Box) or domain.dim != system.nvars:
+        raise BoxError(f"the domain must be a Box of {system.nvars} components", field="domain")
+    for i, (a, b) in enumerate(domain.intervals()):
+        if a == b:
+            raise BoxError(f"component {i} of the domain is a single point [{a}, {b}]", field=f"domain[{i}]")
+    if system.nparams and (not isinstance(parameters, Box) or parameters.dim != system.nparams):
+        raise InputError(f"the system has parameters {system.parameters}: give a Box of {system.nparams} "
+                         f"intervals, got {parameters!r}", field="parameters")
+    if not system.nparams and parameters is not None and parameters.dim:
+        raise InputError(f"the system has no parameters, but a parameter box of {parameters.dim} "
+                         "intervals was given", field="parameters")
+    return _Solver(system, domain, parameters, prec, budget or Budget(), batch, bisection).run()
