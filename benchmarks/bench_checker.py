@@ -57,7 +57,7 @@ from flint import fmpq  # noqa: E402
 
 from kinecert.certificates.canonical import canonical_bytes, seal, write_certificate  # noqa: E402
 from kinecert.certificates.check import check_document, check_file, recheck_paths  # noqa: E402
-from kinecert.verify import proofs  # noqa: E402
+from kinecert.verify.solve import proofs  # noqa: E402
 from kinecert.verify.arith.box import Box  # noqa: E402
 from kinecert.verify.solve.branch_and_prune import solve_all  # noqa: E402
 from kinecert.verify.solve.composite import combine  # noqa: E402

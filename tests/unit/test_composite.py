@@ -8,7 +8,7 @@ import pytest
 
 from kinecert.certificates.canonical import canonical_bytes, seal
 from kinecert.certificates.check import check_document
-from kinecert.verify import proofs
+from kinecert.verify.solve import proofs
 from kinecert.verify.arith.box import Box
 from kinecert.verify.solve.composite import MAX_DEPTH, combine, depth
 from kinecert.verify.solve.connectivity import decide_connectivity

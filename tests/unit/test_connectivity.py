@@ -11,7 +11,7 @@ from flint import fmpq
 
 from kinecert.certificates.canonical import canonical_bytes, seal
 from kinecert.certificates.check import check_document
-from kinecert.verify import proofs
+from kinecert.verify.solve import proofs
 from kinecert.verify.arith.box import Box
 from kinecert.verify.solve.connectivity import (CONNECTED, SEPARATED, UNDECIDED, ConnectivityBudget,
                                           decide_connectivity)

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from kinecert.certificates.canonical import canonical_bytes, seal
 from kinecert.certificates.check import check_document
-from kinecert.verify import proofs
+from kinecert.verify.solve import proofs
 from kinecert.verify.errors import InputError
 from kinecert.verify.solve.exact_rank import exact_rank, reciprocal_screws
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from kinecert.certificates.canonical import seal
 from kinecert.certificates.check import check_document
-from kinecert.verify import proofs
+from kinecert.verify.solve import proofs
 from kinecert.verify.arith.box import Box
 from kinecert.verify.errors import InputError
 from kinecert.verify.solve.exclusion import exclude

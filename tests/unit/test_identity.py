@@ -10,7 +10,7 @@ from flint import fmpq, fmpq_mpoly_ctx
 
 from kinecert.certificates.canonical import canonical_bytes, seal
 from kinecert.certificates.check import check_document
-from kinecert.verify import proofs
+from kinecert.verify.solve import proofs
 from kinecert.verify.errors import InputError
 from kinecert.verify.solve.identity import expand, prove_equal, prove_membership, prove_zero, refute_zero, to_json
 

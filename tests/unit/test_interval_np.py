@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from flint import fmpq, fmpz
 
-from kinecert.verify import interval_np
+from kinecert.verify.arith import interval_np
 from kinecert.verify.errors import BoxError, InputError, NumberError, SystemError_
 from kinecert.verify.arith.interval_np import FloatIntervalEvaluator, exclude_mask, outward_float_bounds
 

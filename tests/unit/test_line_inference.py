@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 from flint import arb, fmpq
 
-from kinecert.verify import check_linkage
+from kinecert.verify.linkages import check as check_linkage
 from kinecert.verify.linkages.check import decide_linkage_claim
 from kinecert.verify.designfile import Design
 from kinecert.verify.linkages.line_inference import recognise, simplest_rational
