@@ -17,21 +17,24 @@ class CompositeKind:
             raise _Invalid("data.parts", "a composite needs at least one part")
         if self.depth + 1 > self.limits.max_composite_depth:
             raise LimitExceeded("data.parts", "composite nesting depth", self.depth + 1, self.limits.max_composite_depth)
-        established = []
-        for k, part in enumerate(parts):
-            path = f"data.parts[{k}]"
-            if not isinstance(part, dict) or part.get("format") != FORMAT:
-                raise _Invalid(path, f"a part is a full {FORMAT} document")
-            child = type(self)(part, self.limits, self.read.budget, self.depth + 1, self.read.work)
-            try:
-                child.run()
-            except _Invalid as exc:
-                child.fail(exc.path, exc.message)
-            for reason in child.reasons:
-                self.fail(path, reason)
-            self.extra_failures += child.extra_failures
-            header = _header(part)
-            self.part_assumptions += [f"{path}: {a}" for a in child.assumptions + child.part_assumptions]
-            self.part_assumptions += [f"{path}: (stated by the producer) {a}" for a in header["unverified_assumptions"]]
-            established.append(f"[{k}] {child.established}")
+        established = [f"[{k}] {self._check_part(part, f'data.parts[{k}]').established}" for k, part in enumerate(parts)]
         self.conclude({"kind": "all"}, {"PROVED"}, "every part holds: " + "; ".join(established))
+
+    def _check_part(self, part, path: str):
+        """Check a nested full document by these same rules (its reasons and assumptions become ours)."""
+        if not isinstance(part, dict) or part.get("format") != FORMAT:
+            raise _Invalid(path, f"a part is a full {FORMAT} document")
+        if self.depth + 1 > self.limits.max_composite_depth:
+            raise LimitExceeded(path, "composite nesting depth", self.depth + 1, self.limits.max_composite_depth)
+        child = type(self)(part, self.limits, self.read.budget, self.depth + 1, self.read.work)
+        try:
+            child.run()
+        except _Invalid as exc:
+            child.fail(exc.path, exc.message)
+        for reason in child.reasons:
+            self.fail(path, reason)
+        self.extra_failures += child.extra_failures
+        header = _header(part)
+        self.part_assumptions += [f"{path}: {a}" for a in child.assumptions + child.part_assumptions]
+        self.part_assumptions += [f"{path}: (stated by the producer) {a}" for a in header["unverified_assumptions"]]
+        return child

@@ -28,6 +28,7 @@ from .straight_line import StraightLineClaim
 from .exact import ExactKinds
 from .regions import RegionKinds
 from .composite import CompositeKind
+from .partial import PartialKind
 
 
 @dataclasses.dataclass
@@ -48,7 +49,8 @@ class Report:
         return dataclasses.asdict(self)
 
 
-class _Check(RootKinds, PavingKind, BranchKind, RangeBoundKind, BranchMaxKind, TowerNormKind, StraightLineClaim, ExactKinds, RegionKinds, CompositeKind):
+class _Check(RootKinds, PavingKind, BranchKind, RangeBoundKind, BranchMaxKind, TowerNormKind, StraightLineClaim,
+             ExactKinds, RegionKinds, CompositeKind, PartialKind):
     """Checks one parsed document; collects reasons, raises _Invalid / LimitExceeded."""
 
     def __init__(self, doc: dict, limits: Limits, budget: list | None = None, depth: int = 1,
@@ -82,7 +84,9 @@ class _Check(RootKinds, PavingKind, BranchKind, RangeBoundKind, BranchMaxKind, T
             raise _Invalid("kind", f"unknown kind {kind[:40]!r} (known: {', '.join(KINDS)})")
         verdict = _str(doc["verdict"], "verdict")
         if verdict not in VERDICTS:
-            raise _Invalid("verdict", f"unknown verdict {verdict[:40]!r} (known: PROVED, REFUTED)")
+            raise _Invalid("verdict", f"unknown verdict {verdict[:40]!r} (known: {', '.join(VERDICTS)})")
+        if (verdict == "UNDECIDED") != (kind == "partial"):
+            raise _Invalid("verdict", "UNDECIDED is the verdict of kind partial, and only of it")
         self.claim = self._claim(doc["claim"])
         method = doc["method"]
         _object(method, "method", ("name",), tuple(method) if isinstance(method, dict) else ())
@@ -95,7 +99,8 @@ class _Check(RootKinds, PavingKind, BranchKind, RangeBoundKind, BranchMaxKind, T
                     "range-bound": self._kind_range_bound, "identity": self._kind_identity,
                     "rank": self._kind_rank, "separation": self._kind_separation,
                     "merge": self._kind_merge, "composite": self._kind_composite,
-                    "branch-max": self._kind_branch_max, "tower-norm": self._kind_tower_norm}
+                    "branch-max": self._kind_branch_max, "tower-norm": self._kind_tower_norm,
+                    "partial": self._kind_partial}
         dispatch[kind](doc["data"])
         self._compare_claim()
 

@@ -16,9 +16,9 @@ from kinecert.certificates import canonical
 FORMAT = "kinecert.certificate/1"
 
 KINDS = ("krawczyk", "exclusion", "paving", "branch", "range-bound", "identity", "rank", "separation",
-         "merge", "composite", "branch-max", "tower-norm")
+         "merge", "composite", "branch-max", "tower-norm", "partial")
 
-VERDICTS = ("PROVED", "REFUTED")
+VERDICTS = ("PROVED", "REFUTED", "UNDECIDED")
 
 TOP_LEVEL = ("format", "kind", "claim", "verdict", "problem", "method", "data", "provenance", "sha256")
 

@@ -753,3 +753,27 @@ def test_a_long_json_integer_is_refused_naming_its_path():
     data = canonical_bytes(seal(B.exclusion_sqrt2())).replace(b'"prec":53', b'"prec":' + b"9" * 9000)
     with pytest.raises(check.LimitExceeded, match=r"\$\.data\.prec: JSON integer digits"):
         parse_certificate(data)
+
+
+# ---------------------------------------------------------------- partial (UNDECIDED with what was established)
+
+def test_a_partial_certificate_states_what_was_established_and_decides_nothing():
+    from kinecert.verify.solve.proofs import partial_certificate
+
+    claim = {"kind": "straight-line", "tracer": "P"}
+    doc = seal(partial_certificate([B.branch_sqrt_t()], claim, "a dead centre at t = 2", B.branch_sqrt_t()["provenance"]))
+    report = check_document(doc)
+    assert report.valid, report.reasons
+    assert report.verdict == "UNDECIDED" and "nothing is decided" in report.established
+    assert "one continuous branch" in report.established and "not verified: \"a dead centre" in report.established
+    for verdict in ("PROVED", "REFUTED"):                     # a partial certificate decides nothing
+        forged = dict(doc, verdict=verdict)
+        del forged["sha256"]
+        rejected_for(forged, "UNDECIDED is the verdict of kind partial")
+    forged = copy.deepcopy(doc)
+    forged["data"]["parts"][0]["data"]["range"] = ["1", "3"]  # the part no longer holds (and its seal breaks)
+    del forged["sha256"]
+    assert not check_document(seal(forged)).valid
+    undecided = B.krawczyk_sqrt2()
+    undecided["verdict"] = "UNDECIDED"                        # only kind partial may be UNDECIDED
+    rejected_for(undecided, "UNDECIDED is the verdict of kind partial")

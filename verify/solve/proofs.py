@@ -236,3 +236,19 @@ def composite_certificate(parts: Sequence[dict], claim: dict | None, verdict: st
             raise ValueError(f"parts[{k}] is not a sealed certificate")
     data = {"parts": copy.deepcopy(list(parts)), "combine": "all"}
     return _document("composite", claim, verdict, dict(_NO_PROBLEM), {"name": "conjunction"}, data, prov)
+
+
+def partial_certificate(parts: Sequence[dict], claim: dict, reason: str, prov: dict,
+                        problem: PolySystem | dict | None = None) -> dict:
+    """Kind ``partial``, verdict UNDECIDED: what was established for a claim that is not decided (``parts``:
+    full certificates, sealed here), with the producer's reason. ``problem``: the system the parts are about
+    (with a design, the design's model: the checker requires every part's problem to be this one)."""
+    from kinecert.certificates.canonical import seal
+
+    if not parts:
+        raise ValueError("a partial certificate needs at least one part")
+    sealed = [seal(copy.deepcopy(p)) for p in parts]
+    problem = problem if problem is not None else sealed[0]["problem"]
+    return _document("partial", claim, "UNDECIDED", problem, {"name": "partial"},
+                     {"parts": sealed, "reason": reason}, prov)
+
