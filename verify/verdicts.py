@@ -5,9 +5,10 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Callable
 
 from .arith.precision import DEFAULT_PREC
+from .solve.progress import reporting
 
 
 class Verdict(str, enum.Enum):
@@ -52,12 +53,21 @@ class Options:
     A claim's own ``seconds``, ``max_boxes`` or ``max_prec`` (designfile.Claim) applies when it is
     smaller than these; a claim asking for more gets these (see :meth:`for_claim`). So ``kinecert
     check --seconds 5`` spends at most 5 seconds per claim, whatever the design file says.
+
+    ``progress``: an optional callback ``(stage, done, total)`` for progress within a claim (the
+    pieces of a branch, the leaves of a deviation bound, the boxes of a paving; verify/solve/progress.py).
+    A claim checker runs under :meth:`reporting`; the callback only ever sees counts, never a verdict.
     """
 
     seconds: float = 120.0
     max_boxes: int = 500_000
     max_prec: int = 212
     prec: int = DEFAULT_PREC
+    progress: Callable[[str, float, float | None], None] | None = field(default=None, compare=False, repr=False)
+
+    def reporting(self):
+        """A context in which the loops of verify/ report to ``progress`` (rate-limited; no-op when None)."""
+        return reporting(self.progress)
 
     def for_claim(self, claim) -> "Options":
         """The budgets of a designfile.Claim: for each of seconds, max_boxes and max_prec, the smaller of
@@ -66,4 +76,4 @@ class Options:
             return cap if own is None else min(own, cap)
 
         return Options(capped(claim.seconds, self.seconds), capped(claim.max_boxes, self.max_boxes),
-                       capped(claim.max_prec, self.max_prec), self.prec)
+                       capped(claim.max_prec, self.max_prec), self.prec, self.progress)

@@ -55,6 +55,7 @@ from ..solve.hints import (
 )
 from ..solve.krawczyk import krawczyk_image, widen_within
 from ..solve.parametric import BranchResult
+from ..solve.progress import tick
 
 RTOL = fmpq(1, 10 ** 9)    # default relative gap hi - lo <= RTOL * hi (DESIGN.md: max_deviation figures)
 ATOL = fmpq(1, 10 ** 15)   # default absolute floor of the gap
@@ -466,6 +467,7 @@ def max_deviation(system: PolySystem, parameter: str, branch: BranchResult, trac
             result.reason = "time budget exhausted"
             break
         _, ident, leaf = heapq.heappop(heap)
+        tick("deviation", counter)
         mid = dyadic_between(leaf.t_lo, leaf.t_hi)
         children = [_leaf(model, leaf.piece, leaf, a, b, prec) for a, b in ((leaf.t_lo, mid), (mid, leaf.t_hi))]
         if any(c is None or c.upper is None for c in children) or ident in stuck:

@@ -37,6 +37,7 @@ from ..arith.precision import check_prec
 from ..errors import BoxError, InputError
 from .hints import float_systems, floats_to_fmpq_matrix, midpoint_inverse, newton_float
 from .krawczyk import Status, certify_root, krawczyk_test, widen_within
+from .progress import tick
 from .projection_np import PASSES, ProjectionContractor
 
 
@@ -191,6 +192,7 @@ class _Solver:
                 break
             ids = [queue.popleft() for _ in range(min(self.batch, len(queue)))]
             self.count += len(ids)
+            tick("paving", self.count, self.count + len(queue))
             for ident, children in zip(ids, self._process_batch(ids)):
                 queue.extend(children)
                 del self.floats[ident]

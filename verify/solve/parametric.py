@@ -27,6 +27,7 @@ from ..arith.precision import check_prec
 from ..errors import InputError
 from .hints import float_systems, floats_to_fmpq_matrix, midpoint_inverse, newton_float
 from .krawczyk import RootResult, Status, certify_root, krawczyk_image, krawczyk_test
+from .progress import tick
 
 
 @dataclass(frozen=True)
@@ -116,6 +117,7 @@ def follow_branch(system: PolySystem, parameter: str, t_range: Sequence, start: 
     xa = np.array([float(v) for v in first.enclosure.midpoint()])
     pin = first.enclosure  # encloses the branch's root at ta: the next piece's box must contain it
     while ta < t1:
+        tick("branch", ta - t0, span)
         if len(result.pieces) >= max_pieces or time.monotonic() - began > seconds:
             result.reason = "piece budget exhausted" if len(result.pieces) >= max_pieces else "time budget exhausted"
             break
