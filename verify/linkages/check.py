@@ -123,6 +123,15 @@ class _Decision:
             lo, hi = arb_endpoints(value)
             return decimal_up(hi, 12) if up else decimal_down(lo, 12)
 
+    def in_theta(self, br: BranchResult) -> BranchResult:
+        """The branch with its stop reported at θ in the driver's unit (follow_branch speaks of τ)."""
+        from dataclasses import replace
+
+        if br.singularity is None or not (br.reason or "").startswith("no certified piece beyond"):
+            return br
+        where = self.theta(br.singularity[0], False)
+        return replace(br, reason=f"no certified piece beyond θ = {where} {self.unit} (singular configuration?)")
+
     def branch_figures(self, br: BranchResult) -> None:
         """The part of the claim range the certified branch covers (an inner bound) and where it stopped."""
         complete = br.reached >= self.claim_tau[1]
@@ -142,7 +151,7 @@ class _Decision:
     # ------------------------------------------------------------------ the decision
     def run(self) -> ClaimResult:
         linkage, sl = self.linkage, self.sl
-        br = self.branch = _branch(linkage, self.tau_lo, self.claim_tau[1], self.opts)
+        br = self.branch = self.in_theta(_branch(linkage, self.tau_lo, self.claim_tau[1], self.opts))
         self.branch_figures(br)
         if not br.pieces or br.reached <= self.claim_tau[0]:
             return self.undecided(f"the certified branch does not reach the claim range: {br.reason}")
