@@ -57,8 +57,9 @@ def _precision(text: str) -> int:
 
 CHECK_EPILOG = """\
 budgets: --seconds, --max-boxes and --max-prec are caps. A claim may set its own seconds, max_boxes
-  and max_prec; the budget it gets is the smaller of its own and the command line's (the default
-  when an option is not given: {seconds} seconds, {boxes} boxes, {prec} bits). Branch-and-prune also
+  and max_prec, which can only LOWER them: the budget it gets is the smaller of its own and the
+  command line's (the default when an option is not given: {seconds} seconds, {boxes} boxes, {prec}
+  bits). Interval arithmetic starts at {start} bits and doubles up to max_prec. Branch-and-prune also
   stops when the boxes it holds (processed or queued) exceed max_boxes plus one batch, since such a
   search could not finish within its box budget; the reason then says so.
 
@@ -70,15 +71,44 @@ certificates: DIR/<name>.<claim id>.<kind>.json, where <name> is the design file
   certificates are written only once all its claims were decided without an input error, each
   to a temporary file in DIR then renamed over the final name (never a partial certificate).
 
+output: a table on stdout fitted to the terminal's width (else COLUMNS, else 100 columns) and a
+  summary line; with --json, one JSON object per input file instead. A progress bar on stderr,
+  only on a terminal, never with --json or --quiet.
+
 exit status: 2 if some input was bad or could not be checked, or a certificate could not be
   written (the other files still run), else 1 if some verdict differs from its claim's expect,
   else 0."""
+
+VALIDATE_EPILOG = """exit status: 2 if some input was bad (each bad file is named, with its field), else 0."""
+
+RECHECK_EPILOG = """The independent checker (standard library and mpmath only) re-verifies each certificate from the
+  file alone and prints its own sentence of what was established, then what it could not verify.
+  Limits (a certificate beyond them is refused as unreadable): see docs/certificates.md.
+
+exit status: 2 if some file is unreadable or over a limit, or none was found, else 1 if some
+  certificate is invalid, else 0."""
+
+PLOT_EPILOG = """A robot: the platform at every certified forward-kinematics pose. A linkage: its claims are decided
+  first (default budgets), then the linkage at a few driver values, each claim's tracer curve, line,
+  tolerance band and certified enclosures, and the verdict with its certified bound in the title.
+
+exit status: 2 if the input is bad or the PNG cannot be written, else 0."""
+
+SEARCH_EPILOG = """Untrusted: float Newton from random starts; a candidate is not a proof (run `kinecert check`).
+
+exit status: 2 if the input is bad, else 0."""
 
 
 def _default_budgets():
     from kinecert.verify.verdicts import Options
 
     return Options()
+
+
+def _start_prec() -> int:
+    from kinecert.verify.arith.precision import DEFAULT_PREC
+
+    return DEFAULT_PREC
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -93,37 +123,52 @@ def build_parser() -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Decide every claim of the design files and write a certificate for each PROVED or "
                     "REFUTED claim.",
-        epilog=CHECK_EPILOG.format(seconds=f"{base.seconds:g}", boxes=base.max_boxes, prec=base.max_prec))
+        epilog=CHECK_EPILOG.format(seconds=f"{base.seconds:g}", boxes=base.max_boxes, prec=base.max_prec,
+                                   start=_start_prec()))
     check.add_argument("paths", nargs="+", metavar="PATH", help="design files or folders (every *.toml below)")
-    check.add_argument("--json", action="store_true", help="JSON lines on stdout, one object per file")
+    check.add_argument("--json", action="store_true",
+                       help="JSON lines on stdout, one object per file, instead of the table (default: off)")
     check.add_argument("--out", default="kinecert-out", metavar="DIR",
-                       help="certificate folder (default ./kinecert-out; names: see below)")
-    check.add_argument("--quiet", action="store_true", help="no progress bar")
+                       help="certificate folder (default: ./kinecert-out; names: see below)")
+    check.add_argument("--quiet", action="store_true", help="no progress bar (default: off)")
     check.add_argument("--seconds", type=_positive_float, default=None,
-                       help=f"time budget per claim, a cap (default {base.seconds:g})")
+                       help=f"time budget per claim in seconds, a cap (default: {base.seconds:g})")
     check.add_argument("--max-boxes", type=_positive_int, default=None,
-                       help=f"box budget per claim, a cap (default {base.max_boxes})")
+                       help=f"box budget per claim, a cap (default: {base.max_boxes})")
     check.add_argument("--max-prec", type=_precision, default=None,
-                       help=f"precision cap in bits per claim (53..4096; default {base.max_prec})")
+                       help=f"precision cap in bits per claim, in [{_start_prec()}, 4096] (default: {base.max_prec})")
 
-    validate = verbs.add_parser("validate", help="parse and check design files only (no proofs)")
-    validate.add_argument("paths", nargs="+", metavar="PATH")
-    validate.add_argument("--json", action="store_true")
+    validate = verbs.add_parser("validate", help="parse and check design files only (no proofs)",
+                                formatter_class=argparse.RawDescriptionHelpFormatter, epilog=VALIDATE_EPILOG,
+                                description="Parse and validate design files (fields, numbers, the assembly "
+                                            "of a linkage); no claim is decided.")
+    validate.add_argument("paths", nargs="+", metavar="PATH", help="design files or folders (every *.toml below)")
+    validate.add_argument("--json", action="store_true", help="JSON lines on stdout, one object per file (default: off)")
 
-    recheck = verbs.add_parser("recheck", help="re-verify certificates with the independent checker")
-    recheck.add_argument("paths", nargs="+", metavar="CERT_OR_FOLDER")
-    recheck.add_argument("--json", action="store_true")
+    recheck = verbs.add_parser("recheck", help="re-verify certificates with the independent checker",
+                               formatter_class=argparse.RawDescriptionHelpFormatter, epilog=RECHECK_EPILOG,
+                               description="Re-verify certificates with the independent checker.")
+    recheck.add_argument("paths", nargs="+", metavar="CERT_OR_FOLDER",
+                         help="certificate files or folders (every *.json below)")
+    recheck.add_argument("--json", action="store_true", help="JSON lines on stdout, one object per certificate "
+                                                             "(default: off)")
 
-    plot = verbs.add_parser("plot", help="draw a design and its certified solutions to a PNG")
-    plot.add_argument("path", metavar="FILE")
-    plot.add_argument("-o", "--output", default=None, metavar="PNG")
+    plot = verbs.add_parser("plot", help="draw a design and its certified solutions to a PNG",
+                            formatter_class=argparse.RawDescriptionHelpFormatter, epilog=PLOT_EPILOG,
+                            description="Draw a design and its certified solutions to a PNG.")
+    plot.add_argument("path", metavar="FILE", help="a kinecert.robot/1 or kinecert.linkage/1 design file")
+    plot.add_argument("-o", "--output", default=None, metavar="PNG",
+                      help="the PNG to write (default: the design file's stem + .png in the working folder)")
 
-    search = verbs.add_parser("search", help="untrusted float search for candidates (then run check)")
+    search = verbs.add_parser("search", help="untrusted float search for candidates (then run check)",
+                              formatter_class=argparse.RawDescriptionHelpFormatter, epilog=SEARCH_EPILOG,
+                              description="Untrusted float search for candidates (then run check).")
     search.add_argument("what", choices=["fk"], help="fk: forward-kinematics poses of a robot file")
-    search.add_argument("path", metavar="FILE")
-    search.add_argument("--starts", type=_positive_int, default=2000)
-    search.add_argument("--seed", type=int, default=0)
-    search.add_argument("--json", action="store_true")
+    search.add_argument("path", metavar="FILE", help="a kinecert.robot/1 design file")
+    search.add_argument("--starts", type=_positive_int, default=2000, help="random starts (default: 2000)")
+    search.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    search.add_argument("--json", action="store_true", help="JSON lines on stdout, one object per candidate "
+                                                            "(default: off)")
     return parser
 
 
