@@ -13,6 +13,8 @@ from kinecert.verify.linkages.check import decide_linkage_claim
 from kinecert.verify.linkages.model import parse_linkage
 from kinecert.verify.robots.check import decide_robot_claim
 from kinecert.verify.robots.model import parse_robot
+from kinecert.verify.screws.check import decide_mechanism_claim
+from kinecert.verify.screws.model import parse_mechanism
 
 
 @dataclass(frozen=True)
@@ -26,6 +28,7 @@ class DesignFormat:
 FORMATS: dict[str, DesignFormat] = {
     "kinecert.linkage/1": DesignFormat(parse_linkage, decide_linkage_claim),
     "kinecert.robot/1": DesignFormat(parse_robot, decide_robot_claim),
+    "kinecert.mechanism/1": DesignFormat(parse_mechanism, decide_mechanism_claim),
 }
 
 

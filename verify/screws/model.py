@@ -1,0 +1,144 @@
+"""Parsing of format kinecert.mechanism/1 (docs/mechanisms.md): legs of joints at a reference
+configuration, and claims on their twist and wrench systems. Bad input raises DesignError naming the
+field: a joint without its axis, a zero axis, a U whose axes are parallel, an unknown ``of`` path, ...
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field as dc_field
+from typing import Any
+
+from ..arith.numbers import Surd, parse_number
+from ..designfile import Claim, Fields, parse_claims
+from ..errors import DesignError
+from .field import to_surd
+from .screws import cross, joint_twists, parse_type
+
+FORMAT = "kinecert.mechanism/1"
+JOINT_FIELDS = {"R": ("axis", "point"), "P": ("axis",), "H": ("axis", "point", "pitch"), "C": ("axis", "point"),
+                "U": ("axes", "point"), "S": ("point",)}
+CLAIM_FIELDS = {"rank": ("of", "equals", "generic"), "type": ("of", "equals", "generic"),
+                "mobility": ("equals", "generic"), "overconstraint": ("equals", "generic"),
+                "singular": ("equals", "generic")}
+
+
+@dataclass
+class Joint:
+    type: str
+    axis: tuple | None = None
+    point: tuple | None = None
+    pitch: Surd | None = None
+    axes: tuple | None = None
+
+    def twists(self) -> list[tuple]:
+        return joint_twists(self.type, self.axis, self.point, self.pitch, self.axes)
+
+
+@dataclass
+class Leg:
+    name: str
+    joints: list[Joint]
+
+    def twists(self) -> list[tuple]:
+        return [t for j in self.joints for t in j.twists()]
+
+
+@dataclass
+class Mechanism:
+    name: str
+    legs: list[Leg]
+    index: dict = dc_field(default_factory=dict)
+
+    def leg(self, name: str) -> Leg:
+        return self.legs[self.index[name]]
+
+
+def _vector(value: Any, where: str, nonzero: bool = False) -> tuple:
+    if not isinstance(value, list) or len(value) != 3:
+        raise DesignError(f"expected three numbers [x, y, z], got {value!r}"[:200], field=where)
+    out = tuple(parse_number(v, f"{where}[{k}]") for k, v in enumerate(value))
+    if nonzero and all(x.is_zero() for x in out):
+        raise DesignError("a zero axis has no direction", field=where)
+    return out
+
+
+def _joint(table: Any, where: str) -> Joint:
+    if not isinstance(table, dict):
+        raise DesignError(f"expected a joint table {{ type = ..., ... }}, got {table!r}"[:200], field=where)
+    kind = table.get("type")
+    if kind not in JOINT_FIELDS:
+        raise DesignError(f"expected a joint type among {', '.join(JOINT_FIELDS)}, got {kind!r}"[:200],
+                          field=f"{where}.type")
+    f = Fields(table, where, ("type",) + JOINT_FIELDS[kind])
+    for key in JOINT_FIELDS[kind]:
+        f.raw(key)   # missing required field, named
+    joint = Joint(kind)
+    if "axis" in JOINT_FIELDS[kind]:
+        joint.axis = _vector(f.raw("axis"), f.path("axis"), nonzero=True)
+    if "point" in JOINT_FIELDS[kind]:
+        joint.point = _vector(f.raw("point"), f.path("point"))
+    if kind == "H":
+        joint.pitch = f.number("pitch")
+    if kind == "U":
+        axes = f.array("axes", length=2)
+        a = tuple(_vector(v, f"{f.path('axes')}[{k}]", nonzero=True) for k, v in enumerate(axes))
+        if all(to_surd(x).is_zero() for x in cross(a[0], a[1])):
+            raise DesignError("the two axes of a U joint are parallel (a U needs two distinct directions)",
+                              field=f.path("axes"))
+        joint.axes = a
+    return joint
+
+
+def parse_of(text: Any, where: str, mech: Mechanism) -> str:
+    if not isinstance(text, str):
+        raise DesignError(f"expected a path string, got {text!r}"[:200], field=where)
+    parts = text.split(".")
+    ok = ((len(parts) == 2 and parts[0] == "platform" and parts[1] in ("twists", "wrenches"))
+          or (len(parts) == 3 and parts[0] == "legs" and parts[1] in mech.index
+              and parts[2] in ("twists", "wrenches")))
+    if not ok:
+        legs = ", ".join(f"legs.{n}.twists|wrenches" for n in mech.index)
+        raise DesignError(f"unknown path {text[:80]!r} (known: platform.twists, platform.wrenches, {legs})"[:300],
+                          field=where)
+    return text
+
+
+def parse_mechanism(doc: dict, path: str) -> tuple[str, Mechanism, list[Claim]]:
+    top = Fields(doc, "", ("format", "name", "legs", "claims", "description", "source"))
+    name = top.string("name")
+    for key in ("description", "source"):
+        if top.has(key):
+            top.string(key)
+    legs_tables = top.tables("legs")
+    if not legs_tables:
+        raise DesignError("a mechanism needs at least one [[legs]] entry", field="legs")
+    mech = Mechanism(name, [])
+    for i, table in enumerate(legs_tables):
+        where = f"legs[{i}]"
+        f = Fields(table, where, ("name", "joints"))
+        leg_name = f.string("name")
+        if not leg_name or "." in leg_name:
+            raise DesignError("a leg name is a non-empty string without '.'", field=f.path("name"))
+        if leg_name in mech.index:
+            raise DesignError(f"leg name {leg_name!r} given twice", field=f.path("name"))
+        joints = f.array("joints")
+        if not joints:
+            raise DesignError("a leg needs at least one joint", field=f.path("joints"))
+        mech.index[leg_name] = i
+        mech.legs.append(Leg(leg_name, [_joint(j, f"{where}.joints[{k}]") for k, j in enumerate(joints)]))
+    claims = parse_claims(top, CLAIM_FIELDS)
+    for c in claims:
+        f = Fields(c.fields, f"claims[{c.index}]", CLAIM_FIELDS[c.kind])
+        if "of" in CLAIM_FIELDS[c.kind]:
+            c.fields["of"] = parse_of(f.raw("of"), f.path("of"), mech)
+        if c.kind == "type":
+            text = f.string("equals")
+            if parse_type(text) is None:
+                raise DesignError(f"not a c-ξ type such as \"2-0-1-∞\", \"1-inf\" or \"0\": {text[:60]!r}",
+                                  field=f.path("equals"))
+        elif c.kind == "singular":
+            f.boolean("equals")
+        else:   # a mobility may be claimed negative (Grübler's count), to be refuted
+            f.integer("equals", minimum=None if c.kind == "mobility" else 0)
+        c.fields["generic"] = f.boolean("generic", False)
+    return name, mech, claims
