@@ -11,6 +11,7 @@ from pathlib import Path
 from kinecert.certificates import canonical
 
 from . import models
+from . import screws  # kinecert.mechanism/1 designs (screw systems)
 from .primitives import _Arith, _System, _point_in, _strictly_inside
 from .reading import (
     CheckerError, DEFAULT_LIMITS, FORMAT, KINDS, LimitExceeded, Limits, MAX_REASONS, TOP_LEVEL,
@@ -135,6 +136,8 @@ class _Check(RootKinds, PavingKind, BranchKind, RangeBoundKind, BranchMaxKind, T
         if design is None:
             return None
         fmt = design.get("format") if isinstance(design, dict) else None
+        if fmt == screws.FORMAT:   # screw systems: no polynomial model to compare (certificates/check/screws.py)
+            return screws.mechanism_design(self, design)
         number = lambda text, path: self.read.polynomial(text, path, self.names)  # noqa: E731
         try:
             if fmt == "kinecert.linkage/1":
