@@ -1,0 +1,61 @@
+"""kinecert.mechanism/1 end to end: the catalog's verdicts, valid certificates, and bad input -> exit 2
+naming the field."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+EX = ROOT / "examples" / "mechanisms"
+
+
+def run(*args, cwd):
+    return subprocess.run([sys.executable, "-m", "kinecert", *map(str, args)], cwd=cwd,
+                          capture_output=True, text=True, timeout=600)
+
+
+def test_catalog_check_and_recheck(tmp_path):
+    for f in EX.glob("*.toml"):
+        shutil.copy(f, tmp_path / f.name)
+    proc = run("check", ".", "--json", "--out", "out", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    lines = [json.loads(x) for x in proc.stdout.splitlines() if x.strip()]
+    assert {x["format"] for x in lines} == {"kinecert.mechanism/1"}
+    assert all(c["verdict"] == c["expect"] for x in lines for c in x["claims"])
+    proc = run("recheck", "out", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+LEG = '''
+[[legs]]
+name = "A"
+joints = [ {joint} ]
+'''
+CLAIM = '''
+[[claims]]
+kind = "rank"
+of = "{of}"
+equals = 1
+'''
+
+
+@pytest.mark.parametrize("joint, of, field", [
+    ('{ type = "R", point = [0, 0, 0] }', "legs.A.twists", "legs[0].joints[0].axis"),
+    ('{ type = "R", axis = [0, 0, 0], point = [0, 0, 0] }', "legs.A.twists", "legs[0].joints[0].axis"),
+    ('{ type = "U", point = [0, 0, 0], axes = [[1, 0, 0], [2, 0, 0]] }', "legs.A.twists", "legs[0].joints[0].axes"),
+    ('{ type = "P", axis = [0, 0, 1] }', "legs.B.twists", "claims[0].of"),
+    ('{ type = "P", axis = [0, 0, 1] }', "platform.screws", "claims[0].of"),
+    ('{ type = "Q", axis = [0, 0, 1] }', "legs.A.twists", "legs[0].joints[0].type"),
+])
+def test_bad_input_exit_2_names_the_field(tmp_path, joint, of, field):
+    text = 'format = "kinecert.mechanism/1"\nname = "bad"\n' + LEG.format(joint=joint) + CLAIM.format(of=of)
+    (tmp_path / "bad.toml").write_text(text, encoding="utf-8")
+    proc = run("check", "bad.toml", cwd=tmp_path)
+    assert proc.returncode == 2, proc.stdout + proc.stderr
+    assert field in proc.stdout + proc.stderr
