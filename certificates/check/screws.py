@@ -296,7 +296,7 @@ def mechanism_rank(check, data) -> None:
     data = _object(data, "data", ("legs", "system"), ("couples", "pitch_form"))
     legs = _list(data["legs"], "data.legs", len(model.legs))
     d = model.degree
-    wrenches_all, dims_W = [], []
+    wrenches_all, dims_W, per_leg = [], [], []
     for i, ((leg_name, T), leg) in enumerate(zip(model.legs, legs)):
         where = f"data.legs[{i}]"
         leg = _object(leg, where, ("wrenches", "twist_minor", "wrench_minor"))
@@ -315,6 +315,7 @@ def mechanism_rank(check, data) -> None:
                               "the wrenches are not shown to span the leg's reciprocal system")
             return
         wrenches_all += W
+        per_leg.append(W)
         dims_W.append(rw // d)
     of = claim.get("of")
     names = [n for n, _ in model.legs]
@@ -324,10 +325,7 @@ def mechanism_rank(check, data) -> None:
         parts = of.split(".")
         if len(parts) == 3 and parts[0] == "legs" and parts[1] in names and parts[2] in ("twists", "wrenches"):
             i = names.index(parts[1])
-            rows = model.legs[i][1] if parts[2] == "twists" else None
-            if rows is None:
-                start = sum(dims_W[:i])
-                rows = wrenches_all[start:start + dims_W[i]]
+            rows = model.legs[i][1] if parts[2] == "twists" else per_leg[i]
             what = f"the {parts[2][:-1]} system of leg {_quote(parts[1])}"
         elif of in ("platform.twists", "platform.wrenches"):
             rows = wrenches_all
