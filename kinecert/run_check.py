@@ -12,6 +12,7 @@ from __future__ import annotations
 import os
 import sys
 import traceback
+from dataclasses import replace
 from pathlib import Path
 from typing import Sequence
 
@@ -22,7 +23,7 @@ from kinecert.verify.verdicts import ClaimResult, Options
 
 from .formats import FORMATS, load_design
 from .output import EXIT_BAD, EXIT_MISMATCH, EXIT_OK, design_files, emit_json, relative
-from .report import claim_table, printable, progress
+from .report import claim_table, plural, printable, progress
 
 
 def _error_record(path: Path, field: str | None, message: str) -> dict:
@@ -50,8 +51,17 @@ def _unexpected_record(path: Path, exc: Exception) -> dict:
 
 
 def decide(design: Design, options: Options) -> list[ClaimResult]:
+    """Every claim of the design, in order. With ``options.progress``, it hears ``("claim", index,
+    number of claims)`` before each claim, and the decider runs under ``options.reporting()`` (the
+    loops of verify/ tick it: branch pieces, deviation leaves, paving boxes)."""
     decider = FORMATS[design.format].decide
-    return [decider(design, claim, options) for claim in design.claims]
+    results = []
+    for claim in design.claims:
+        if options.progress is not None:
+            options.progress("claim", claim.index, len(design.claims))
+        with options.reporting():
+            results.append(decider(design, claim, options))
+    return results
 
 
 def certificate_names(files: Sequence[Path]) -> list[str]:
@@ -129,11 +139,15 @@ def run_check(args) -> int:
     bad = mismatch = False
     rows = []
     show_progress = not args.json and not args.quiet and sys.stderr.isatty()
-    with progress(show_progress, len(files)) as advance:
+    with progress(show_progress, len(files)) as bar:
+        if bar.tick is not None:   # progress within a claim (branch pieces, deviation leaves, paving boxes)
+            options = replace(options, progress=bar.tick)
         for path, name in zip(files, names):
             record = None
+            bar.file(path)
             try:
                 design = load_design(relative(path))  # certificates name inputs relative to the cwd
+                bar.design(design)
                 results = decide(design, options)
             except InputError as exc:
                 record = _input_error_record(path, exc)
@@ -153,7 +167,7 @@ def run_check(args) -> int:
                 rows.append((path, None, record))
                 if args.json:
                     emit_json(record)
-                advance(path)
+                bar.advance()
                 continue
             claims = []
             for result in results:
@@ -165,9 +179,9 @@ def run_check(args) -> int:
             rows.append((path, design, record))
             if args.json:
                 emit_json(record)
-            advance(path)
+            bar.advance()
     if not args.json:
-        claim_table(rows)
+        claim_table(rows, out_dir)
     return EXIT_BAD if bad else EXIT_MISMATCH if mismatch else EXIT_OK
 
 
@@ -196,5 +210,5 @@ def run_validate(args) -> int:
             emit_json({"file": str(path), "format": design.format, "name": design.name,
                        "claims": [{"id": c.index, "kind": c.kind, "expect": c.expect.value} for c in design.claims]})
         else:
-            print(printable(f"{path}: ok ({design.format}, {len(design.claims)} claims)"))
+            print(printable(f"{path}: ok ({design.format}, {plural(len(design.claims), 'claim')})"))
     return EXIT_BAD if bad else EXIT_OK

@@ -3,6 +3,7 @@ and the result object it returns."""
 
 from __future__ import annotations
 
+import contextlib
 import enum
 from dataclasses import dataclass, field
 from typing import Any, Callable
@@ -66,8 +67,9 @@ class Options:
     progress: Callable[[str, float, float | None], None] | None = field(default=None, compare=False, repr=False)
 
     def reporting(self):
-        """A context in which the loops of verify/ report to ``progress`` (rate-limited; no-op when None)."""
-        return reporting(self.progress)
+        """A context in which the loops of verify/ report to ``progress`` (rate-limited); when None, the
+        caller's reporter (if any) stays in place."""
+        return contextlib.nullcontext() if self.progress is None else reporting(self.progress)
 
     def for_claim(self, claim) -> "Options":
         """The budgets of a designfile.Claim: for each of seconds, max_boxes and max_prec, the smaller of
