@@ -103,7 +103,32 @@ class _Check(RootKinds, PavingKind, BranchKind, RangeBoundKind, BranchMaxKind, T
                     "branch-max": self._kind_branch_max, "tower-norm": self._kind_tower_norm,
                     "partial": self._kind_partial}
         dispatch[kind](doc["data"])
+        self._radicals_positive(doc["data"])
         self._compare_claim()
+
+    def _radicals_positive(self, data) -> None:
+        """A design's radical unknown r_m stands for +sqrt(m): every box of the data (branch pieces, leaves,
+        witnesses, root boxes, domains) must have r_m's lower end > 0, or the proof could be about the
+        conjugate design (r_m -> -r_m). Boxes are the lists of n [lo, hi] pairs under a "box" or "domain" key."""
+        if self.model is None or not getattr(self.model, "radicals", None):
+            return
+        indices = [i for i in self.model.radicals if i < self.n]
+        stack = [(data, "data")]
+        while stack:
+            value, path = stack.pop()
+            if isinstance(value, dict):
+                for key, item in value.items():
+                    where = f"{path}.{key}"
+                    if key in ("box", "domain") and isinstance(item, list) and len(item) == self.n:
+                        for i in indices:
+                            lo = self.read.rational(_list(item[i], f"{where}[{i}]", 2)[0], f"{where}[{i}][0]")
+                            if not lo > 0:
+                                self.fail(f"{where}[{i}]", f"the radical unknown {self.names[i]} (+sqrt("
+                                                           f"{self.model.radicals[i]})) is not positive on this box")
+                    else:
+                        stack.append((item, where))
+            elif isinstance(value, list):
+                stack.extend((item, f"{path}[{k}]") for k, item in enumerate(value))
 
     def conclude(self, claim: dict, verdicts, sentence: str) -> None:
         """What the verified data establish: the claim they support (compared field by field with the
