@@ -110,7 +110,7 @@ class _Check(RootKinds, PavingKind, BranchKind, RangeBoundKind, BranchMaxKind, T
         """A design's radical unknown r_m stands for +sqrt(m): every box of the data (branch pieces, leaves,
         witnesses, root boxes, domains) must have r_m's lower end > 0, or the proof could be about the
         conjugate design (r_m -> -r_m). Boxes are the lists of n [lo, hi] pairs under a "box" or "domain" key."""
-        if self.model is None or not getattr(self.model, "radicals", None):
+        if not isinstance(self.model, (models.LinkageModel, models.RobotModel)) or not self.model.radicals:
             return
         indices = [i for i in self.model.radicals if i < self.n]
         stack = [(data, "data")]
