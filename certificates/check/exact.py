@@ -127,7 +127,7 @@ class ExactKinds:
     def _kind_rank(self, data) -> None:
         # [screws] a rank certificate of a kinecert.mechanism/1 design: the checker rebuilds the screw
         # matrices from the design (certificates/check/screws.py); the rest of this method is unchanged.
-        if getattr(getattr(self, "model", None), "format", None) == screws.FORMAT:
+        if isinstance(self.model, screws.MechanismModel):
             return screws.mechanism_rank(self, data)
         data = _object(data, "data", ("matrix", "rank", "witness", "kernel"))
         rows = _list(data["matrix"], "data.matrix")
