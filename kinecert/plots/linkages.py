@@ -1,6 +1,6 @@
 """``kinecert plot`` for planar linkages (``kinecert.linkage/1``): poses, coupler curves, certified enclosures.
 
-What the picture shows, and what of it is certified:
+``kinecert plot FILE`` first decides every claim as ``kinecert check`` does; the picture then shows:
 
 - the linkage at a few driver values (float Newton positions, a hint), the assembled pose darker;
 - the coupler curve of every claim's tracer: dense float samples along the branch, followed by
@@ -8,17 +8,20 @@ What the picture shows, and what of it is certified:
   exactly, to lie in the box of the certified piece at its τ (else it is re-seeded from that piece,
   and drawn as uncertified if it still misses); samples beyond the certified range are drawn in
   another colour;
-- each claim's line, or, when the claim omits it, a float least-squares line through the samples
-  (dashed; the claim's own inferred line is decided by ``kinecert check``, not here);
-- the certified enclosures: rectangles along the certified branch (verify.linkage.branch →
-  verify.parametric pieces; a piece is split into a few cells when there are few pieces), each of
-  which CONTAINS the tracer for every τ of its cell (see :func:`piece_enclosures` and
-  :func:`centred_krawczyk` for the argument), rounded outward to floats;
-- a second axis: the signed distance to the line against the driver value (float samples) with an
-  enclosure of the distance per cell.
+- each claim's line (the claim's own, or the one its decision inferred or fitted), labelled with
+  the claims it belongs to;
+- certified enclosures of the tracer: for a claim PROVED within a tolerance, the FINAL refined leaves
+  of its deviation proof (:func:`claim_evidence`: the tracer and its signed distance re-enclosed over
+  each leaf box of the certificate by the natural form cut by the mean-value form in τ); otherwise the
+  rectangles along the certified branch pieces (split into a few cells, each contracted: see
+  :func:`piece_enclosures` and :func:`centred_krawczyk`), rounded outward to floats;
+- one panel per claim: the signed distance of its tracer to its line against θ (in the driver's unit),
+  its tolerance band labelled with the claim, what its decision certified (the refined leaves and the
+  certified maximum; for a refutation, the certified configuration beyond the tolerance; for an exact
+  proof, the proved zero), and the verdict with the certified bound in the panel's title.
 
-Nothing drawn here is a verdict: the title reports how much of the driver range the certified branch
-covers (rounded down), and why it stopped. Verdicts and certificates come from ``kinecert check``.
+The mechanism panel's title reports how much of the driver range the certified branch covers
+(rounded down) and why it stopped. Verdicts and certificates are those of ``kinecert check``.
 """
 
 from __future__ import annotations
@@ -28,6 +31,7 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
@@ -115,6 +119,9 @@ class LinkagePlotData:
     theta_reached: float                   # the certified branch covers [θ0, theta_reached] (rounded down)
     fraction: float                        # certified fraction of the driver range (rounded down)
     timings: dict[str, float] = field(default_factory=dict)
+    shift: float = 0.0                     # θ = 2 atan(τ) + shift (radians)
+    unit_per_radian: float = 1.0           # 180/π when the driver is in degrees
+    evidence: dict[int, "Evidence"] = field(default_factory=dict)   # claim index -> what its decision certified
 
     @property
     def complete(self) -> bool:
@@ -159,7 +166,7 @@ def linkage_plot_data(linkage: Linkage, samples: int = SAMPLES, seconds: float =
               for c in linkage.claims]
     timings["enclosures"] = time.monotonic() - t
     return LinkagePlotData(linkage, assembly, result, grid / scale, taus, sampled, certified, positions,
-                           enclosures, claims, theta_reached / scale, fraction, timings)
+                           enclosures, claims, theta_reached / scale, fraction, timings, shift, 1 / scale)
 
 
 def _theta_of(tau: float, shift: float) -> float:
@@ -390,6 +397,184 @@ def _fit_line(xy: np.ndarray) -> tuple[float, float, float]:
     return fit_line(pts)[:3]
 
 
+# what the decided claims certified --------------------------------------------------------------
+@dataclass
+class Evidence:
+    """What ``kinecert check``'s decision of one claim certified, ready to draw (outward-rounded floats).
+
+    ``leaves`` are the FINAL refined leaves of a certified deviation bound (kind ``branch-max``,
+    PROVED): for every τ of a leaf, the signed distance of the tracer to the claim's line lies in
+    [d_lo, d_hi] and the tracer in ``tracer_boxes``' rectangle; ``witnesses`` are certified
+    configurations (θ, d_lo, d_hi) at single driver values (a refutation). ``bound`` is the certified
+    enclosure [lo, hi] of the maximum distance (``hi`` None when not bounded: a refutation stops early).
+    """
+
+    index: int
+    verdict: str
+    reason: str | None
+    figures: dict
+    tolerance: Fraction | None
+    line: tuple[Fraction, Fraction, Fraction] | None
+    bound: tuple[str | None, str | None] | None
+    leaves: list[tuple[float, float, float, float]] = field(default_factory=list)
+    tracer_boxes: list[Enclosure] = field(default_factory=list)
+    witnesses: list[tuple[float, float, float]] = field(default_factory=list)
+
+    @property
+    def exact(self) -> bool:
+        return self.tolerance is None
+
+
+class _Ratios:
+    """G_i / W along the certified branch (G_1..G_k, W polynomials in the unknowns and τ), enclosed
+    over a certified leaf by the natural form intersected with the mean-value form in τ — the signed
+    version of the leaf bound of verify/linkages/deviation.py (same formulas): with M = I − Y F_x and
+    β = |Y F_τ|, ρ = |M|_∞ < 1, every x'(τ) lies in −Y F_τ + M [−r, r]^n, r = β / (1 − ρ), and
+    (G/W)(τ) ∈ (G/W)(x(c), c) + ((G' − (G/W) W') / W)(S) (S − c) over the leaf's τ interval S."""
+
+    def __init__(self, system: PolySystem, numerators, W):
+        self.system, self.n, self.k = system, system.nvars, len(numerators)
+        self.tau = system.names.index(TAU)
+        names = len(system.names)
+        polys = (*numerators, W)
+        self.values = ArbProgram([TermList.of(p) for p in polys], names)
+        self.derivs = ArbProgram([TermList.of(p.derivative(v)) for p in polys
+                                  for v in (*range(self.n), self.tau)], names)
+        self.f_t = _tau_derivative(system)
+
+    def enclose(self, box: Box, t_lo: fmpq, t_hi: fmpq, Y=None, centre=None) -> list[tuple[float, float]] | None:
+        """(lo, hi) of each G_i / W for every τ in [t_lo, t_hi] with x(τ) ∈ ``box`` (None: W not shown ≠ 0).
+
+        ``centre`` = (t_c, box_c): a certified box of x(t_c), t_c in the interval; ``Y`` the leaf's
+        preconditioner (both needed for the mean-value form)."""
+        n, k = self.n, self.k
+        T = arb_from_interval(t_lo, t_hi)
+        vals = box.to_arbs() + [T]
+        out = self.values(vals)
+        W = out[k]
+        if not (W > 0 or W < 0):
+            return None
+        natural = [_outward(g / W) for g in out[:k]]
+        if centre is None or Y is None:
+            return natural
+        tc, cbox = centre
+        cv = self.values(cbox.to_arbs() + [arb(tc)])
+        if not (cv[k] > 0 or cv[k] < 0):
+            return natural
+        v = self._velocity(vals, Y)
+        if v is None:
+            return natural
+        d = self.derivs(vals)
+        m = n + 1
+
+        def along(i: int) -> arb:   # d/dτ of the i-th polynomial along the branch
+            return d[i * m + n] + sum((d[i * m + j] * v[j] for j in range(n)), arb(0))
+
+        dW = along(k)
+        result = []
+        for i in range(k):
+            q = out[i] / W
+            centred = _outward(cv[i] / cv[k] + (along(i) - q * dW) / W * (T - arb(tc)))
+            lo, hi = max(natural[i][0], centred[0]), min(natural[i][1], centred[1])
+            result.append((lo, hi) if lo <= hi else natural[i])
+        return result
+
+    def _velocity(self, vals, Y) -> list[arb] | None:
+        n = self.n
+        jac = self.system.jacobian_arb(vals)
+        ft = self.f_t(vals)
+        ym = [[arb(q) for q in row] for row in Y]
+        m = [[arb(1 if i == j else 0) - sum((ym[i][l] * jac[l, j] for l in range(n)), arb(0)) for j in range(n)]
+             for i in range(n)]
+        yb = [sum((ym[i][l] * ft[l] for l in range(n)), arb(0)) for i in range(n)]
+        mags = [_magnitude(x) for x in [e for row in m for e in row] + yb]
+        if any(x is None for x in mags):
+            return None
+        rho = max(sum(mags[i * n:(i + 1) * n]) for i in range(n))
+        if rho >= 1:
+            return None
+        r = max(mags[n * n:]) / (1 - rho)
+        R = arb_from_interval(-r, r)
+        return [arb(0) - yb[i] + sum((m[i][j] * R for j in range(n)), arb(0)) for i in range(n)]
+
+
+def _magnitude(x: arb) -> fmpq | None:
+    if not x.is_finite():
+        return None
+    lo, hi = arb_endpoints(x)
+    return max(abs(lo), abs(hi))
+
+
+def _q(text) -> fmpq:
+    value = Fraction(str(text))
+    return fmpq(value.numerator, value.denominator)
+
+
+def _box(pairs) -> Box:
+    return Box(tuple(_q(lo) for lo, _ in pairs), tuple(_q(hi) for _, hi in pairs))
+
+
+def claim_evidence(linkage: Linkage, claim: StraightLine, result, shift: float = 0.0,
+                   unit_per_radian: float = 1.0, prec: int = 53) -> Evidence:
+    """The drawable evidence of a decided claim (``result``: the verify ClaimResult of ``kinecert check``).
+
+    Read from the certificate the decision wrote (its refined leaves and witnesses are certified
+    boxes of the branch's root), re-enclosed here: the tracer (X/W, Y/W) and the signed distance
+    N / (W √(a² + b²)), N = aX + bY + cW, by :class:`_Ratios`; a leaf's distance is also cut to the
+    certified bound [−hi, hi] (sound: the maximum distance is at most hi everywhere on the range).
+    """
+    figures = result.figures or {}
+    line = figures.get("line")
+    exact_line = None if not line else tuple(Fraction(str(line[key])) for key in ("a", "b", "c"))
+    dev = figures.get("max_deviation") or {}
+    bound = (dev.get("lo"), dev.get("hi")) if dev else None
+    evidence = Evidence(claim.index, result.verdict.value, result.reason, figures, claim.tolerance, exact_line, bound)
+    doc = result.certificate
+    if doc is None or doc.get("kind") != "branch-max" or exact_line is None:
+        return evidence
+    data = doc["data"]
+    if data.get("line") is None:
+        return evidence
+    P = tracer_position(linkage, claim.tracer)
+    X, Y_, W = P.homogeneous
+    a, b, c = (_q(v) for v in exact_line)
+    ratios = _Ratios(linkage.model.system, (X, Y_, a * X + b * Y_ + c * W), W)
+    with workprec(max(prec, 53)):
+        norm = _outward((arb(a) ** 2 + arb(b) ** 2).sqrt())
+    cap = float_up(_q(bound[1])) if bound and bound[1] is not None else math.inf
+
+    def theta(t: fmpq, up: bool) -> float:
+        return _theta_of(float_up(t) if up else float_down(t), shift) * unit_per_radian
+
+    def distance(n_lo: float, n_hi: float) -> tuple[float, float]:
+        # divide the enclosure of N/W by an enclosure of √(a² + b²) (positive): outward
+        lo = n_lo / (norm[1] if n_lo >= 0 else norm[0])
+        hi = n_hi / (norm[0] if n_hi >= 0 else norm[1])
+        return float(np.nextafter(lo, -np.inf)), float(np.nextafter(hi, np.inf))
+
+    with workprec(max(prec, 53)):
+        for leaf in data.get("pieces") or []:
+            t_lo, t_hi = (_q(v) for v in leaf["t"])
+            centre = leaf.get("centre")
+            forms = ratios.enclose(_box(leaf["box"]), t_lo, t_hi,
+                                   [[_q(v) for v in row] for row in leaf["preconditioner"]],
+                                   None if centre is None else (_q(centre["t"]), _box(centre["box"])))
+            if forms is None:
+                continue
+            (x_lo, x_hi), (y_lo, y_hi), n = forms
+            d_lo, d_hi = distance(*n)
+            evidence.leaves.append((theta(t_lo, False), theta(t_hi, True), max(d_lo, -cap), min(d_hi, cap)))
+            evidence.tracer_boxes.append(Enclosure(t_lo, t_hi, (x_lo, x_hi), (y_lo, y_hi),
+                                                   (theta(t_lo, False), theta(t_hi, True))))
+        for w in data.get("witnesses") or []:
+            t = _q(w["t"])
+            forms = ratios.enclose(_box(w["box"]), t, t)
+            if forms is not None:
+                d_lo, d_hi = distance(*forms[2])
+                evidence.witnesses.append((theta(t, False), d_lo, d_hi))
+    return evidence
+
+
 # the picture ------------------------------------------------------------------------------------
 TRACER_COLOURS = ("#1f4e9a", "#7b2d8b", "#0f7a5c", "#8a5a00")
 LINE_COLOURS = ("#2ca02c", "#bcbd22", "#17becf", "#e377c2")
@@ -400,22 +585,36 @@ POSE_DARK = "#2c3e50"
 
 
 def plot_linkage(linkage: Linkage, output: str | Path, title: str | None = None, samples: int = SAMPLES,
-                 seconds: float = BRANCH_SECONDS) -> LinkagePlotData:
+                 seconds: float = BRANCH_SECONDS, decisions: dict | None = None) -> LinkagePlotData:
     """Compute (:func:`linkage_plot_data`) and draw the PNG to ``output``; returns the data drawn.
 
-    Raises InputError (verify/) for bad input before anything is written.
+    ``decisions``: claim index -> the ClaimResult of ``kinecert check`` (verify's claim decider); with
+    them, each claim's panel shows its verdict and certified bound and the final refined enclosures
+    of its proof (:func:`claim_evidence`); without, the branch's piece enclosures only. Raises
+    InputError (verify/) for bad input before anything is written.
     """
     data = linkage_plot_data(linkage, samples, seconds)
+    t = time.monotonic()
+    for sl in linkage.claims:
+        if decisions and sl.index in decisions:
+            data.evidence[sl.index] = claim_evidence(linkage, sl, decisions[sl.index], data.shift,
+                                                     data.unit_per_radian)
+    data.timings["evidence"] = time.monotonic() - t
     t = time.monotonic()
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, (ax, dax) = plt.subplots(2, 1, figsize=(7.5, 9), gridspec_kw={"height_ratios": [3, 1.1]})
+    count = max(len(data.claims), 1)
+    fig, axes = plt.subplots(1 + count, 1, figsize=(7.5, 6.4 + 2.5 * count),
+                             gridspec_kw={"height_ratios": [3.2] + [1.3] * count})
+    ax, panels = axes[0], list(axes[1:])
     _draw_mechanism(ax, data)
-    _draw_distances(dax, data)
-    ax.set_title(_title(title or linkage.name, data), fontsize=9)
+    ax.set_title(_wrap(_branch_status(data)), fontsize=8)
+    for k, cp in enumerate(data.claims):
+        _draw_distances(panels[k], data, k)
+    fig.suptitle(_title(title or linkage.name, data), fontsize=10)
     fig.tight_layout()
     fig.savefig(output, dpi=110)
     plt.close(fig)
@@ -424,22 +623,81 @@ def plot_linkage(linkage: Linkage, output: str | Path, title: str | None = None,
 
 
 def _title(name: str, data: LinkagePlotData) -> str:
+    """The design's name and every claim's verdict (or that the claims were not decided here)."""
+    if not data.evidence:
+        return f"{name}\n(claims not decided here: run kinecert plot FILE, or kinecert check)"
+    verdicts = ", ".join(f"claim {i} {e.verdict}" for i, e in sorted(data.evidence.items()))
+    return f"{name}\n{verdicts}"
+
+
+def _unit(data: LinkagePlotData) -> str:
+    return "deg" if data.linkage.driver.unit == "deg" else "rad"
+
+
+def _branch_status(data: LinkagePlotData) -> str:
     drv = data.linkage.driver
     unit = "°" if drv.unit == "deg" else " rad"
     th0, th1 = float(drv.range[0]), float(drv.range[1])
     pieces = len(data.branch.pieces)
     if data.complete:
-        status = f"branch certified over the whole driver range [{th0:.6g}, {th1:.6g}]{unit} ({pieces} pieces)"
-    elif not pieces:
-        status = f"branch NOT certified: {data.branch.reason}"
+        return f"branch certified over the whole driver range θ ∈ [{th0:.6g}, {th1:.6g}]{unit} ({pieces} pieces)"
+    if not pieces:
+        return f"branch NOT certified: {data.branch.reason}"
+    why = data.branch.reason or "stopped"
+    if data.branch.singularity is not None:
+        why = "singular configuration (dead centre or branch point?)"
+    return (f"branch certified over {100 * data.fraction:.1f} % of the driver range: "
+            f"θ ∈ [{th0:.6g}, {_floor(data.theta_reached):.6g}]{unit} ({pieces} pieces); stopped: {why}")
+
+
+def _claim_title(data: LinkagePlotData, k: int) -> str:
+    """``claim 0: PROVED — max distance ∈ [lo, hi] ≤ tolerance 7/2500`` (the verdict and the certified bound)."""
+    cp = data.claims[k]
+    sl = cp.claim
+    ev = data.evidence.get(sl.index)
+    line = _line_label(cp, ev)
+    head = f"claim {sl.index}: {sl.tracer} on {line}"
+    if ev is None:
+        return f"{head} (not decided here)"
+    lo, hi = ev.bound if ev.bound else (None, None)
+    tol = "exact" if sl.tolerance is None else f"tolerance {sl.tolerance}"
+    if ev.verdict == "PROVED":
+        bound = "distance ≡ 0 (exact: tower-norm proof)" if sl.tolerance is None else \
+            f"max distance ∈ [{lo}, {hi}] ≤ {tol}"
+    elif ev.verdict == "REFUTED":
+        bound = (f"distance ≥ {lo} > 0 at a certified configuration ({tol})" if sl.tolerance is None
+                 else f"max distance ≥ {lo} > {tol}")
+        if ev.line is None or lo in (None, "0"):
+            bound = "three certified positions are not collinear"
     else:
-        why = data.branch.reason or "stopped"
-        if data.branch.singularity is not None:
-            why = "singular configuration (dead centre or branch point?)"
-        status = (f"branch certified over {100 * data.fraction:.1f} % of the driver range: "
-                  f"[{th0:.6g}, {_floor(data.theta_reached):.6g}]{unit} ({pieces} pieces)\n"
-                  f"stopped: {why}")
-    return f"{name}\n{status}"
+        return f"{head} — UNDECIDED ({'exact claim' if sl.tolerance is None else tol}): " + \
+            _shorten(ev.reason or "", 320)
+    return f"{head} — {ev.verdict}: {bound}"
+
+
+def _wrap(text: str, width: int = 105) -> str:
+    """Lines of at most ``width`` characters, broken at spaces (a number is never split)."""
+    import textwrap
+
+    return "\n".join(textwrap.wrap(text, width, break_long_words=False, break_on_hyphens=False))
+
+
+def _shorten(text: str, limit: int) -> str:
+    if len(text) <= limit:
+        return text
+    cut = text.rfind(" ", 0, limit - 2)
+    return text[:cut if cut > 0 else limit - 2] + " …"
+
+
+def _line_label(cp: "ClaimPlot", ev: "Evidence | None") -> str:
+    from kinecert.report import line_text
+
+    if cp.claim.line is not None:
+        return line_text(*(v.as_rational() if v.is_rational() else v for v in cp.claim.line))
+    if ev is not None and ev.line is not None:
+        how = "inferred" if (ev.figures.get("line") or {}).get("inferred") else "fitted"
+        return f"{line_text(*ev.line)} ({how})"
+    return "a least-squares line (float fit)"
 
 
 def _floor(value: float, digits: int = 6) -> float:
@@ -549,18 +807,44 @@ def _draw_mechanism(ax, data: LinkagePlotData) -> None:
     for k, (name, encl) in enumerate(data.enclosures.items()):
         colour = TRACER_COLOURS[k % len(TRACER_COLOURS)]
         _draw_curve(ax, pos[name][:, 0], pos[name][:, 1], data, colour, f"coupler curve of {name}")
-        rects = _rect_hulls([(e.x[0], e.x[1], e.y[0], e.y[1]) for e in encl], _groups([e.theta for e in encl]))
-        _draw_rects(ax, rects, ENCLOSURE, f"certified enclosures of {name} ({len(encl)} cells of "
-                                          f"{len(data.branch.pieces)} pieces)")
+        refined = [e for e in data.evidence.values() if e.tracer_boxes and data.claims and
+                   next(c.claim.tracer for c in data.claims if c.claim.index == e.index) == name]
+        if refined:   # the final leaves of a certified deviation bound: the tightest enclosures there are
+            boxes = refined[0].tracer_boxes
+            label = (f"certified enclosures of {name} ({len(boxes)} refined leaves of claim {refined[0].index}'s "
+                     "proof)")
+        else:
+            boxes = encl
+            label = f"certified enclosures of {name} ({len(encl)} cells of {len(data.branch.pieces)} branch pieces)"
+        rects = _rect_hulls([(e.x[0], e.x[1], e.y[0], e.y[1]) for e in boxes], _groups([e.theta for e in boxes]))
+        _draw_rects(ax, rects, ENCLOSURE, label)
+    drawn: set[tuple] = set()
     for k, cp in enumerate(data.claims):
-        style = "-" if cp.exact else "--"
-        what = "line" if cp.exact else "least-squares line (float fit)"
-        _draw_line(ax, cp.line, _extent(data, cp.claim.tracer), colour=LINE_COLOURS[k % len(LINE_COLOURS)],
-                   style=style,
-                   label=f"claim {cp.claim.index}: {what} of {cp.claim.tracer}")
+        ev = data.evidence.get(cp.claim.index)
+        line = tuple(float(v) for v in ev.line) if ev is not None and ev.line is not None else cp.line
+        key = tuple(round(v / (math.hypot(line[0], line[1]) or 1), 12) for v in line)
+        if key in drawn:
+            continue
+        drawn.add(key)
+        given = cp.claim.line is not None
+        claims = [c.claim.index for c in data.claims
+                  if c.claim.tracer == cp.claim.tracer and _same_line(c, data, key)]
+        _draw_line(ax, line, _extent(data, cp.claim.tracer), colour=LINE_COLOURS[k % len(LINE_COLOURS)],
+                   style="-" if given else "--",
+                   label=f"claim{'s' if len(claims) > 1 else ''} {', '.join(map(str, claims))}: "
+                         f"{_line_label(cp, ev)} (line of {cp.claim.tracer})")
     ax.set_aspect("equal", adjustable="datalim")
-    ax.legend(fontsize=6.5, loc="best")
+    ax.set_xlabel("x (length unit of the design file)", fontsize=8)
+    ax.set_ylabel("y (length unit of the design file)", fontsize=8)
+    ax.tick_params(labelsize=7)
+    ax.legend(fontsize=6.5, loc="best", framealpha=0.85)
     ax.grid(alpha=0.25)
+
+
+def _same_line(cp: "ClaimPlot", data: LinkagePlotData, key: tuple) -> bool:
+    ev = data.evidence.get(cp.claim.index)
+    line = tuple(float(v) for v in ev.line) if ev is not None and ev.line is not None else cp.line
+    return tuple(round(v / (math.hypot(line[0], line[1]) or 1), 12) for v in line) == key
 
 
 def _extent(data: LinkagePlotData, tracer: str | None = None) -> tuple[np.ndarray, float]:
@@ -603,57 +887,112 @@ def _typical_extent(rects: Sequence[tuple[float, float, float, float]], share: f
     return out
 
 
-def _draw_distances(ax, data: LinkagePlotData) -> None:
+VERDICT_COLOURS = {"PROVED": "#1a7f37", "REFUTED": "#9a6700", "UNDECIDED": "#8250df"}
+BAND = "#4c72b0"
+WITNESS = "#d62728"
+
+
+def _draw_distances(ax, data: LinkagePlotData, k: int) -> None:
+    """Claim k's panel: the signed distance of its tracer to its line against θ, its tolerance band,
+    and what its decision certified (refined leaves, witnesses, or an exact zero)."""
     drv = data.linkage.driver
-    unit = "deg" if drv.unit == "deg" else "rad"
-    spans = []
-    for k, cp in enumerate(data.claims):
-        colour = LINE_COLOURS[k % len(LINE_COLOURS)]
-        _draw_curve(ax, data.theta, cp.distance, data, colour,
-                    f"claim {cp.claim.index}: signed distance of {cp.claim.tracer} (float samples)")
-        rects = _rect_hulls(cp.distance_enclosures, _groups([d[:2] for d in cp.distance_enclosures]))
-        _draw_rects(ax, rects, ENCLOSURE, "certified enclosures" if k == 0 else None)
+    cp = data.claims[k]
+    sl = cp.claim
+    ev = data.evidence.get(sl.index)
+    colour = LINE_COLOURS[k % len(LINE_COLOURS)]
+    distance = cp.distance
+    if ev is not None and ev.line is not None:   # the samples' distance to the line that was decided
+        a, b, c = (float(v) for v in ev.line)
+        xy = data.positions[sl.tracer]
+        distance = (a * xy[:, 0] + b * xy[:, 1] + c) / math.hypot(a, b)
+        distance[~data.sampled] = np.nan
+    finite = distance[np.isfinite(distance)]
+    spans = list(finite)
+    label = f"signed distance of {sl.tracer} (float samples)"
+    # an exact claim whose tower-norm proof holds on the certified branch: the distance is 0 there
+    exact_zero = (ev is not None and sl.tolerance is None and ev.verdict != "REFUTED"
+                  and (ev.figures.get("max_deviation") or {}).get("hi") == "0")
+    if exact_zero:   # the samples are rounding noise about the proved 0: show them at the linkage's scale
+        noise = float(np.max(np.abs(finite))) if len(finite) else 0.0
+        label = f"float samples (|distance| ≤ {noise:.1e}: rounding)"
+        spans = [1e-3 * data.linkage.size(), -1e-3 * data.linkage.size()]
+    _draw_curve(ax, data.theta, distance, data, colour, label)
+    if sl.tolerance is not None:
+        tol = float(sl.tolerance)
+        ax.axhspan(-tol, tol, color=BAND, alpha=0.10, linewidth=0,
+                   label=f"tolerance of claim {sl.index}: ±{sl.tolerance} (±{tol:.4g})")
+        for edge in (tol, -tol):
+            ax.axhline(edge, color=BAND, linewidth=0.7, alpha=0.6)
+        spans += [tol, -tol]
+    if ev is not None and ev.leaves:
+        rects = _rect_hulls(ev.leaves, _groups([d[:2] for d in ev.leaves]))
+        _draw_rects(ax, rects, ENCLOSURE, f"certified enclosures ({len(ev.leaves)} refined leaves of the proof)")
         spans += _typical_extent(rects)
-        if cp.claim.tolerance is not None:
-            tol = float(cp.claim.tolerance)
-            ax.axhline(tol, color="grey", linestyle=":", linewidth=0.8,
-                       label="± tolerance" if not any(c.claim.tolerance for c in data.claims[:k]) else None)
-            ax.axhline(-tol, color="grey", linestyle=":", linewidth=0.8)
-            spans += [tol, -tol]
-        if tuple(cp.claim.range) != tuple(drv.range):
-            ax.axvspan(float(cp.claim.range[0]), float(cp.claim.range[1]), color="#2ca02c", alpha=0.07)
-        spans += list(cp.distance[np.isfinite(cp.distance)])
+    elif (ev is None or ev.verdict == "UNDECIDED") and not exact_zero:
+        rects = _rect_hulls(cp.distance_enclosures, _groups([d[:2] for d in cp.distance_enclosures]))
+        what = "not refined" if ev is None else "not refined: the claim is UNDECIDED"
+        _draw_rects(ax, rects, ENCLOSURE, f"certified enclosures along the branch pieces ({what})")
+        spans += _typical_extent(rects)
+    if exact_zero:
+        end = float(drv.range[1]) if ev.verdict == "PROVED" else data.theta_reached
+        ax.plot([float(drv.range[0]), end], [0.0, 0.0], color=VERDICT_COLOURS["PROVED"], linewidth=2.2, alpha=0.6,
+                zorder=3, label="distance ≡ 0 (exact: tower-norm proof)" if ev.verdict == "PROVED"
+                else "distance ≡ 0 on the certified part of the branch (tower-norm proof)")
+    if ev is not None and ev.bound and ev.bound[1] is not None and ev.verdict == "PROVED" and sl.tolerance is not None:
+        hi = float(ev.bound[1])
+        ax.axhline(hi, color=ENCLOSURE, linestyle="--", linewidth=0.8, label=f"certified max distance ≤ {ev.bound[1]}")
+        ax.axhline(-hi, color=ENCLOSURE, linestyle="--", linewidth=0.8)
+    if ev is not None and ev.witnesses and ev.verdict != "PROVED":
+        th = [w[0] for w in ev.witnesses]
+        mid = [(w[1] + w[2]) / 2 for w in ev.witnesses]
+        err = [(w[2] - w[1]) / 2 for w in ev.witnesses]
+        ax.errorbar(th, mid, yerr=err, fmt="o", color=WITNESS, markersize=5, zorder=6,
+                    label=f"certified configuration: |distance| ≥ {ev.bound[0] if ev.bound else '?'}")
+        spans += mid
+    if tuple(sl.range) != tuple(drv.range):
+        ax.axvspan(float(sl.range[0]), float(sl.range[1]), color="#999999", alpha=0.08,
+                   label=f"claim range θ ∈ [{sl.range[0]}, {sl.range[1]}]")
     if not data.complete and data.branch.pieces:
         ax.axvline(data.theta_reached, color=UNCERTIFIED, linewidth=0.8, linestyle="--",
                    label="end of the certified branch")
-    spans = [s for s in spans if math.isfinite(s)]
+    spans = [v for v in spans if math.isfinite(v)]
     if spans:
         lo, hi = min(spans), max(spans)
-        pad = 0.08 * (hi - lo) or 1e-12
+        pad = 0.12 * (hi - lo) or 1e-9
         ax.set_ylim(lo - pad, hi + pad)
     ax.set_xlim(float(drv.range[0]), float(drv.range[1]))
-    ax.set_xlabel(f"driver value ({unit})", fontsize=8)
-    ax.set_ylabel("signed distance to the line", fontsize=8)
+    ax.set_title(_wrap(_claim_title(data, k)), fontsize=8,
+                 color=VERDICT_COLOURS.get(ev.verdict, "black") if ev is not None else "black")
+    ax.set_xlabel(f"θ, angle of the crank {drv.pivot}-{drv.point} from +x ({_unit(data)})", fontsize=8)
+    ax.set_ylabel(f"signed distance of {sl.tracer}\nto the line (length unit)", fontsize=8)
     ax.tick_params(labelsize=7)
-    ax.legend(fontsize=6.5, loc="best")
+    ax.legend(fontsize=6, loc="best", framealpha=0.85)
     ax.grid(alpha=0.25)
 
 
 # the command line -----------------------------------------------------------------------------
 def plot_linkage_design(design, output: str | Path) -> int:
-    """``kinecert plot`` for a loaded ``kinecert.linkage/1`` design: bad input → BadInput (exit 2)."""
+    """``kinecert plot`` for a loaded ``kinecert.linkage/1`` design: its claims are decided first (as
+    ``kinecert check`` decides them, default budgets), then drawn; bad input → BadInput (exit 2)."""
     from kinecert.output import EXIT_OK, BadInput
+    from kinecert.report import plural, printable
+    from kinecert.run_check import decide
     from kinecert.verify.errors import InputError
+    from kinecert.verify.verdicts import Options
 
     try:
-        data = plot_linkage(design.model, output, design.name)
+        began = time.monotonic()
+        decisions = {r.index: r for r in decide(design, Options())}
+        decided = time.monotonic() - began
+        data = plot_linkage(design.model, output, design.name, decisions=decisions)
     except InputError as exc:
         raise BadInput(str(exc.in_file(design.path) if exc.file is None else exc)) from None
     except OSError as exc:
         raise BadInput(f"{output}: cannot write the PNG: {exc.strerror or exc}") from None
+    data.timings = {"claims": decided, **data.timings}
     status = "complete" if data.complete else f"{100 * data.fraction:.1f} % of the driver range"
+    verdicts = ", ".join(f"claim {i} {r.verdict.value}" for i, r in sorted(decisions.items()))
     times = ", ".join(f"{k} {v:.2f} s" for k, v in data.timings.items())
-    from kinecert.report import printable
-
-    print(f"wrote {printable(output)} ({len(data.branch.pieces)} certified pieces, {status}; {times})")
+    print(f"wrote {printable(output)} ({plural(len(data.branch.pieces), 'certified piece')}, {status}; "
+          f"{verdicts}; {times})")
     return EXIT_OK

@@ -225,3 +225,34 @@ def test_help_shows_every_default(verb, defaults):
     assert options
     for block in options:   # every option but --help states its default
         assert "default" in block, (verb, block)
+
+
+# kinecert plot for linkages: the verdict, the certified bound and the final enclosures --------------
+def test_the_plot_draws_each_claims_verdict_bound_and_final_leaves():
+    import numpy as np
+
+    from kinecert.formats import load_design
+    from kinecert.plots.linkages import _claim_title, claim_evidence, linkage_plot_data
+    from kinecert.run_check import decide
+    from kinecert.verify.verdicts import Options
+
+    design = load_design(WATT)
+    data = linkage_plot_data(design.model)
+    for r in decide(design, Options()):   # as plot_linkage(..., decisions=...) does before drawing
+        data.evidence[r.index] = claim_evidence(design.model, design.model.claims[r.index], r, data.shift,
+                                                data.unit_per_radian)
+    proved, refuted = data.evidence[0], data.evidence[1]
+    tol0, tol1 = (float(c.tolerance) for c in design.model.claims)
+    # PROVED: the final refined leaves, every one inside the tolerance band (no box reads as a contradiction)
+    assert len(proved.leaves) > len(data.branch.pieces) and proved.tracer_boxes
+    assert all(-tol0 <= lo <= hi <= tol0 for _, _, lo, hi in proved.leaves)
+    # ... and each holds the float distance of the samples at its driver values (a hint; slack for rounding)
+    d = (data.positions["M"][:, 0] - 2.0)
+    for th0, th1, lo, hi in proved.leaves:
+        inside = (data.theta >= th0) & (data.theta <= th1) & data.sampled
+        assert np.all((lo - 1e-12 <= d[inside]) & (d[inside] <= hi + 1e-12))
+    # REFUTED: a certified configuration farther than the tolerance
+    assert refuted.witnesses and all(lo > tol1 for _, lo, _ in refuted.witnesses)
+    t0, t1 = _claim_title(data, 0), _claim_title(data, 1)
+    assert "PROVED" in t0 and "≤ tolerance 7/2500" in t0 and proved.bound[1] in t0 and "x = 2" in t0
+    assert "REFUTED" in t1 and "> tolerance 13/5000" in t1
