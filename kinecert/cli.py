@@ -1,4 +1,4 @@
-"""The ``kinecert`` command line: check, validate, recheck, plot, search (DESIGN.md, "The command line").
+"""The ``kinecert`` command line: check, validate, recheck, plot, assemble, search (DESIGN.md, "The command line").
 
 This is the one place that wires the packages together: design files are parsed and decided by
 verify/, certificates are written by certificates/canonical and re-checked by certificates/check.
@@ -94,6 +94,15 @@ PLOT_EPILOG = """A robot: the platform at every certified forward-kinematics pos
 
 exit status: 2 if the input is bad or the PNG cannot be written, else 0."""
 
+ASSEMBLE_EPILOG = """Certified: each assembly is a Krawczyk root of the linkage's equations at the first driver value and
+  a complete branch-and-prune search excludes every other configuration. They are listed in the
+  order a design file's `assembly = N` refers to (N from 0), with the points' positions as
+  outward-rounded enclosures; the file may instead give near positions of some free joints (the
+  certainly nearest assembly is chosen). A file that does not choose yet is still listed.
+
+exit status: 2 if the input is bad, the assemblies cannot be enumerated, or the file does not choose one
+  of several (the list is printed anyway), else 0."""
+
 SEARCH_EPILOG = """Untrusted: float Newton from random starts; a candidate is not a proof (run `kinecert check`).
 
 exit status: 2 if the input is bad, else 0."""
@@ -160,6 +169,16 @@ def build_parser() -> argparse.ArgumentParser:
     plot.add_argument("-o", "--output", default=None, metavar="PNG",
                       help="the PNG to write (default: the design file's stem + .png in the working folder)")
 
+    assemble = verbs.add_parser("assemble", help="list every certified assembly of a linkage at its first "
+                                "driver value", formatter_class=argparse.RawDescriptionHelpFormatter,
+                                epilog=ASSEMBLE_EPILOG,
+                                description="List every assembly of a linkage at its first driver value, "
+                                            "certified, and which one the design file chooses and why.")
+    assemble.add_argument("path", metavar="FILE", help="a kinecert.linkage/1 design file")
+    assemble.add_argument("--plot", default=None, metavar="PNG",
+                          help="also write a PNG with a thumbnail of each assembly (default: none)")
+    assemble.add_argument("--json", action="store_true", help="one JSON object on stdout (default: off)")
+
     search = verbs.add_parser("search", help="untrusted float search for candidates (then run check)",
                               formatter_class=argparse.RawDescriptionHelpFormatter, epilog=SEARCH_EPILOG,
                               description="Untrusted float search for candidates (then run check).")
@@ -204,6 +223,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             from .run_plot import run_plot
 
             return run_plot(args)
+        if args.verb == "assemble":
+            from .run_assemble import run_assemble
+
+            return run_assemble(args)
         if args.verb == "search":
             from .run_search import run_search
 

@@ -82,7 +82,7 @@ def _edit(pattern, replacement):
 
 
 BAD = [
-    ("not assemblable", _edit(r'^C\s*=\s*\{ near = \[[^\]]*\] \}', 'C = { near = [1.88, 0.48] }'), "joints"),
+    ("bars cannot close", _edit(r'^"O-A" = .*$', '"O-A" = "1/10"'), "bars"),
     ("zero length", _edit(r'^"O-A" = .*$', '"O-A" = 0'), "bars.O-A"),
     ("negative length", _edit(r'^"O-A" = .*$', '"O-A" = -3'), "bars.O-A"),
     ("dof 2", _edit(r'^"B-P" = .*$', ''), "bars"),

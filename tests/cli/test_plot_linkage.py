@@ -127,11 +127,12 @@ def test_bad_bar_length_exits_2_naming_the_field_and_writes_nothing(tmp_path):
 
 
 def test_unassemblable_exits_2_naming_the_joint_and_writes_nothing(tmp_path):
-    (tmp_path / "far.toml").write_text(PEAUCELLIER.replace("A  = { near = [2.94, 0.58] }",
-                                                           "A  = { near = [2.94, 1.58] }"))
+    # near positions only choose among the certified assemblies; A's and B's at one point choose none
+    (tmp_path / "far.toml").write_text(PEAUCELLIER.replace("A  = { near = [2.94, 0.58] }", "A  = { near = [2.6, -0.7] }")
+                                       .replace("B  = { near = [2.31, -1.92] }", "B  = { near = [2.6, -0.7] }"))
     proc = run("plot", "far.toml", "-o", "out.png", cwd=tmp_path)
     assert proc.returncode == 2
-    assert "far.toml" in proc.stderr and "joints.A.near" in proc.stderr
+    assert "far.toml" in proc.stderr and "joints: the near positions do not choose an assembly" in proc.stderr
     assert not (tmp_path / "out.png").exists()
 
 

@@ -57,8 +57,9 @@ def test_one_changed_bar_is_never_proved(name, data, delta, sign):
     doc["bars"][bar] = str(Fraction(str(doc["bars"][bar])) * (1 + sign * delta))
     try:
         results = _decide(doc)
-    except Exception as exc:   # the changed design may no longer assemble near the positions: bad input
-        assert "not assemblable" in str(exc) or "rank-deficient" in str(exc), exc
+    except Exception as exc:   # the changed design may no longer assemble (or not regularly): bad input
+        assert any(s in str(exc) for s in ("cannot reach", "cannot meet", "no assembly", "a singular configuration",
+                                           "could not enumerate", "do not choose")), exc
         return
     for r in results:
         assert r.verdict is not Verdict.PROVED

@@ -235,7 +235,8 @@ BAD = [
     ("crank's first point not fixed", _set("driver", "crank", "C-Q"), "driver.crank"),
     ("crank turning a ground point", _both(_set("bars", "O-Q", 1), _set("driver", "crank", "O-Q")),
      "driver.crank"),
-    ("free joint without near", _set("joints", "C", {}), "joints.C.near"),
+    ("assembly index not an integer", _set("assembly", "first"), "assembly"),
+    ("assembly index negative", _set("assembly", -1), "assembly"),
     ("joint both fixed and near", _set("joints", "C", {"fixed": [1, 1], "near": [1, 1]}), "joints.C"),
     ("zero length", _set("bars", "Q-C", 0), "bars.Q-C"),
     ("negative length", _set("bars", "A-C", "-3/2"), "bars.A-C"),
@@ -299,14 +300,15 @@ line = [0, 1, 0]
 """
 
 
-BAD_ASSEMBLY = [
-    ("near far from any configuration", PEAUCELLIER,
-     _set("joints", "A", {"near": [2.94, 1.9]}), "not assemblable near the given positions"),
-    ("crank point's near wrong", PEAUCELLIER,
-     _set("joints", "C", {"near": [1.88, 0.48]}), "not assemblable near the given positions"),
+BAD_ASSEMBLY = [   # near positions only choose among the certified assemblies (verify/linkages/assembly.py)
+    ("near positions tied between two assemblies", PEAUCELLIER,
+     _both(_set("joints", "A", {"near": [2.6, -0.7]}), _set("joints", "B", {"near": [2.6, -0.7]})),
+     "the near positions do not choose an assembly"),
+    ("assembly index out of range", PEAUCELLIER, _set("assembly", 4), "there are 4 assemblies"),
+    ("bars cannot close", PEAUCELLIER, _set("bars", "O-A", "1/10"), "bars O-A and A-C cannot reach from O to C"),
     ("dof 2", PEAUCELLIER, _delete("bars", "B-P"), "expected 1"),
     ("dof 0", PEAUCELLIER, _set("bars", "O-P", "27/8"), "expected 1"),
-    ("dead centre at the first driver value", FOUR_BAR_DEAD_CENTRE, lambda d: None, "rank-deficient Jacobian"),
+    ("dead centre at the first driver value", FOUR_BAR_DEAD_CENTRE, lambda d: None, "a singular configuration"),
 ]
 
 
@@ -316,7 +318,8 @@ def test_bad_assembly(what, text, mutate, message):
     mutate(doc)
     with pytest.raises(DesignError, match=message) as info:   # parsing includes the assembly
         parse(doc)
-    assert info.value.field is not None and (info.value.field.startswith("joints") or info.value.field == "bars")
+    assert info.value.field is not None and (info.value.field.startswith("joints")
+                                             or info.value.field in ("bars", "assembly"))
 
 
 SLIDER_CRANK = """

@@ -34,6 +34,7 @@ _RATIONAL = rf"{_DECIMAL}(?:/\d+)?"
 _TERM_PLAIN = re.compile(rf"^({_RATIONAL})$", re.ASCII)  # ASCII: "\d" must not match other scripts' digits
 _TERM_SQRT = re.compile(rf"^(?:({_RATIONAL})\*)?sqrt\(\s*({_RATIONAL})\s*\)(?:/(\d+))?$", re.ASCII)
 _SPLIT = re.compile(r"(?<![eE])([+-])")
+_NEGATIVE_RADICAND = re.compile(r"sqrt\(\s*(-[^()]*)\)", re.ASCII)
 _INNER_SPACE = re.compile(r"[0-9A-Za-z_.]\s+[0-9A-Za-z_.]")  # "1 2" or "3 .5" is not the number 12 or 3.5
 _MAX_DIGITS = 4000  # refuse absurdly long numbers before doing arithmetic with them
 _MAX_EXPONENT = 1000  # |decimal exponent|: "1e999999" would build a million-digit integer
@@ -351,6 +352,10 @@ def _parse_string(text: str, field: str) -> Surd:
     s = text.strip()
     if not s or len(s) > _MAX_DIGITS or _INNER_SPACE.search(s):
         raise NumberError(f"expected a number, got {text!r}", field=field)
+    negative = _NEGATIVE_RADICAND.search(s)
+    if negative and _positive_rational(negative.group(1).replace(" ", "")[1:]):
+        raise NumberError(f"the radicand {negative.group(1).replace(' ', '')} of sqrt(...) is negative, in {text!r} "
+                          "(a square root of a real number needs a radicand >= 0)", field=field)
     pieces = _SPLIT.split(s.replace(" ", ""))
     # pieces alternate: [first, sign, term, sign, term, ...]; first may be "" for a leading sign
     terms: list[tuple[int, str]] = []
@@ -378,6 +383,14 @@ def _parse_string(text: str, field: str) -> Surd:
                           f"numerator and its denominator (its square-free part needs a factorisation)",
                           field=field) from None
     return total
+
+
+def _positive_rational(text: str) -> bool:
+    """Whether ``text`` is a rational of the grammar greater than 0 (for the negative-radicand message)."""
+    try:
+        return bool(_TERM_PLAIN.match(text)) and len(text) <= 100 and _parse_rational(text) > 0
+    except (ValueError, ZeroDivisionError, ArithmeticError):
+        return False
 
 
 def _parse_term(term: str) -> Surd:

@@ -85,6 +85,7 @@ class _Decision:
         self.witness_tau = tau_interval(sl.range[0], sl.range[1], drv.unit, inner=True)   # ⊆ the claim's τ
         self.tracer = tracer_position(linkage, sl.tracer)
         self.figures: dict = {}
+        self.figures["assembly"] = linkage.assembly.figure()   # which assembly (verify/linkages/assembly.py)
 
     # ------------------------------------------------------------------ helpers
     def result(self, verdict: Verdict, reason: str | None = None, certificate: dict | None = None) -> ClaimResult:

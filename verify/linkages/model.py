@@ -1,7 +1,7 @@
 """Planar bar-and-joint linkages (format ``kinecert.linkage/1``): parsing, the polynomial model,
-assembly near the given positions, and the certified branch over the driver range.
+the certified assemblies at the first driver value, and the certified branch over the driver range.
 
-Model (DESIGN.md, "Planar linkage"). Points are joints (fixed, or free with a ``near`` position) and
+Model (DESIGN.md, "Planar linkage"). Points are joints (fixed, or free, optionally with a ``near`` position) and
 attached points E = U + u (V - U) + v rot90(V - U), rot90(x, y) = (-y, x), rigid with a bar "U-V".
 Points whose position follows from fixed joints alone (fixed joints, and attached points hanging on
 bars between such points) are *ground* points: their exact coordinates are Surds, bars between two
@@ -30,8 +30,11 @@ must be increasing and shorter than 2π (360°), decided exactly (π is irration
 at a rising precision decides it). ``tau_interval`` turns a θ range into an OUTER rational enclosure
 of the τ range: the branch certified over it covers slightly more than the driver range, never less.
 
-Nothing here is a proof claim by itself: ``assemble`` uses float Newton (a hint) and a float SVD
-(a hint-level regularity check); ``branch`` returns verify.parametric's certified BranchResult.
+Assembly. ``assemble`` uses the certified enumeration of every assembly at the first driver value
+(verify/linkages/assembly.py) and the file's choice among them (the top-level ``assembly = N``, an index
+from 0 in the enumeration's order, or ``near`` positions nearer to the intended assembly than to every
+other one); the branch starts from the chosen certified root's midpoint. ``branch`` returns
+verify.parametric's certified BranchResult.
 """
 
 from __future__ import annotations
@@ -63,8 +66,6 @@ from ..solve.parametric import BranchResult, follow_branch
 FORMAT = "kinecert.linkage/1"
 NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z", re.ASCII)
 TAU = "tau"
-ASSEMBLY_TOLERANCE = 0.05   # Newton must land within 5 % of the linkage size of the near positions
-RANK_THRESHOLD = 1e-9       # relative singular-value threshold of the (hint-level) rank check
 STRAIGHT_LINE_FIELDS = ("tracer", "line", "tolerance", "range")
 
 
@@ -146,6 +147,7 @@ class Linkage:
     ground: dict[str, tuple[Surd, Surd]]   # exact positions of the ground points
     claims: tuple[StraightLine, ...] = ()
     assembly: "Assembly | None" = None
+    assembly_index: int | None = None      # the file's ``assembly = N`` (None: not given)
 
     @property
     def points(self) -> list[str]:
@@ -163,7 +165,8 @@ class Linkage:
 
     def size(self) -> float:
         """A length scale: the diameter of the fixed and near positions, or the longest bar if larger."""
-        pts = [tuple(float(c) for c in j.fixed) if j.is_fixed else j.near for j in self.joints.values()]
+        pts = [tuple(float(c) for c in j.fixed) if j.is_fixed else j.near for j in self.joints.values()
+               if j.is_fixed or j.near is not None]
         diam = max((math.dist(p, q) for p in pts for q in pts), default=0.0)
         return max([diam] + [float(b.length) for b in self.bars] + [1e-300])
 
@@ -212,15 +215,18 @@ def _less_than_2pi(width: Fraction, unit: str) -> bool:
         prec *= 2
 
 
-def parse_linkage(doc: dict, path: str):
+def parse_linkage(doc: dict, path: str, *, choose: bool = True):
     """Parse and validate a ``kinecert.linkage/1`` document; returns (name, Linkage, claims).
 
-    Validation includes the model (dof = 1) and the float assembly near the given positions with a
-    full-rank Jacobian (``assemble``; kept as ``linkage.assembly``). Raises DesignError naming the field
-    and the value.
+    Validation includes the model (dof = 1) and the assembly: every assembly at the first driver value,
+    certified, and the file's choice among them (``assemble``; kept as ``linkage.assembly``). With
+    ``choose=False`` the assembly is left to the caller (``kinecert assemble`` lists the assemblies of
+    a file that does not choose yet). Raises DesignError naming the field and the value.
     """
-    top = Fields(doc, "", ("format", "name", "joints", "bars", "attached", "slides", "driver", "claims"))
+    top = Fields(doc, "", ("format", "name", "joints", "bars", "attached", "slides", "driver", "claims",
+                           "assembly"))
     name = top.string("name", "unnamed")
+    assembly_index = top.integer("assembly", None, minimum=0) if top.has("assembly") else None
 
     # joints
     jt = top.raw("joints")
@@ -235,12 +241,11 @@ def parse_linkage(doc: dict, path: str):
             raise DesignError("a joint is either fixed or free (with near), not both", field=where)
         if f.has("fixed"):
             joints[jname] = Joint(jname, number_pair(f.raw("fixed"), f.path("fixed")), None)
-        else:
-            if not f.has("near"):
-                raise DesignError("a free joint needs its approximate position `near = [x, y]`",
-                                  field=f.path("near"))
+        elif f.has("near"):   # optional: only to choose among several assemblies
             near = number_pair(f.raw("near"), f.path("near"))
             joints[jname] = Joint(jname, None, (float(near[0]), float(near[1])))
+        else:
+            joints[jname] = Joint(jname, None, None)
 
     # attached points (names first: bars may join them)
     at = top.raw("attached", {})
@@ -332,8 +337,10 @@ def parse_linkage(doc: dict, path: str):
 
     claims = parse_claims(top, {"straight-line": STRAIGHT_LINE_FIELDS})
     parsed = tuple(_straight_line(c, known, drange) for c in claims)
-    linkage = Linkage(name, joints, tuple(bars), attached, tuple(slides), driver, ground, parsed)
-    linkage.assembly = assemble(linkage)
+    linkage = Linkage(name, joints, tuple(bars), attached, tuple(slides), driver, ground, parsed,
+                      assembly_index=assembly_index)
+    if choose:
+        linkage.assembly = assemble(linkage)
     return name, linkage, claims
 
 
@@ -582,15 +589,27 @@ def point_arb(P: PointPoly, values) -> tuple[arb, arb]:
 # assembly ---------------------------------------------------------------------------------------
 @dataclass
 class Assembly:
-    """A (float, hint-level) configuration at the first driver value, near the given positions."""
+    """The configuration at the first driver value the branch starts from: one of the certified
+    assemblies (verify/linkages/assembly.py), ``x`` the midpoint of its certified enclosure (floats, a
+    hint for the branch), chosen as ``chosen_by`` says ("only", "assembly" = the file's index, "near")."""
 
     model: LinkageModel
     tau0: float
     x: np.ndarray                       # the unknowns (joint coordinates, then square roots)
     positions: dict[str, tuple[float, float]]
     dof: int
-    moved: tuple[str, float]            # the joint that moved most from its near position, and by how much
-    condition: float                    # smallest / largest singular value of the Jacobian
+    moved: tuple[str, float]            # the joint farthest from its near position, and how far ("", 0.0 if none)
+    condition: float                    # smallest / largest singular value of the Jacobian (floats, a hint)
+    index: int = 0                      # in the order of the enumeration (from 0)
+    of: int = 1                         # how many assemblies there are at the first driver value
+    chosen_by: str = "only"
+    why: str = ""
+    enclosure: Any = None               # the certified enclosure (verify.arith.box.Box) of the unknowns
+    enumeration: Any = None             # verify.linkages.assembly.Enumeration
+
+    def figure(self) -> dict:
+        """The ``assembly`` figure of a claim result: which assembly the verdict is about."""
+        return {"index": self.index, "of": self.of, "chosen_by": self.chosen_by}
 
 
 def _theta_float(value: Fraction, unit: str) -> float:
@@ -598,49 +617,35 @@ def _theta_float(value: Fraction, unit: str) -> float:
 
 
 def assemble(linkage: Linkage) -> Assembly:
-    """Solve the constraints at the first driver value from the near positions (float Newton, a hint).
+    """The assembly the design file means, at the first driver value (computed once per linkage).
 
-    DesignError "not assemblable near the given positions" when Newton does not converge, or lands
-    farther than 5 % of the linkage size from a near position (naming the joint that moved most);
-    "rank-deficient Jacobian (not a mechanism of one degree of freedom)" when the Jacobian in the
-    unknowns is numerically singular there (SVD, relative threshold 1e-9). dof != 1: DesignError.
+    Every assembly is enumerated and certified (verify/linkages/assembly.py: branch-and-prune over the
+    free joints, each assembly a Krawczyk root, the rest excluded); the file chooses among several with
+    ``assembly = N`` or near positions (``assembly.choose``). DesignError when the bars cannot close, an
+    assembly is singular, the search cannot be completed, or the choice is missing or ambiguous.
     """
+    if linkage.assembly is not None:
+        return linkage.assembly
+    from . import assembly as enumeration
+
     model = linkage.model
     drv = linkage.driver
-    theta0 = _theta_float(drv.range[0], drv.unit)
-    tau0 = math.tan(theta0 / 2)
-    start = []
-    for n in model.joint_unknowns:
-        start += list(linkage.joints[n].near)
-    start += [math.sqrt(m) for m in model.radicals.values()]
-    x, ok = newton_float(model.system, start, [tau0], iterations=60)
+    found = enumeration.enumerate_assemblies(linkage)
+    index, chosen_by, why = enumeration.choose(linkage, found, linkage.assembly_index)
+    conf = found.configurations[index]
+    tau0 = math.tan(_theta_float(drv.range[0], drv.unit) / 2)
+    x = conf.midpoint_floats()
+    positions = {n: conf.position_floats(n) for n in conf.positions}
+    nears = [(n, math.dist(positions[n], j.near)) for n, j in linkage.joints.items()
+             if not j.is_fixed and j.near is not None]
+    moved = max(nears, key=lambda item: item[1]) if nears else ("", 0.0)
     from ..solve.hints import float_systems
 
-    fs = float_systems(model.system)
-    if not ok and np.all(np.isfinite(x)):
-        # a start exactly at a singular root stops Newton (singular solve) although it is a root
-        residual = fs.residual(x, np.array([tau0]))
-        ok = bool(np.all(np.isfinite(residual))) and float(np.max(np.abs(residual))) <= \
-            1e-12 * (1 + linkage.size()) ** 2
-    if not ok or not np.all(np.isfinite(x)):
-        raise DesignError(f"not assemblable near the given positions: Newton from the near positions "
-                          f"does not converge at θ = {drv.range[0]} {drv.unit}", field="joints")
-    positions = point_values(model, x, tau0)
-    size = linkage.size()
-    moved = max(((n, math.dist(positions[n], linkage.joints[n].near)) for n in linkage.free_joints),
-                key=lambda item: item[1])
-    if moved[1] > ASSEMBLY_TOLERANCE * size:
-        raise DesignError(
-            f"not assemblable near the given positions: joint {moved[0]} would be at "
-            f"({positions[moved[0]][0]:.6g}, {positions[moved[0]][1]:.6g}), {moved[1]:.3g} from its near "
-            f"position (more than 5 % of the linkage size {size:.3g})", field=f"joints.{moved[0]}.near")
-    jac = fs.jacobian(x, np.array([tau0]))
+    jac = float_systems(model.system).jacobian(x, np.array([tau0]))
     sv = np.linalg.svd(jac, compute_uv=False)
-    cond = float(sv[-1] / sv[0]) if sv.size and sv[0] > 0 else 0.0
-    if not np.all(np.isfinite(sv)) or cond < RANK_THRESHOLD:
-        raise DesignError(f"rank-deficient Jacobian (not a mechanism of one degree of freedom) at "
-                          f"θ = {drv.range[0]} {drv.unit}: singular values {sv.tolist()}", field="bars")
-    return Assembly(model, tau0, x, positions, linkage.dof(), moved, cond)
+    cond = float(sv[-1] / sv[0]) if sv.size and np.all(np.isfinite(sv)) and sv[0] > 0 else 0.0
+    return Assembly(model, tau0, x, positions, linkage.dof(), moved, cond, index, found.count, chosen_by, why,
+                    conf.enclosure, found)
 
 
 # the driver in tau = tan(theta/2) ----------------------------------------------------------------
