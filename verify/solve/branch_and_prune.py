@@ -35,7 +35,14 @@ from ..arith.interval_np import FloatIntervalEvaluator, outward_float_bounds
 from ..arith.polynomial import PolySystem
 from ..arith.precision import check_prec
 from ..errors import BoxError, InputError
-from .hints import float_systems, floats_to_fmpq_matrix, midpoint_inverse, newton_float
+from .hints import (
+    batch_inverse_float,
+    float_systems,
+    floats_to_fmpq_matrix,
+    midpoint_inverse,
+    newton_float,
+    row_sums_float,
+)
 from .krawczyk import Status, certify_root, krawczyk_test, widen_within
 from .progress import tick
 from .projection_np import PASSES, ProjectionContractor
@@ -517,7 +524,11 @@ def _shrinks(box: Box, shrunk: Box) -> bool:
 
 
 def _krawczyk_promising(jlo: np.ndarray, jhi: np.ndarray) -> np.ndarray:
-    """Float heuristic: ||I - Y J(B)||_inf < 1 with Y = inv(mid J(B)) (only decides whether to try)."""
+    """Float heuristic: ||I - Y J(B)||_inf < 1 with Y = inv(mid J(B)), estimated as || |Y| rad J(B) ||_inf,
+    for inverses of condition number (infinity norm) below 1e12; it only decides whether to try.
+
+    It shapes the tree, so it is reproducible (verify/solve/hints.py): the inverses by
+    ``batch_inverse_float``, products and row sums as elementwise operations summed in index order."""
     with np.errstate(all="ignore"):
         mid = (jlo + jhi) / 2
         rad = (jhi - jlo) / 2
@@ -527,12 +538,14 @@ def _krawczyk_promising(jlo: np.ndarray, jhi: np.ndarray) -> np.ndarray:
             return result
         m = mid[finite]
         r = rad[finite]
-        cond = np.linalg.cond(m)
-        ok = np.isfinite(cond) & (cond < 1e12)
-        norms = np.full(len(m), np.inf)
-        if ok.any():
-            inv = np.linalg.inv(m[ok])
-            norms[ok] = np.max(np.sum(np.abs(inv) @ r[ok], axis=2), axis=1)
+        inv, ok = batch_inverse_float(m)
+        absinv = np.abs(inv)
+        cond = row_sums_float(np.abs(m)).max(axis=1) * row_sums_float(absinv).max(axis=1)
+        n = m.shape[1]
+        product = absinv[:, :, 0, None] * r[:, None, 0, :]     # |Y| rad J, summed over k in order
+        for k in range(1, n):
+            product += absinv[:, :, k, None] * r[:, None, k, :]
+        norms = np.where(ok & (cond < 1e12), row_sums_float(product).max(axis=1), np.inf)
         result[np.flatnonzero(finite)] = norms < 1.0
     return result
 

@@ -32,6 +32,7 @@ from ..errors import BoxError, InputError
 from .hints import (
     arb_midpoint_inverse,
     floats_to_fmpq_matrix,
+    matvec_float,
     midpoint_inverse,
     newton_float,
     newton_midpoint,
@@ -288,7 +289,8 @@ def _newton_correction(system, y, precond, ymat, parameters, prec) -> list[fmpq]
 
         pmid = [float(v) for v in parameters.midpoint()] if parameters is not None and parameters.dim else []
         with np.errstate(all="ignore"):
-            corr = np.abs(precond @ float_systems(system).residual(np.array([float(v) for v in y]), np.array(pmid)))
+            corr = np.abs(matvec_float(precond, float_systems(system).residual(np.array([float(v) for v in y]),
+                                                                                np.array(pmid))))
         if np.all(np.isfinite(corr)):
             return [fmpq(*float(c).as_integer_ratio()) for c in corr]
     with workprec(prec):
