@@ -226,7 +226,7 @@ class RecheckReport(list):
         return bool(self) and all(r.valid for r in self)
 
     def __repr__(self) -> str:
-        from .report import printable
+        from .report import plural, printable
 
         lines = []
         for r in self:
@@ -236,7 +236,7 @@ class RecheckReport(list):
                 lines.append(f"    established: {printable(r.established)}")
             lines += [f"    reason: {printable(x)}" for x in r.reasons]
         valid = sum(1 for r in self if r.valid)
-        lines.append(f"{valid} of {len(self)} certificates valid" if self else "no certificates found")
+        lines.append(f"{valid} of {plural(len(self), 'certificate')} valid" if self else "no certificates found")
         return "\n".join(lines)
 
     def _repr_html_(self) -> str:

@@ -15,6 +15,7 @@ from __future__ import annotations
 import contextlib
 import math
 import os
+import re
 import sys
 from fractions import Fraction
 from pathlib import Path
@@ -111,10 +112,23 @@ def _figure_line(figures: dict) -> str | None:
     return text
 
 
+_PI_TEXT = re.compile(r"^(-?)(?:(\d+)(?:/(\d+))?\*)?pi$")
+
+
+def angle_text(value) -> str:
+    """An angle for a person: rationals as written, multiples of π as ``π``, ``2π``, ``-3π/4``, ``π/2``."""
+    m = _PI_TEXT.match(str(value).replace(" ", ""))
+    if not m:
+        return str(value)
+    sign, num, den = m.group(1), m.group(2), m.group(3)
+    coefficient = "" if num in (None, "1") else num
+    return f"{sign}{coefficient}π" + (f"/{den}" if den else "")
+
+
 def _range_text(rng: dict | None) -> str:
     if not rng:
         return ""
-    return f"θ ∈ [{rng['lo']}, {rng['hi']}] {rng.get('unit', 'rad')}"
+    return f"θ ∈ [{angle_text(rng['lo'])}, {angle_text(rng['hi'])}] {rng.get('unit', 'rad')}"
 
 
 def _approx(value: str | float) -> str:
@@ -149,6 +163,8 @@ def claim_summary(claim: dict, design=None) -> str:
         return _robot_summary(claim, figures, _claim_fields(design, claim["id"]))
     if "branch_range_covered" in figures or "line" in figures:
         return _line_summary(claim, figures, _design_claim(design, claim["id"]))
+    if getattr(design, "format", None) == "kinecert.mechanism/1" or "dim_W" in figures:
+        return _screw_summary(claim, figures, _claim_fields(design, claim["id"]))
     if claim.get("reason"):
         return claim["reason"]
     text = ", ".join(f"{k} = {v}" for k, v in figures.items() if isinstance(v, (int, str)))
@@ -179,6 +195,32 @@ def _robot_summary(claim: dict, figures: dict, fields: dict) -> str:
     return text + (f" [{', '.join(extra)}]" if extra else "")
 
 
+SCREW_WORDS = {"rank": "rank", "type": "c-ξ type", "mobility": "mobility", "overconstraint": "overconstraint",
+               "singular": "singular"}
+
+
+def _screw_summary(claim: dict, figures: dict, fields: dict) -> str:
+    """``mobility = 3 (claimed 4), over Q(sqrt3)``; ``c-ξ type of platform.wrenches = 2-0-1-∞ (as claimed)``."""
+    kind = claim.get("kind", "")
+    what = SCREW_WORDS.get(kind, kind)
+    if fields.get("of"):
+        what += f" of {fields['of']}"
+    found = figures.get("type") if kind == "type" else figures.get("value", figures.get("dim"))
+    claimed = fields.get("equals")
+    text = what
+    if found is not None:
+        text += f" = {found}"
+        if claimed is not None:
+            text += " (as claimed)" if str(claimed) == str(found) else f" (the claim says {claimed})"
+    elif claimed is not None:
+        text += f": the claim says {claimed}"
+    if figures.get("field"):
+        text += f", over {str(figures['field']).replace('sqrt', '√')}"
+    if claim.get("reason"):
+        text += f". Undecided: {claim['reason']}"
+    return text
+
+
 def _mid(enclosure: dict) -> float:
     return (float(enclosure["lo"]) + float(enclosure["hi"])) / 2
 
@@ -192,7 +234,8 @@ def _line_summary(claim: dict, figures: dict, sl) -> str:
     lo, hi = dev.get("lo"), dev.get("hi")
     rng = figures.get("branch_range_covered") or {}
     unit = rng.get("unit", "rad")
-    claim_range = f"θ ∈ [{sl.range[0]}, {sl.range[1]}] {unit}" if sl is not None else _range_text(rng)
+    claim_range = (f"θ ∈ [{angle_text(sl.range[0])}, {angle_text(sl.range[1])}] {unit}" if sl is not None
+                   else _range_text(rng))
     head = f"{tracer} on {line}" if line else f"{tracer} on a line"
     if tolerance is None:   # an exact claim
         if verdict == "PROVED":

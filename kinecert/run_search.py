@@ -23,5 +23,8 @@ def run_search(args) -> int:
             print(f"candidate (unverified): x={x:.12g} y={y:.12g} theta={pose['theta']:.12g} "
                   f"residual={cand.residual:.2e} hits={cand.hits}")
     if not args.json:
-        print(f"{len(candidates)} candidates from {args.starts} starts; run `kinecert check` for a proof")
+        from .report import plural
+
+        print(f"{plural(len(candidates), 'candidate')} from {plural(args.starts, 'start')}; "
+              "run `kinecert check` for a proof")
     return EXIT_OK

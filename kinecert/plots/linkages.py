@@ -640,14 +640,20 @@ def _branch_status(data: LinkagePlotData) -> str:
     th0, th1 = float(drv.range[0]), float(drv.range[1])
     pieces = len(data.branch.pieces)
     if data.complete:
-        return f"branch certified over the whole driver range θ ∈ [{th0:.6g}, {th1:.6g}]{unit} ({pieces} pieces)"
+        return f"branch certified over the whole driver range θ ∈ [{th0:.6g}, {th1:.6g}]{unit} ({_pieces(pieces)})"
     if not pieces:
         return f"branch NOT certified: {data.branch.reason}"
     why = data.branch.reason or "stopped"
     if data.branch.singularity is not None:
         why = "singular configuration (dead centre or branch point?)"
     return (f"branch certified over {100 * data.fraction:.1f} % of the driver range: "
-            f"θ ∈ [{th0:.6g}, {_floor(data.theta_reached):.6g}]{unit} ({pieces} pieces); stopped: {why}")
+            f"θ ∈ [{th0:.6g}, {_floor(data.theta_reached):.6g}]{unit} ({_pieces(pieces)}); stopped: {why}")
+
+
+def _pieces(n: int, word: str = "piece") -> str:
+    from kinecert.report import plural
+
+    return plural(n, word)
 
 
 def _claim_title(data: LinkagePlotData, k: int) -> str:
@@ -815,7 +821,8 @@ def _draw_mechanism(ax, data: LinkagePlotData) -> None:
                      "proof)")
         else:
             boxes = encl
-            label = f"certified enclosures of {name} ({len(encl)} cells of {len(data.branch.pieces)} branch pieces)"
+            label = (f"certified enclosures of {name} ({len(encl)} cells of "
+                     f"{_pieces(len(data.branch.pieces), 'branch piece')})")
         rects = _rect_hulls([(e.x[0], e.x[1], e.y[0], e.y[1]) for e in boxes], _groups([e.theta for e in boxes]))
         _draw_rects(ax, rects, ENCLOSURE, label)
     drawn: set[tuple] = set()

@@ -36,7 +36,9 @@ def plot_robot_design(design, out: Path) -> int:
             ax.plot([bx, qx], [by, qy], color=colour)
     ax.set_aspect("equal")
     status = "complete" if result.complete else f"incomplete: {result.reason}"
-    ax.set_title(f"{design.name}\n{len(result.distinct_roots)} certified poses ({status})", fontsize=9)
+    from ..report import plural
+
+    ax.set_title(f"{design.name}\n{plural(len(result.distinct_roots), 'certified pose')} ({status})", fontsize=9)
     ax.legend(fontsize=7)
     fig.savefig(out, dpi=120)
     plt.close(fig)
