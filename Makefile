@@ -21,7 +21,7 @@ test: $(STAMP)
 
 test-slow: $(STAMP)
 	HYPOTHESIS_PROFILE=thorough $(BIN)/python -m pytest -q -m "slow or not slow" tests/properties
-	HYPOTHESIS_PROFILE=ci $(BIN)/python -m pytest -q -m slow tests/unit tests/cli tests/golden
+	HYPOTHESIS_PROFILE=ci $(BIN)/python -m pytest -q -m slow tests/unit tests/cli tests/golden tests/adversarial
 
 bench: $(STAMP)
 	$(BIN)/python -m pip install -q -e '.[test,bench]'
