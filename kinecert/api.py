@@ -5,7 +5,7 @@
     >>> report                                  # a short table, never a certificate dump
     >>> claim = report.claims[0]
     >>> claim.verdict, claim.figures["max_deviation"]
-    ('PROVED', Interval(lo=Fraction(26832914739, 10000000000000), hi=...))
+    ('PROVED', Interval([0.0026832914739, 0.00268329147645]))
 
 The verdicts are those of ``kinecert check`` (the same claim deciders, budgets and certificates);
 figures come as Python values: exact ``Fraction`` for every number the command line prints as text
@@ -294,7 +294,8 @@ def check(source, *, seconds: float | None = None, max_boxes: int | None = None,
     (default: those of ``kinecert check``; a claim's own budgets can only lower them). Certificates:
     always in the report (sealed documents, the bytes ``kinecert recheck`` reads); written to the
     folder ``out`` only when it is given (named as ``kinecert check`` names them). ``progress``: a
-    callback ``(stage, done, total)`` for progress within each claim (see ``Options.progress``).
+    callback ``(stage, done, total)``: ``("claim", index, number of claims)`` as each claim starts,
+    then the rate-limited ticks of its loops (``"branch"``, ``"deviation"``, ``"paving"``).
     """
     from kinecert.certificates.canonical import seal
     from kinecert.verify.verdicts import Options

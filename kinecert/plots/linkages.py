@@ -988,6 +988,7 @@ def plot_linkage_design(design, output: str | Path) -> int:
     from kinecert.verify.verdicts import Options
 
     try:
+        design.model.driver.tau_range()   # a range this picture cannot draw fails now, not after the proofs
         began = time.monotonic()
         decisions = {r.index: r for r in decide(design, Options())}
         decided = time.monotonic() - began

@@ -213,6 +213,7 @@ def test_progress_is_drawn_on_a_terminal_only(tmp_path, options, drawn):
     ("recheck", ["(default: off)", "exit status"]),
     ("plot", ["(default: the design file's stem + .png", "default budgets"]),
     ("search", ["(default: 2000)", "(default: 0)"]),
+    ("assemble", ["(default: none)", "(default: off)"]),
 ])
 def test_help_shows_every_default(verb, defaults):
     proc = run(verb, "--help", cwd=ROOT)
