@@ -115,7 +115,7 @@ def _write_certificates(results: list[ClaimResult], out_dir: Path, name: str) ->
             if result.certificate is not None:
                 out_dir.mkdir(parents=True, exist_ok=True)
                 target = out_dir / f"{name}.{result.index}.{result.kind}.json"
-                write_certificate(result.certificate, target)
+                write_certificate(_inputs_relative_to(result.certificate, out_dir), target)
                 written[result.index] = target
     except BaseException:
         for target in written.values():
@@ -125,6 +125,21 @@ def _write_certificates(results: list[ClaimResult], out_dir: Path, name: str) ->
                 pass
         raise
     return {index: relative(target) for index, target in written.items()}
+
+
+def _inputs_relative_to(doc: dict, out_dir: Path) -> dict:
+    """The certificate with its design file named relative to the certificate's folder (provenance.inputs
+    and provenance.source.file), so that moving the folder of designs and certificates together keeps
+    the name valid. Provenance is not part of what the checker verifies."""
+    prov = dict(doc["provenance"])
+
+    def moved(path: str) -> str:
+        return Path(os.path.relpath(os.path.abspath(path), os.path.abspath(out_dir))).as_posix()
+
+    prov["inputs"] = {moved(path): digest for path, digest in prov["inputs"].items()}
+    if isinstance(prov.get("source"), dict):
+        prov["source"] = dict(prov["source"], file=moved(prov["source"]["file"]))
+    return dict(doc, provenance=prov)
 
 
 def run_check(args) -> int:
