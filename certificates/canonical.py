@@ -5,7 +5,7 @@ This module is shared by the producer (verify/) and the independent checker
 standard library and duck-types the number types it is given (python-flint's ``fmpq``/``fmpz``
 are recognised by their ``numerator``/``denominator`` or ``p``/``q`` attributes, never imported).
 
-Canonical bytes (DESIGN.md, "Certificates")::
+Canonical bytes (docs/certificates.md, "Bytes")::
 
     json.dumps(doc, sort_keys=True, separators=(",", ":"), ensure_ascii=False).encode("utf-8")
 

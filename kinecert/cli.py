@@ -1,4 +1,4 @@
-"""The ``kinecert`` command line: check, validate, recheck, plot, assemble, search (DESIGN.md, "The command line").
+"""The ``kinecert`` command line: check, validate, recheck, plot, assemble, search (docs/cli.md).
 
 This is the one place that wires the packages together: design files are parsed and decided by
 verify/, certificates are written by certificates/canonical and re-checked by certificates/check.

@@ -50,7 +50,7 @@ def robot_design(path: str, verb: str):
 
 
 def relative(path: str | os.PathLike) -> str:
-    """The path relative to the working directory (DESIGN.md: certificate paths in reports)."""
+    """The path relative to the working directory (docs/cli.md: certificate paths in reports)."""
     return os.path.relpath(os.path.abspath(path), os.getcwd())
 
 

@@ -73,7 +73,7 @@ def _flint_precision_guard():
     """Save flint's process-global ``ctx.prec`` and restore it after the test; a change left by a fixture
     errors the test (a change left by the test body fails it, see pytest_runtest_call).
 
-    DESIGN.md: precision is explicit; ``ctx.prec`` may be set only inside a context manager
+    verify/README.md: precision is explicit; ``ctx.prec`` may be set only inside a context manager
     (``kinecert.verify.arith.precision.workprec``), so no test can leak a precision into the next one.
     """
     saved = ctx.prec

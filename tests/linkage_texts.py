@@ -1,6 +1,6 @@
 """Linkage design texts shared by the test files (tests/ is on sys.path: ``from linkage_texts import ...``)."""
 
-# DESIGN.md's example: P = inverse of C in the circle of radius sqrt(3² − 1.5²) about O, on x = 27/8
+# docs/formats.md's example: P = inverse of C in the circle of radius sqrt(3² − 1.5²) about O, on x = 27/8
 PEAUCELLIER = """
 format = "kinecert.linkage/1"
 name = "Peaucellier–Lipkin inversor"

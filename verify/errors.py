@@ -32,7 +32,7 @@ class InputError(ValueError):
 
 
 class NumberError(InputError):
-    """A number that is not in the grammar of DESIGN.md (or is inf/nan)."""
+    """A number that is not in the number grammar of docs/formats.md (or is inf/nan)."""
 
 
 class SystemError_(InputError):

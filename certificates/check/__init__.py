@@ -10,7 +10,7 @@ What it trusts, and nothing else:
   endpoints (read back exactly as Fractions for every comparison; ``libmp.mpf_neg`` negates an
   endpoint exactly). A rational p/q enters as ``mpf(p) / mpf(q)``, never through a float.
   Interval square roots are used by the projection contraction and the tower-norm pin only (mpmath's
-  ``sqrt`` of an interval, one of the operations DESIGN.md trusts); transcendental functions are never used; an
+  ``sqrt`` of an interval, one of the operations the checker trusts); transcendental functions are never used; an
   integer power is a product of endpoint intervals (x**e is monotone in x, or in |x| for even e);
 * ``kinecert.certificates.canonical`` (standard library only) for canonical bytes and for parsing
   rationals and polynomial text; ``check/tower.py`` (standard library and mpmath) for the tower-norm kind's exact ring and complex

@@ -1,11 +1,13 @@
 """Rigorous rational bounds of π, cos, sin and tan(θ/2) for the independent checker (standard library only).
 
 Every function returns exact ``Fraction`` bounds ``(lo, hi)`` with lo <= true value <= hi. Nothing here
-uses floating point or mpmath's transcendental functions (DESIGN.md: the checker trusts + - * / and sqrt
+uses floating point or mpmath's transcendental functions (docs/certificates.md: the checker trusts + - * / and sqrt
 only). The arguments are exact rationals: radians, or degrees (θ·π/180 with π enclosed below).
 
 * π: Machin's formula π = 16 atan(1/5) - 4 atan(1/239); atan(1/n) = Σ (-1)^k / ((2k+1) n^(2k+1)) is an
   alternating series with decreasing terms, so a partial sum is within its first omitted term.
+* angles: radians ("rad", an exact rational), degrees ("deg": θ·π/180) or multiples of π ("pi": θ·π),
+  enclosed with π's bounds.
 * cos, sin of x with |x| <= 4: the Taylor series are alternating with terms decreasing from the third
   on (x² < (2k+2)(2k+3) for k >= 1 when |x| <= 4), so again a partial sum is within the first omitted
   term. Larger |x| is first reduced by a multiple of 2π (with π's bounds; the reduced argument is then
@@ -18,7 +20,8 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 
-__all__ = ["BITS", "pi_bounds", "cos_sin_bounds", "angle_bounds", "tan_half_bounds", "range_shift", "arc_position"]
+__all__ = ["BITS", "pi_bounds", "cos_sin_bounds", "angle_bounds", "tan_half_bounds", "shifted_bounds", "chart_bounds",
+           "range_shift", "arc_position"]
 
 BITS = 200   # absolute accuracy of every bound (before the width of a reduced argument is added)
 _EPS = Fraction(1, 2 ** BITS)
@@ -71,14 +74,15 @@ def _series(x: Fraction, start: int) -> tuple[Fraction, Fraction]:
 
 
 def angle_bounds(theta: Fraction, unit: str = "rad") -> tuple[Fraction, Fraction]:
-    """Bounds of θ in radians: θ itself (rad), or θ·π/180 (deg)."""
+    """Bounds of θ in radians: θ itself (rad), θ·π/180 (deg), or θ·π (pi)."""
     theta = Fraction(theta)
     if unit == "rad":
         return theta, theta
-    if unit != "deg":
+    if unit not in ("deg", "pi"):
         raise ValueError(f"unknown angle unit {unit!r}")
     lo, hi = pi_bounds()
-    ends = (theta * lo / 180, theta * hi / 180)
+    k = theta / 180 if unit == "deg" else theta
+    ends = (k * lo, k * hi)
     return min(ends), max(ends)
 
 
@@ -109,10 +113,26 @@ def cos_sin_bounds(lo: Fraction, hi: Fraction | None = None) -> tuple[tuple, tup
 
 def tan_half_bounds(theta: Fraction, unit: str = "rad", shift: int = 0) -> tuple[Fraction, Fraction] | None:
     """Bounds of tan(θ'/2), θ' = θ - 2π·shift (radians), when θ' is certainly in (-π, π); else None."""
+    return chart_bounds(theta, unit, 2 * shift)
+
+
+def shifted_bounds(theta: Fraction, unit: str, half_turns: int) -> tuple[Fraction, Fraction]:
+    """Bounds of θ - mπ in radians (m = ``half_turns``); exact in units of π for "pi" and "deg"."""
+    if unit in ("pi", "deg") and half_turns:
+        q = Fraction(theta) / (180 if unit == "deg" else 1)
+        return angle_bounds(q - half_turns, "pi")
     lo, hi = angle_bounds(theta, unit)
-    if shift:
+    if half_turns:
         p_lo, p_hi = pi_bounds()
-        lo, hi = lo - 2 * shift * (p_hi if shift > 0 else p_lo), hi - 2 * shift * (p_lo if shift > 0 else p_hi)
+        m = half_turns
+        lo, hi = lo - m * (p_hi if m > 0 else p_lo), hi - m * (p_lo if m > 0 else p_hi)
+    return lo, hi
+
+
+def chart_bounds(theta: Fraction, unit: str = "rad", half_turns: int = 0) -> tuple[Fraction, Fraction] | None:
+    """Bounds of the chart parameter tan((θ - mπ)/2) of θ (m = ``half_turns``), when θ - mπ is certainly in
+    (-π, π); else None. m even: τ = tan(θ/2) (2π-periodic); m odd: σ = tan((θ - π)/2) = -cot(θ/2)."""
+    lo, hi = shifted_bounds(theta, unit, half_turns)
     p_lo, _ = pi_bounds()
     if not (-p_lo < lo and hi < p_lo):
         return None

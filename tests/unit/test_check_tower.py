@@ -1,6 +1,6 @@
 """The checker's tower-norm kind (certificates/check/tower.py, check/tower_norm.py) on a hand-built certificate.
 
-Peaucellier–Lipkin as in DESIGN.md: O, Q fixed, the crank C about Q, A and B dyads from [O, C] (B's
+Peaucellier–Lipkin as in docs/formats.md: O, Q fixed, the crank C about Q, A and B dyads from [O, C] (B's
 radical reuses A's, opposite sign), P a dyad from [A, B]; the tracer P lies on x = 27/8. The branch part
 comes from kinecert.verify (the producer); the tower part is written here by hand.
 """

@@ -10,7 +10,7 @@ Guarantees (all exact):
 * ``mul``, ``add``, ``sub`` are the ring operations of T_k: the normal form of a product is the
   product of the represented functions for ANY values of the w's satisfying w_j² = R_j.
 * ``norm(e)`` = N(e), N(a + b w_k) = a² − b² R_k applied for k, k−1, ..., 1 (Luo & Dai do not use
-  it; it is the classical norm of a tower, DESIGN.md "A proof pattern known to be sound"). For every
+  it; it is the classical norm of a tower). For every
   assignment of roots, N(e) is the product of the 2^k conjugates of e (each level pairs the two
   roots ±r of its radicand), so N(e) = 0 whenever one conjugate vanishes.
 * ``norm(e, down_to=j)`` is the relative norm over levels j+1..k: for every assignment of w_1..w_j,

@@ -8,7 +8,7 @@ over leaf x P:
 * ``in``: every g_j <= 0 on it (the whole leaf lies in S);
 * ``maybe``: neither (undecided).
 
-Two certificates can come out, and only these (DESIGN.md, known pitfalls: an outer paving can show
+Two certificates can come out, and only these (a known pitfall: an outer paving can show
 separation, never merging):
 
 * **separation** (outer paving): S lies in the union of the non-``out`` leaves. If no chain of

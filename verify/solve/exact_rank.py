@@ -49,7 +49,7 @@ class RankResult:
 
 
 def as_matrix(rows: Sequence[Sequence], field: str = "matrix") -> tuple[tuple[fmpq, ...], ...]:
-    """Exact rows (int, Fraction, fmpq, fmpz or number strings of DESIGN.md's grammar)."""
+    """Exact rows (int, Fraction, fmpq, fmpz or number strings of the grammar of docs/formats.md)."""
     out = tuple(tuple(exact_rational(v, f"{field}[{i}][{j}]") for j, v in enumerate(row)) for i, row in enumerate(rows))
     if not out or not out[0]:
         raise InputError("a matrix needs at least one row and one column", field=field)
