@@ -4,6 +4,7 @@ package list would be absent here while the editable install still finds it."""
 
 from __future__ import annotations
 
+import shutil
 import subprocess
 import sys
 import zipfile
@@ -23,7 +24,11 @@ def _source_modules() -> set[str]:
 
 
 def test_the_wheel_installs_and_every_module_imports_from_it(tmp_path):
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(tmp_path / "dist"), str(REPO)],
+    source = tmp_path / "source"   # a copy: building writes build/ and *.egg-info into the source tree
+    ignore = shutil.ignore_patterns(".venv", ".git", "build", "*.egg-info", "__pycache__", ".hypothesis",
+                                    ".pytest_cache", "kinecert-out", "catalog", "golden", "results")
+    shutil.copytree(REPO, source, ignore=ignore)
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(tmp_path / "dist"), str(source)],
                    check=True, capture_output=True)
     (wheel,) = (tmp_path / "dist").glob("kinecert-*.whl")
     with zipfile.ZipFile(wheel) as archive:
