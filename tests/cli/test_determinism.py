@@ -12,6 +12,7 @@ designs (a paving, a branch); the slow one every setting on five (with deviation
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import subprocess
@@ -19,6 +20,8 @@ import sys
 from pathlib import Path
 
 import pytest
+
+from kinecert.certificates.canonical import canonical_bytes, seal
 
 ROOT = Path(__file__).resolve().parents[2]
 CATALOG = ROOT / "certificates" / "catalog"
@@ -76,9 +79,25 @@ def _same(reference: dict[str, bytes], other: dict[str, bytes], what: str) -> No
     assert not differing, f"certificates differ under {what}: {differing}"
 
 
-def _matches_catalog(found: dict[str, bytes]) -> None:
+def _as_in_catalog(data: bytes, out: Path) -> bytes:
+    """The bytes ``make certificates`` writes for this certificate in certificates/catalog/: the design
+    file is named relative to the certificate's folder (provenance only, which the checker does not
+    verify), so it is renamed relative to the catalog and the document resealed."""
+    doc = json.loads(data.decode("utf-8"))
+    prov = dict(doc["provenance"])
+
+    def moved(path: str) -> str:
+        return Path(os.path.relpath((out / path).resolve(), CATALOG.resolve())).as_posix()
+
+    prov["inputs"] = {moved(path): digest for path, digest in prov["inputs"].items()}
+    if isinstance(prov.get("source"), dict):
+        prov["source"] = dict(prov["source"], file=moved(prov["source"]["file"]))
+    return canonical_bytes(seal(dict(doc, provenance=prov)))
+
+
+def _matches_catalog(found: dict[str, bytes], out: Path) -> None:
     stale = [name for name, data in found.items() if not (CATALOG / name).exists()
-             or (CATALOG / name).read_bytes() != data]
+             or (CATALOG / name).read_bytes() != _as_in_catalog(data, out)]
     assert not stale, f"certificates/catalog is stale for {stale}: run `make certificates`"
 
 
@@ -93,7 +112,7 @@ def test_certificates_do_not_depend_on_blas_kernel_threads_or_simd(tmp_path):
     reference = _decide(FAST, tmp_path / "default", {"PYTHONHASHSEED": "0"})
     varied = _decide(FAST, tmp_path / "varied", dict(OLD_CORE, **_simd_off()))
     _same(reference, varied, f"{OLD_CORE} and numpy's SIMD off")
-    _matches_catalog(reference)
+    _matches_catalog(reference, tmp_path / "default")
 
 
 @pytest.mark.slow
@@ -107,4 +126,4 @@ def test_certificates_under_every_setting(tmp_path):
     reference = _decide(ALL, tmp_path / "default", {})
     for k, (what, extra) in enumerate(settings.items()):
         _same(reference, _decide(ALL, tmp_path / f"v{k}", extra), what)
-    _matches_catalog(reference)
+    _matches_catalog(reference, tmp_path / "default")
