@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import os
+import platform
 import re
 import subprocess
 import sys
@@ -107,7 +108,8 @@ OLD_CORE = {"OPENBLAS_CORETYPE": "Nehalem", "OPENBLAS_NUM_THREADS": "1", "OMP_NU
 
 def test_certificates_do_not_depend_on_blas_kernel_threads_or_simd(tmp_path):
     default_core = _openblas_core({})
-    if default_core is not None and default_core != "Nehalem":
+    if default_core is not None and default_core != "Nehalem" and platform.machine() in ("x86_64", "AMD64"):
+        # an x86-64 OpenBLAS built for several cores (numpy's wheels) honours the setting
         assert _openblas_core(OLD_CORE) == "Nehalem", "OPENBLAS_CORETYPE did not change the kernel"
     reference = _decide(FAST, tmp_path / "default", {"PYTHONHASHSEED": "0"})
     varied = _decide(FAST, tmp_path / "varied", dict(OLD_CORE, **_simd_off()))
