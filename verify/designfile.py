@@ -17,7 +17,8 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping
 
-from .arith.numbers import Surd, parse_number, parse_rational, toml_float
+from .arith.numbers import Angle, PiMultiple, Surd, angle_text, compare_angles, parse_angle, parse_number, \
+    parse_rational, toml_float
 from .arith.precision import DEFAULT_PREC, MAX_PREC
 from .errors import DesignError, InputError
 from .verdicts import Verdict
@@ -244,6 +245,23 @@ def increasing_interval(value: Any, where: str) -> tuple[Fraction, Fraction]:
     lo, hi = number_pair(value, where, rational=True)
     if not lo < hi:
         raise DesignError(f"expected an increasing interval [lo, hi], got [{lo}, {hi}]", field=where)
+    return lo, hi
+
+
+FULL_TURN = "full"
+
+
+def angle_interval(value: Any, where: str, unit: str = "rad") -> tuple[Angle, Angle]:
+    """An increasing interval of angles [lo, hi], exact (verify/arith/numbers.py ``parse_angle``: rationals in
+    ``unit``, or multiples of π in radians), or ``"full"``: the whole turn [0, 2π] ([0, 360] in degrees)."""
+    if value == FULL_TURN:
+        return (Fraction(0), PiMultiple(2)) if unit == "rad" else (Fraction(0), Fraction(360))
+    if not isinstance(value, list) or len(value) != 2:
+        raise DesignError(f"expected a pair [lo, hi] of angles or \"{FULL_TURN}\", got {_show(value)}", field=where)
+    lo, hi = (parse_angle(v, f"{where}[{k}]", unit) for k, v in enumerate(value))
+    if compare_angles(lo, hi, unit) >= 0:
+        raise DesignError(f"expected an increasing interval [lo, hi], got [{angle_text(lo)}, {angle_text(hi)}]",
+                          field=where)
     return lo, hi
 
 

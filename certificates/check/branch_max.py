@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+from contextlib import contextmanager
 from fractions import Fraction
 
 from kinecert.certificates import canonical
 
-from .primitives import _add, _box_inside, _derivative, _excludes_zero, _magnitude
+from .primitives import _System, _add, _box_inside, _derivative, _excludes_zero, _magnitude
 from .reading import _Invalid, _int, _list, _object, _show
 from .sentences import _approx, _bound_text, _line_text
 
@@ -16,6 +17,9 @@ class BranchMaxKind:
 
     def _kind_branch_max(self, data) -> None:
         data = _object(data, "data", ("prec", "branch", "range", "tracer", "line", "bound", "pieces", "witnesses"))
+        if isinstance(data["branch"], dict) and "segments" in data["branch"]:
+            self._kind_branch_max_chain(data)
+            return
         t_name, _, pieces = self._branch(data["branch"], "data.branch")
         arith = self._start(data)
         r0, r1 = self.read.point(data["range"], "data.range", 2)
@@ -192,3 +196,183 @@ class BranchMaxKind:
         dn = d[n] + sum((d[j] * v[j] for j in range(n)), ar.zero)
         dw = d[2 * n + 1] + sum((d[n + 1 + j] * v[j] for j in range(n)), ar.zero)
         return qc + (dn - q * dw) / den * (ar.span(*t) - ar.num(tc))
+
+    # ------------------------------------------------------------------ a chain of chart segments
+    @contextmanager
+    def _system_of(self, system):
+        saved = self.system
+        self.system = system
+        try:
+            yield
+        finally:
+            self.system = saved
+
+    def _chain_position(self, value, path: str, segments) -> tuple:
+        s, t = _list(value, path, 2)
+        s = _int(s, f"{path}[0]", 0, len(segments) - 1)
+        t = self.read.rational(t, f"{path}[1]")
+        if not segments[s].t0 <= t <= segments[s].t1:
+            raise _Invalid(f"{path}[1]", f"{_show(t)} is not in the range of data.branch.segments[{s}]")
+        return s, t
+
+    def _kind_branch_max_chain(self, data) -> None:
+        """Kind branch-max over a chain of chart segments (check/branches.py): positions are (segment, t);
+        leaves and witnesses name their segment, and each segment's chart has its own system and tracer
+        (the τ chart's is data.tracer, checked against the design; the σ chart's is the checker's rebuild)."""
+        segments = self._chain(data["branch"], "data.branch")
+        arith = self._start(data)
+        n = self.n
+        X, Y, W = (self.read.polynomial(v, f"data.tracer[{i}]", self.names)
+                   for i, v in enumerate(_list(data["tracer"], "data.tracer", 3)))
+        setting = self._straight_line_setting(None, (X, Y, W), segments)
+        first = self._chain_position(_list(data["range"], "data.range", 2)[0], "data.range[0]", segments)
+        last = self._chain_position(data["range"][1], "data.range[1]", segments)
+        if not first < last:
+            raise _Invalid("data.range", "expected a first position before the last one")
+        charts: dict = {}
+
+        def chart(seg) -> dict:
+            if seg.param not in charts:
+                if seg.param == "tau":
+                    charts["tau"] = {"system": self.system, "tracer": (X, Y, W), "equations": self.equations}
+                else:
+                    sm = self.sigma_model
+                    Xs, Ys, k = sm.points[setting["tracer"]]
+                    charts["sigma"] = {"system": _System(seg.equations, n, arith, 1), "equations": seg.equations,
+                                       "tracer": (Xs, Ys, sm.polys.power(sm.w, k))}
+            return charts[seg.param]
+
+        def at(xs, t):
+            return xs + [t]
+
+        witnesses, positions = [], []
+        for j, w in enumerate(self.read.count(data["witnesses"], "data.witnesses", "witnesses")):
+            path = f"data.witnesses[{j}]"
+            w = _object(w, path, ("segment", "t", "piece", "box", "point", "preconditioner"))
+            seg = segments[_int(w["segment"], f"{path}.segment", 0, len(segments) - 1)]
+            k = _int(w["piece"], f"{path}.piece", 0, len(seg.pieces) - 1)
+            t = self.read.rational(w["t"], f"{path}.t")
+            box = self.read.box(w["box"], f"{path}.box", n)
+            if not first <= (seg.index, t) <= last:
+                self.fail(f"{path}.t", f"{_show(t)} (segment {seg.index}) is not in data.range")
+            with self._system_of(chart(seg)["system"]):
+                self._on_branch(path, seg.pieces[k], (t, t), box, w["point"], w["preconditioner"], at)
+            witnesses.append((at(arith.intervals(box), arith.num(t)), path, seg))
+            positions.append((seg.index, t))
+        count = f"a chain of {len(segments)} chart segment{'s' if len(segments) != 1 else ''}"
+        if data["line"] is None:   # three configurations whose tracer points are not collinear
+            if data["bound"] is not None or _list(data["pieces"], "data.pieces"):
+                raise _Invalid("data", "without a line, bound is null and pieces is empty")
+            if len(witnesses) != 3:
+                raise _Invalid("data.witnesses", f"without a line, expected 3 witnesses, got {len(witnesses)}")
+            rows = []
+            for vals, path, seg in witnesses:   # each row a homogeneous point (X, Y, W) of its chart
+                rows.append([arith.enclose(arith.compile(p), vals, {}) for p in chart(seg)["tracer"]])
+                if not _excludes_zero(rows[-1][2]):
+                    self.fail(path, f"the tracer's W does not exclude 0: {arith.fmt(rows[-1][2])}")
+            (a, b, c), (d, e, f), (g, h, i) = rows
+            det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+            if not _excludes_zero(det):
+                self.fail("data.witnesses", f"the tracer determinant does not exclude 0: {arith.fmt(det)}")
+            inside = self._positions_inside(segments, setting, positions)
+            claim = dict(setting["claim"], line=None, tolerance=None)
+            self.conclude(claim, {"REFUTED"} if inside else set(),
+                          f"the tracer {setting['tracer']} of the linkage {setting['name']} is on no straight line "
+                          f"over θ in {setting['range_text']}: three certified positions in that range, on the "
+                          f"branch {setting['through']} ({count}), are not collinear (the claim is REFUTED)")
+            return
+        a, b, c = self.read.point(data["line"], "data.line", 3)
+        if a == 0 and b == 0:
+            raise _Invalid("data.line", "a and b cannot both be 0")
+        n2 = a * a + b * b
+        lo, hi = _list(data["bound"], "data.bound", 2)
+        lo = self.read.rational(lo, "data.bound[0]")
+        hi = None if hi is None else self.read.rational(hi, "data.bound[1]")
+        if lo < 0 or (hi is not None and hi < lo):
+            raise _Invalid("data.bound", f"needs 0 <= lo <= hi, got [{_show(lo)}, {_show(hi)}]")
+
+        def forms(ch) -> dict:   # the distance's numerator N and W of the chart, compiled
+            if "N" not in ch:
+                TX, TY, TW = ch["tracer"]
+                ch["N"] = _add(_add({e: a * v for e, v in TX.items()}, {e: b * v for e, v in TY.items()}),
+                               {e: c * v for e, v in TW.items()})
+                ch["q_terms"] = [arith.compile(ch["N"]), arith.compile(TW)]
+            return ch
+
+        def quotient(ch, vals):
+            num, den = (arith.enclose(p, vals, {}) for p in forms(ch)["q_terms"])
+            return None if not _excludes_zero(den) else num / den, num, den
+
+        if lo > 0:
+            best = max((_magnitude(q)[0] for q, _, _ in (quotient(chart(seg), v) for v, _, seg in witnesses)
+                        if q is not None), default=Fraction(0))
+            if best * best < lo * lo * n2:
+                self.fail("data.bound[0]", f"no witness shows a distance >= {_show(lo)}")
+        leaves = self.read.count(data["pieces"], "data.pieces", "pieces")
+        if hi is None and leaves:
+            raise _Invalid("data.pieces", "without an upper bound, pieces is empty")
+        if hi is not None:
+            ti = n
+            position = first
+            for j, leaf in enumerate(leaves):
+                path = f"data.pieces[{j}]"
+                leaf = _object(leaf, path, ("segment", "piece", "t", "box", "point", "preconditioner", "centre"))
+                seg = segments[_int(leaf["segment"], f"{path}.segment", 0, len(segments) - 1)]
+                k = _int(leaf["piece"], f"{path}.piece", 0, len(seg.pieces) - 1)
+                ta, tb = self.read.point(leaf["t"], f"{path}.t", 2)
+                s_prev, t_prev = position
+                if seg.index == s_prev:
+                    follows = ta == t_prev
+                else:   # the next segment, from its start, once the previous one is covered to its end
+                    follows = seg.index == s_prev + 1 and t_prev == segments[s_prev].t1 and ta == seg.t0
+                if not follows or not ta < tb:
+                    raise _Invalid(f"{path}.t", f"expected to continue the cover from segment {s_prev} at "
+                                                f"{_show(t_prev)} (the next segment from its start once a segment "
+                                                "is covered to its end)")
+                position = (seg.index, tb)
+                ch = forms(chart(seg))
+                if "derivs" not in ch:
+                    N, TW = ch["N"], ch["tracer"][2]
+                    self.read.charge((len(self.equations) + 2 * n + 2) * (len(N) + len(TW)), "data (derivatives)")
+                    ch["derivs"] = [arith.compile(_derivative(p, v)) for p in (N, TW) for v in list(range(n)) + [ti]]
+                    ch["f_t"] = [arith.compile(_derivative(p, ti)) for p in ch["equations"]]
+                box = self.read.box(leaf["box"], f"{path}.box", n)
+                with self._system_of(ch["system"]):
+                    precond = self._on_branch(path, seg.pieces[k], (ta, tb), box, leaf["point"],
+                                              leaf["preconditioner"], at)
+                    vals = at(arith.intervals(box), arith.span(ta, tb))
+                    q, num, den = quotient(ch, vals)
+                    if q is not None and leaf["centre"] is not None:
+                        q = self._centred(path, leaf["centre"], box, (ta, tb), precond, vals, q, den, ch["q_terms"],
+                                          ch["derivs"], ch["f_t"], at)
+                if q is None or _magnitude(q)[1] is None or _magnitude(q)[1] ** 2 > hi * hi * n2:
+                    self.fail(path, f"the distance on this piece is not shown <= {_show(hi)}: q = "
+                                    f"{'undefined' if q is None else arith.fmt(q)}")
+            if position != last:
+                self.fail("data.pieces", f"cover data.range only up to segment {position[0]} at {_show(position[1])}")
+        line_text = _line_text(a, b, c)
+        bounds = f"the maximum distance of the tracer to {line_text} is >= {_bound_text(lo, False)}" + \
+            ("" if hi is None else f" and <= {_bound_text(hi, True)}")
+        claim, tol = setting["claim"], setting["tolerance"]
+        tol = Fraction(0) if tol is None else tol
+        given_line = [canonical.rational_text(v) for v in (a, b, c)]
+        if claim["line"] is not None and claim["line"] != given_line:
+            claim = dict(claim, line=given_line)   # the line the data bound the distance to
+        verdicts, name, tracer = set(), setting["name"], setting["tracer"]
+        covered = self._covers(segments, first, last, setting)
+        if hi is not None and hi <= tol and covered and (claim["line"] is not None or setting["tolerance"] is not None):
+            verdicts.add("PROVED")
+            sentence = (f"the tracer {tracer} of the linkage {name} stays within {_show(tol)} of {line_text} for every "
+                        f"θ in {setting['range_text']} along the branch {setting['through']} ({count}; certified "
+                        f"maximum distance <= {_bound_text(hi, True)}; >= {_bound_text(lo, False)} at a certified "
+                        "configuration): the claim is PROVED")
+        elif lo > tol and claim["line"] is not None and self._positions_inside(segments, setting, positions):
+            verdicts.add("REFUTED")
+            sentence = (f"the tracer {tracer} of the linkage {name} is farther than {_show(tol)} from {line_text} at a "
+                        f"certified configuration with θ in {setting['range_text']} on the branch {setting['through']} "
+                        f"({count}; distance >= {_bound_text(lo, False)}): the claim is REFUTED")
+        else:
+            sentence = (f"over data.range along the branch {setting['through']} ({count}), {bounds}; no verdict on the "
+                        "claim follows (bounds straddle the tolerance, the range is not covered, or a witness lies "
+                        "outside the claim's θ range)")
+        self.conclude(claim, verdicts, sentence)

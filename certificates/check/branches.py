@@ -1,10 +1,42 @@
-"""Kind branch: one continuous branch of roots over a parameter range."""
+"""Kind branch: one continuous branch of roots over a parameter range; and the chain of chart segments of a
+linkage's branch over a crank range that reaches θ = π (mod 2π) or makes a full turn.
+
+A chain (``data.branch = {"segments": [...]}``, linkage designs only) is a list of segments, each a branch
+(the rules of kind branch) in one chart of the crank angle: segment s has ``half_turns`` m_s and its
+parameter p covers θ = m_s·π + 2·atan(p) — the chart τ = tan(θ/2) when m_s is even (the certificate's
+``problem``), σ = tan((θ - π)/2) = -cot(θ/2) when m_s is odd (the segment's own ``problem``, which must be the
+checker's rebuild of the design in that chart: the crank point pivot + r((σ² - 1), -2σ)/(1 + σ²)). Both charts
+have the same unknowns (the joint coordinates and radicals): only the crank point's parametrisation
+differs, so at one crank angle both systems have the same real roots (their equations are the same
+constraints times powers of 1 + p² > 0). Consecutive segments meet at one angle: segment s ends at p_e > 0,
+segment s + 1 has m_s + 1 half-turns and starts at -1/p_e, the same θ (2 atan(p_e) = π + 2 atan(-1/p_e)).
+The junction is certified like a junction of kind branch: the Krawczyk image of segment s's last piece at
+p_e lies in segment s + 1's first box (so the root there, the same configuration, is that box's only root);
+or, with ``junction`` {box, point, preconditioner}, a box Z passing the Krawczyk test in segment s + 1's
+chart at its start lies inside both boxes (its one root is then the only root of each). The chain is
+thus one continuous branch of configurations over the angles it covers, increasing in θ.
+"""
 
 from __future__ import annotations
 
-from .primitives import _box_inside, _inside
-from .reading import _Invalid, _object, _show, _str
+from contextlib import contextmanager
+
+from .primitives import _box_inside, _inside, _lower, _upper
+from .reading import _Invalid, _int, _list, _object, _show, _str
 from .sentences import _approx
+
+MAX_SEGMENTS = 64           # chart segments in one chain (a full turn needs at most 4)
+MAX_HALF_TURNS = 10 ** 9    # |half_turns| of a segment
+CHART_OF_PARITY = ("tau", "sigma")
+
+
+class Segment:
+    """One checked chart segment: ``half_turns`` m (θ = mπ + 2 atan p), its parameter name, equations
+    (parsed over ``names``), pieces [((ta, tb), box, point, preconditioner), ...] and range (t0, t1)."""
+
+    def __init__(self, index, half_turns, param, equations, names, pieces, t0, t1):
+        self.index, self.half_turns, self.param = index, half_turns, param
+        self.equations, self.names, self.pieces, self.t0, self.t1 = equations, names, pieces, t0, t1
 
 
 class BranchKind:
@@ -91,3 +123,110 @@ class BranchKind:
         precond = self.read.matrix(precond, f"{path}.preconditioner", self.n)
         self._krawczyk_strict(path, box, point, precond, at([], self.arith.span(*t)))
         return precond
+
+    # ------------------------------------------------------------------ chains of chart segments
+    @contextmanager
+    def _chart(self, equations, param, names):
+        """Check with another chart's system (same unknowns, parameter ``param``); restores the previous one."""
+        state = self.__dict__
+        saved = (self.equations, self.parameters, self.names, state.get("system"), state.get("arith"),
+                 state.get("branch_range"))
+        self.equations, self.parameters, self.names = equations, [param], names
+        try:
+            yield
+        finally:
+            (self.equations, self.parameters, self.names, self.system, self.arith, self.branch_range) = saved
+
+    def _sigma_problem(self, problem, path: str) -> list:
+        """The σ chart's equations of ``problem``, required to be the checker's own rebuild of the design in
+        that chart (check/models.py, chart "sigma"), as for the certificate's problem and the τ chart."""
+        from . import models
+
+        problem = _object(problem, path, ("variables", "parameters", "equations"))
+        if problem["variables"] != self.variables:
+            raise _Invalid(f"{path}.variables", "a chart's unknowns are those of problem.variables")
+        if problem["parameters"] != ["sigma"]:
+            raise _Invalid(f"{path}.parameters", "the σ chart's system has the one parameter sigma")
+        names = self.variables + ["sigma"]
+        texts = _list(problem["equations"], f"{path}.equations")
+        if len(texts) != len(self.equations):
+            raise _Invalid(f"{path}.equations", f"expected {len(self.equations)} equations, as problem.equations")
+        equations = [self.read.polynomial(t, f"{path}.equations[{i}]", names) for i, t in enumerate(texts)]
+        number = lambda text, where: self.read.polynomial(text, where, names)  # noqa: E731
+        try:
+            model = models.linkage_model(self.doc["design"], names, self.variables, ["sigma"], number,
+                                         self.read.charge, chart="sigma")
+        except models.ModelError as exc:
+            raise _Invalid(exc.path, exc.message) from None
+        message = models.same_system(model.polys, equations, model.equations, model.radicals)
+        if message:
+            self.fail(f"{path}.equations", message.replace("problem.equations", "the σ chart's equations")
+                      .replace("design's model", "design's model in the σ chart"))
+        self.sigma_model = model
+        return equations
+
+    def _chain(self, data, path: str) -> list:
+        """Check a chain of chart segments (module docstring) found at ``path``; returns its Segments
+        (proven only if no check failed)."""
+        data = _object(data, path, ("segments",))
+        model = self.model
+        if model is None or model.format != "kinecert.linkage/1":
+            raise _Invalid(path, "a chain of chart segments is the branch of a linkage design (kinecert.linkage/1)")
+        if self.parameters != ["tau"]:
+            raise _Invalid("problem.parameters", "a chain's problem is the τ chart's: the one parameter tau")
+        raw = _list(data["segments"], f"{path}.segments")
+        if not 1 <= len(raw) <= MAX_SEGMENTS:
+            raise _Invalid(f"{path}.segments", f"expected 1 to {MAX_SEGMENTS} segments, got {len(raw)}")
+        sigma = None            # (the σ problem object, its equations)
+        segments, end = [], None   # end: (half_turns, t1, last box, K image at t1 as exact bounds) of the previous
+        for s, seg in enumerate(raw):
+            where = f"{path}.segments[{s}]"
+            seg = _object(seg, where, ("half_turns", "problem", "branch"), ("junction",) if s else ())
+            m = _int(seg["half_turns"], f"{where}.half_turns", -MAX_HALF_TURNS, MAX_HALF_TURNS)
+            param = CHART_OF_PARITY[m % 2]
+            if param == "tau":
+                if seg["problem"] != self.doc["problem"]:
+                    raise _Invalid(f"{where}.problem", "a τ segment's problem is the certificate's problem")
+                equations = self.equations
+            elif sigma is None:
+                sigma = (seg["problem"], self._sigma_problem(seg["problem"], f"{where}.problem"))
+                equations = sigma[1]
+            elif seg["problem"] != sigma[0]:
+                raise _Invalid(f"{where}.problem", "every σ segment has the same problem")
+            else:
+                equations = sigma[1]
+            with self._chart(equations, param, self.variables + [param]):
+                _, params, pieces = self._branch(seg["branch"], f"{where}.branch")
+                t0, t1 = self.branch_range
+                if end is not None:
+                    self._junction(where, seg.get("junction"), end, m, t0, pieces[0][1], params)
+                (_, tb), box, point, precond = pieces[-1]
+                K = self.arith.krawczyk(self.system, box, point, precond, params(self.arith.num(tb)))
+                end = (m, t1, box, [(_lower(k), _upper(k)) for k in K])
+            segments.append(Segment(s, m, param, equations, self.variables + [param], pieces, t0, t1))
+        return segments
+
+    def _junction(self, where, junction, end, m, t0, first_box, params) -> None:
+        """The junction of the previous segment (``end``) with this one (half-turns m, start t0, first box)."""
+        pm, pt, last_box, K_end = end
+        if m != pm + 1:
+            raise _Invalid(f"{where}.half_turns", f"expected {pm + 1}: a segment follows the previous one half a "
+                                                  "turn later")
+        if not pt > 0 or t0 != -1 / pt:
+            raise _Invalid(f"{where}.branch.range", f"the previous segment ends at {_show(pt)}: this one must start at "
+                                                    "-1/that (> 0 there), the same crank angle")
+        if junction is None:   # the previous segment's Krawczyk image at its end, inside this segment's first box
+            for i, ((a, b), (lo, hi)) in enumerate(zip(K_end, first_box)):
+                if a is None or b is None or not (lo <= a and b <= hi):
+                    self.fail(f"{where}.branch.pieces[0].box",
+                              f"the Krawczyk image of the previous segment's last piece at its end is not inside "
+                              f"this box ({self._name(i)})")
+            return
+        junction = _object(junction, f"{where}.junction", ("box", "point", "preconditioner"))
+        box = self.read.box(junction["box"], f"{where}.junction.box", self.n)
+        point = self.read.point(junction["point"], f"{where}.junction.point", self.n)
+        precond = self.read.matrix(junction["preconditioner"], f"{where}.junction.preconditioner", self.n)
+        if not (_box_inside(box, first_box) and _box_inside(box, last_box)):
+            self.fail(f"{where}.junction.box", "not inside both this segment's first box and the previous "
+                                               "segment's last box")
+        self._krawczyk_strict(f"{where}.junction", box, point, precond, params(self.arith.num(t0)))

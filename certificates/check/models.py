@@ -11,8 +11,9 @@ solutions, so what the certificate proves of its system holds for the design.
 Models (written independently of verify/, from the formats' specification):
 
 * linkage (``kinecert.linkage/1``): unknowns x_J, y_J for every free joint other than the crank
-  point; the crank point K(τ) = pivot + r ((1 - τ²), 2τ)/(1 + τ²) (τ = tan(θ/2)); points carried as
-  (X, Y, k) meaning (X, Y)/(1 + τ²)^k; attached E = U + u (V - U) + v rot90(V - U); one equation
+  point; the crank point K(τ) = pivot + r ((1 - τ²), 2τ)/(1 + τ²) (τ = tan(θ/2)); in the chart σ = tan((θ - π)/2)
+  = -cot(θ/2) (``chart="sigma"``, the crank rotated by π) K(σ) = pivot + r ((σ² - 1), -2σ)/(1 + σ²); points carried as
+  (X, Y, k) meaning (X, Y)/(1 + τ²)^k (or (1 + σ²)^k); attached E = U + u (V - U) + v rot90(V - U); one equation
   |P - Q|² (1 + τ²)^(2k) - L² (1 + τ²)^(2k) per bar (given by its squared length L²) not between two
   ground points and not the crank bar; a x + b y + c (1 + τ²)^k per slide; E - K (two equations) for an attached crank point.
   Bars between ground points must hold exactly; the crank bar's length must be the driver's.
@@ -188,15 +189,23 @@ class LinkageModel:
         self.__dict__.update(kw)
 
 
-def linkage_model(design: dict, names: list, variables: list, parameters: list, number, charge) -> LinkageModel:
-    """Rebuild a ``kinecert.linkage/1`` model (see the module docstring); ModelError if malformed."""
+CHARTS = {"tau": 1, "sigma": -1}   # the chart's parameter name -> the sign of the crank radius
+
+
+def linkage_model(design: dict, names: list, variables: list, parameters: list, number, charge,
+                  chart: str = "tau") -> LinkageModel:
+    """Rebuild a ``kinecert.linkage/1`` model (see the module docstring) in the chart ``chart`` ("tau", or
+    "sigma": the same linkage with its crank angle measured from the opposite direction, θ - π); ModelError
+    if malformed."""
     d = _obj(design, "design", ("format", "name", "radicals", "fixed", "free", "bars", "attached", "slides",
                                 "driver"))
-    if parameters != ["tau"]:
-        raise ModelError("problem.parameters", "a linkage's system has the one parameter tau")
+    if chart not in CHARTS:
+        raise ValueError(f"unknown chart {chart!r}")
+    if parameters != [chart]:
+        raise ModelError("problem.parameters", f"a linkage's system has the one parameter {chart}")
     P = Polys(len(names), charge)
     rd = _Reader(d, names, variables, number, P)
-    tau = P.var(names.index("tau"))
+    tau = P.var(names.index(chart))
     w = P.add(P.const(1), P.mul(tau, tau))
     points: dict = {}
     ground: set = set()
@@ -216,6 +225,7 @@ def linkage_model(design: dict, names: list, variables: list, parameters: list, 
     if pivot not in fixed:
         raise ModelError("design.driver.pivot", f"{pivot!r} is not a fixed joint")
     r = rd.number(drv["length"], "design.driver.length")
+    radius = P.scale(r, CHARTS[chart])   # σ chart: K = pivot - r((1 - σ²), 2σ)/(1 + σ²)
     unit = drv["unit"]
     if unit not in ("rad", "deg"):
         raise ModelError("design.driver.unit", "expected 'rad' or 'deg'")
@@ -228,8 +238,8 @@ def linkage_model(design: dict, names: list, variables: list, parameters: list, 
     for j in unknowns:
         points[j] = (P.var(names.index(f"x_{j}")), P.var(names.index(f"y_{j}")), 0)
     px, py, _ = points[pivot]
-    crank = (P.add(P.mul(px, w), P.mul(r, P.sub(P.const(1), P.mul(tau, tau)))),
-             P.add(P.mul(py, w), P.mul(r, P.scale(tau, 2))), 1)
+    crank = (P.add(P.mul(px, w), P.mul(radius, P.sub(P.const(1), P.mul(tau, tau)))),
+             P.add(P.mul(py, w), P.mul(radius, P.scale(tau, 2))), 1)
     if point in free:
         points[point] = crank
     elif point in fixed:
@@ -314,7 +324,7 @@ def linkage_model(design: dict, names: list, variables: list, parameters: list, 
     equations += rd.radical_equations()
     return LinkageModel(equations=equations, points=points, radicals=rd.radicals, unknowns=unknowns,
                         pivot=pivot, point=point, range=drange, unit=unit, name=d["name"], polys=P,
-                        w=w)
+                        w=w, chart=chart)
 
 
 # ---------------------------------------------------------------- robots

@@ -77,9 +77,27 @@ class TowerNormKind:
         return steps, len(radicals)
 
     def _kind_tower_norm(self, data) -> None:
+        """With a chain of chart segments (check/branches.py) the construction and the pin are in one segment's
+        chart (``data.pin.segment``; the σ chart's tracer is the checker's rebuild of the design's point) and the
+        conclusion holds along the whole chain: the chain is one connected branch of regular configurations
+        (every piece passes the Krawczyk test, so the Jacobian in the unknowns is invertible there; junctions
+        join the same configuration), which is a real-analytic curve parametrised by the crank angle θ (in each
+        chart the parameter is an analytic, increasing function of θ, and at a junction both charts' branches
+        are the one analytic solution of the constraints through a regular point, by the implicit function
+        theorem). The tracer's distance to the line is an analytic function of θ along it that vanishes near
+        the pin (the tower argument), hence everywhere on the chain (identity theorem)."""
         data = _object(data, "data", ("prec", "branch", "steps", "assign", "tracer", "line", "pin"))
-        t_name, _, pieces = self._branch(data["branch"], "data.branch")
-        if self.parameters != [t_name]:
+        segments = None
+        if isinstance(data["branch"], dict) and "segments" in data["branch"]:
+            segments = self._chain(data["branch"], "data.branch")
+            pin = _object(data["pin"], "data.pin", ("segment", "t", "piece", "level", "identical"))
+            pin_segment = segments[_int(pin["segment"], "data.pin.segment", 0, len(segments) - 1)]
+            t_name, pieces, equations = pin_segment.param, pin_segment.pieces, pin_segment.equations
+        else:
+            t_name, _, pieces = self._branch(data["branch"], "data.branch")
+            pin = _object(data["pin"], "data.pin", ("t", "piece", "level", "identical"))
+            equations = self.equations
+        if self.parameters != [t_name] and segments is None:
             raise _Invalid("problem.parameters", f"tower-norm needs exactly one parameter, {t_name!r}")
         ctx = _Arith(self.read.prec(data["prec"], "data.prec")).ctx
         steps, k = self._tower_steps(data["steps"])
@@ -94,7 +112,6 @@ class TowerNormKind:
         a, b, c = self.read.point(data["line"], "data.line", 3)
         if a == 0 and b == 0:
             raise _Invalid("data.line", "a and b cannot both be 0")
-        pin = _object(data["pin"], "data.pin", ("t", "piece", "level", "identical"))
         t_pin = self.read.rational(pin["t"], "data.pin.t")
         piece = _int(pin["piece"], "data.pin.piece", 0, len(pieces) - 1)
         level = _int(pin["level"], "data.pin.level", 0, k)
@@ -106,10 +123,16 @@ class TowerNormKind:
                 raise _Invalid(f"data.pin.identical[{i}]", "expected k signs +1/-1, not all +1, the first "
                                                            "data.pin.level of them +1, not listed before")
             identical.append(e)
-        phi = _add(_add({e: a * v for e, v in X.items()}, {e: b * v for e, v in Y.items()}),
-                   {e: c * v for e, v in W.items()})
-        homs = {("eq", i): tower.compile_hom(p, assign, self.n) for i, p in enumerate(self.equations)}
-        homs.update(phi=tower.compile_hom(phi, assign, self.n), W=tower.compile_hom(W, assign, self.n))
+        setting = self._straight_line_setting(pieces, (X, Y, W), segments)
+        PX, PY, PW = X, Y, W   # the tracer in the pin's chart
+        if segments is not None and t_name == "sigma":
+            sm = self.sigma_model
+            PX, PY, k_s = sm.points[setting["tracer"]]
+            PW = sm.polys.power(sm.w, k_s)
+        phi = _add(_add({e: a * v for e, v in PX.items()}, {e: b * v for e, v in PY.items()}),
+                   {e: c * v for e, v in PW.items()})
+        homs = {("eq", i): tower.compile_hom(p, assign, self.n) for i, p in enumerate(equations)}
+        homs.update(phi=tower.compile_hom(phi, assign, self.n), W=tower.compile_hom(PW, assign, self.n))
         left = self.limits.max_total_terms - self.read.budget[0]
         try:
             proof = tower.TowerProof(tower.Construction(steps), homs, identical, max_mults=left, level=level)
@@ -132,20 +155,33 @@ class TowerNormKind:
                 self.fail(f"data.pin.identical[{key[1]}]", f"sigma_e({what}) != {what}: its coefficient {m} {at}")
         (ta, tb), box = pieces[piece][0], pieces[piece][1]
         if not ta <= t_pin <= tb:
-            self.fail("data.pin.t", f"{_show(t_pin)} is not in the t interval of data.branch.pieces[{piece}]")
+            self.fail("data.pin.t", f"{_show(t_pin)} is not in the t interval of the pin's branch piece {piece}")
         else:
             fields = {f"assign[{i}]": f"data.assign.{v}" for i, v in enumerate(self.variables)}
             fields.update(W="data.tracer[2]", identical="data.pin.identical", pin="data.pin")
             for field, message in proof.pin_failures(ctx, t_pin, assign, box):
                 where = fields.get(field) or f"data.pin.{field}"
                 self.fail(where, f"at the pin {t_name} = {_show(t_pin)}: {message}")
-        terms = self.arith.compile(W)
-        for j, ((pa, pb), pbox, _, _) in enumerate(pieces):
-            values = self.arith.intervals(pbox) + [self.arith.span(pa, pb)]
-            if not _excludes_zero(self.arith.enclose(terms, values, {})):
-                self.fail("data.tracer[2]", f"W does not exclude 0 over data.branch.pieces[{j}]")
+        if segments is None:
+            terms = self.arith.compile(W)
+            for j, ((pa, pb), pbox, _, _) in enumerate(pieces):
+                values = self.arith.intervals(pbox) + [self.arith.span(pa, pb)]
+                if not _excludes_zero(self.arith.enclose(terms, values, {})):
+                    self.fail("data.tracer[2]", f"W does not exclude 0 over data.branch.pieces[{j}]")
+        else:
+            arith = _Arith(self.read.prec(data["prec"], "data.prec"), self.read.charge_work)
+            for seg in segments:
+                if seg.param == "tau":
+                    terms = arith.compile(W)
+                else:
+                    sm = self.sigma_model
+                    terms = arith.compile(sm.polys.power(sm.w, sm.points[setting["tracer"]][2]))
+                for j, ((pa, pb), pbox, _, _) in enumerate(seg.pieces):
+                    values = arith.intervals(pbox) + [arith.span(pa, pb)]
+                    if not _excludes_zero(arith.enclose(terms, values, {})):
+                        self.fail("data.tracer[2]", f"W does not exclude 0 over data.branch.segments[{seg.index}]"
+                                                    f".branch.pieces[{j}]")
         line_text = _line_text(a, b, c)
-        setting = self._straight_line_setting(pieces, (X, Y, W))
         if setting is None:
             self.conclude({"kind": "on-line"}, {"PROVED"},
                           f"the tracer (X/W, Y/W) of data.tracer lies on {line_text} for every {t_name} in "
@@ -155,8 +191,14 @@ class TowerNormKind:
         given_line = [canonical.rational_text(v) for v in (a, b, c)]
         if claim["line"] is not None and claim["line"] != given_line:
             claim = dict(claim, line=given_line)
-        covered = pieces[0][0][0] <= setting["tau"][0][0] and pieces[-1][0][1] >= setting["tau"][1][1]
+        if segments is None:
+            covered = pieces[0][0][0] <= setting["tau"][0][0] and pieces[-1][0][1] >= setting["tau"][1][1]
+            along = ""
+        else:
+            covered = self._covers(segments, (0, segments[0].t0), (len(segments) - 1, segments[-1].t1), setting)
+            along = (f" (a chain of {len(segments)} chart segments; the construction and the pin in "
+                     f"data.branch.segments[{pin_segment.index}])")
         self.conclude(claim, {"PROVED"} if covered else set(),
                       f"the tracer {setting['tracer']} of the linkage {setting['name']} lies on {line_text} for every θ "
-                      f"in {setting['range_text']} along the branch {setting['through']}: the claim is PROVED"
+                      f"in {setting['range_text']} along the branch {setting['through']}{along}: the claim is PROVED"
                       + ("" if covered else " — except that data.branch does not cover the claim's θ range"))

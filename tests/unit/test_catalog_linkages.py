@@ -12,6 +12,7 @@ from __future__ import annotations
 import decimal
 import math
 import tomllib
+from fractions import Fraction
 from functools import lru_cache
 from pathlib import Path
 
@@ -19,7 +20,15 @@ import numpy as np
 import pytest
 
 from kinecert.verify.solve.hints import newton_float
-from kinecert.verify.linkages.model import assemble, branch, parse_linkage, point_values
+from kinecert.verify.linkages.model import (
+    assemble,
+    branch,
+    chart_of,
+    follow_chain,
+    parse_linkage,
+    point_values,
+    single_chart_shift,
+)
 
 ROOT = Path(__file__).resolve().parents[2]
 FILES = sorted((ROOT / "examples" / "linkages").glob("*.toml"))
@@ -46,10 +55,12 @@ def _sampled_distances(linkage, asm, claim, theta_hi=None):
     path = list(np.linspace(float(linkage.driver.range[0]), lo, 50)) + list(np.linspace(lo, hi, SAMPLES))
     out = []
     for k, th in enumerate(path):
-        x, ok = newton_float(asm.model.system, x, [math.tan(th / 2)])
+        m = chart_of(Fraction(th), "rad")   # τ = tan(θ/2), or σ = tan((θ - π)/2) past θ = ±π/2 (the same unknowns)
+        model, p = linkage.chart_model(m), math.tan((th - m * math.pi) / 2)
+        x, ok = newton_float(model.system, x, [p])
         assert ok, f"float continuation failed at θ = {th}"
         if k >= 50:
-            px, py = point_values(asm.model, x, math.tan(th / 2))[claim.tracer]
+            px, py = point_values(model, x, p)[claim.tracer]
             out.append(abs(a * px + b * py + c) / norm)
     return np.array(out)
 
@@ -80,6 +91,11 @@ def _branch_params():
 @pytest.mark.parametrize("path", list(_branch_params()))
 def test_branch_over_the_claim_ranges(path):
     _, linkage, _, asm = _load(path)
+    drv = linkage.driver
+    if single_chart_shift(drv.range[0], drv.range[1], drv.unit) is None:   # through θ = π: a chain of charts
+        chain = follow_chain(linkage, asm, drv.range[0], drv.range[1], seconds=120.0)
+        assert chain.complete, chain.reason
+        return
     result = branch(linkage, asm, seconds=120.0)
     if path.stem == DEAD_CENTRE:
         # the dead centre OC = 3/2: θ = 2 arccos(3/4), τ = tan(arccos(3/4)) = sqrt(7)/3

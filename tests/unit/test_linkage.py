@@ -244,7 +244,7 @@ BAD = [
     ("driver range decreasing", _set("driver", "range", ["1/2", "-1/2"]), "driver.range"),
     ("driver range empty", _set("driver", "range", [1, 1]), "driver.range"),
     ("driver range of 2π or more", _set("driver", "range", [0, "6.2831853072"]), "driver.range"),
-    ("driver range of 360 degrees", _both(_set("driver", "unit", "deg"), _set("driver", "range", [-180, 180])),
+    ("driver range over 360 degrees", _both(_set("driver", "unit", "deg"), _set("driver", "range", [-180, 181])),
      "driver.range"),
     ("driver unit unknown", _set("driver", "unit", "grad"), "driver.unit"),
     ("slide on an unknown point", _set("slides", [{"point": "Z", "line": [0, 1, 0]}]), "slides[0].point"),

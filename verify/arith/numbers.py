@@ -26,6 +26,8 @@ from typing import Any, Mapping
 
 from flint import arb, fmpq, fmpz
 
+from kinecert.certificates.canonical import rational_text
+
 from ..errors import NumberError
 from .precision import workprec
 
@@ -420,3 +422,159 @@ def exact_rational(value: Any, field: str) -> fmpq:
         return fmpq(value)
     q = parse_rational(value, field)
     return fmpq(q.numerator, q.denominator)
+
+
+# angles -------------------------------------------------------------------------------------------
+# Where an angle is expected (a driver range, a claim range), a number of the grammar above is the
+# angle in the file's unit (radians, or degrees with ``unit = "deg"``), and in radians an angle may also
+# be written as a rational multiple of π: "pi", "-pi", "pi/2", "-pi/2", "3*pi/4", "2*pi", "3/2*pi".
+# Such an angle is a :class:`PiMultiple`, kept exact (never rounded to radians).
+_PI_ANGLE = re.compile(rf"^([+-])?(?:({_RATIONAL})\*)?pi(?:/(\d+))?$", re.ASCII)
+
+
+class PiMultiple:
+    """The exact angle q·π radians, q a non-zero rational (0·π is the rational angle 0)."""
+
+    __slots__ = ("q",)
+
+    def __init__(self, q):
+        self.q = Fraction(q)
+        if self.q == 0:
+            raise ValueError("0·π is the rational angle 0")
+
+    def __float__(self) -> float:
+        return float(self.q) * math.pi
+
+    def __neg__(self) -> "PiMultiple":
+        return PiMultiple(-self.q)
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, PiMultiple):
+            return self.q == other.q
+        if isinstance(other, (int, Fraction)) and not isinstance(other, bool):
+            return False   # q·π (q != 0) is irrational
+        return NotImplemented
+
+    def __hash__(self) -> int:
+        return hash(("pi", self.q))
+
+    def _cmp(self, other) -> int:
+        if not isinstance(other, (PiMultiple, int, Fraction)) or isinstance(other, bool):
+            raise TypeError(f"cannot compare an angle with {other!r}")
+        return compare_angles(self, other, "rad")
+
+    def __lt__(self, other) -> bool:
+        return self._cmp(other) < 0
+
+    def __le__(self, other) -> bool:
+        return self._cmp(other) <= 0
+
+    def __gt__(self, other) -> bool:
+        return self._cmp(other) > 0
+
+    def __ge__(self, other) -> bool:
+        return self._cmp(other) >= 0
+
+    def __str__(self) -> str:
+        return angle_text(self)
+
+    def __repr__(self) -> str:
+        return f"PiMultiple({self.q})"
+
+
+Angle = Fraction | PiMultiple
+
+
+def parse_angle(value: Any, field: str, unit: str = "rad") -> Angle:
+    """Read one angle exactly: a rational in ``unit``, or (radians only) a rational multiple of π."""
+    if isinstance(value, PiMultiple):
+        if unit != "rad":
+            raise NumberError(f"a multiple of π is an angle in radians, but the unit is {unit!r}", field=field)
+        return value
+    if isinstance(value, str) and "pi" in value:
+        m = _PI_ANGLE.match(value.strip().replace(" ", "")) if len(value) <= _MAX_DIGITS else None
+        if m is None or _INNER_SPACE.search(value.strip()):
+            raise NumberError(f"expected an angle such as \"pi/2\", \"-3*pi/4\" or \"2*pi\" (a rational multiple "
+                              f"of π), got {_short(value)}", field=field)
+        if unit != "rad":
+            raise NumberError(f"a multiple of π is an angle in radians, but the unit is {unit!r} (write the angle "
+                              f"in {unit})", field=field)
+        try:
+            q = _parse_rational(m.group(2)) if m.group(2) else Fraction(1)
+            if m.group(3):
+                d = int(m.group(3))
+                if d == 0:
+                    raise ZeroDivisionError
+                q /= d
+        except _ExponentTooLarge:
+            raise NumberError(f"expected a number with a decimal exponent of at most {_MAX_EXPONENT} in absolute "
+                              f"value, got {_short(value)}", field=field) from None
+        except (ValueError, ZeroDivisionError, decimal.InvalidOperation):
+            raise NumberError(f"expected an angle, got {_short(value)}", field=field) from None
+        if m.group(1) == "-":
+            q = -q
+        if q != 0 and not _moderate(Surd.rational(q), MAX_MAGNITUDE):
+            raise NumberError(f"expected a multiple q·π with q of magnitude 0 or within [1e-{MAX_MAGNITUDE}, "
+                              f"1e{MAX_MAGNITUDE}], got {_short(value)}", field=field)
+        return Fraction(0) if q == 0 else PiMultiple(q)
+    return parse_rational(value, field)
+
+
+def angle_parts(value: Angle, unit: str = "rad") -> tuple[Fraction, Fraction]:
+    """(r, p) with the angle = r + p·π radians, exactly."""
+    if isinstance(value, PiMultiple):
+        if unit != "rad":
+            raise ValueError(f"a multiple of π in unit {unit!r}")
+        return Fraction(0), value.q
+    value = Fraction(value)
+    if unit == "deg":
+        return Fraction(0), value / 180
+    if unit != "rad":
+        raise ValueError(f"unknown angle unit {unit!r}")
+    return value, Fraction(0)
+
+
+def parts_arb(r: Fraction, p: Fraction) -> arb:
+    """A ball holding r + p·π at the current precision."""
+    out = arb(fmpq(r.numerator, r.denominator)) if r else arb(0)
+    if p:
+        out += arb(fmpq(p.numerator, p.denominator)) * arb.pi()
+    return out
+
+
+def angle_arb(value: Angle, unit: str = "rad") -> arb:
+    """A ball holding the angle in radians at the current precision."""
+    return parts_arb(*angle_parts(value, unit))
+
+
+def parts_sign(r: Fraction, p: Fraction) -> int:
+    """The exact sign of r + p·π (π is irrational: decided by Arb at a rising precision unless r or p is 0)."""
+    if p == 0 or r == 0:
+        return (r > 0) - (r < 0) if p == 0 else (p > 0) - (p < 0)
+    prec = 64
+    while True:
+        with workprec(prec):
+            ball = parts_arb(r, p)
+            if ball > 0:
+                return 1
+            if ball < 0:
+                return -1
+        prec *= 2
+
+
+def compare_angles(a: Angle, b: Angle, unit: str = "rad") -> int:
+    """The exact sign of a - b (-1, 0, 1)."""
+    (ra, pa), (rb, pb) = angle_parts(a, unit), angle_parts(b, unit)
+    return parts_sign(ra - rb, pa - pb)
+
+
+def angle_text(value: Angle) -> str:
+    """The canonical text of an angle in certificates: a rational ("-8/5", in the unit), or a multiple of π
+    ("pi", "-pi", "1/2*pi", "-3/4*pi", "2*pi")."""
+    if isinstance(value, PiMultiple):
+        if value.q == 1:
+            return "pi"
+        if value.q == -1:
+            return "-pi"
+        return f"{rational_text(value.q)}*pi"
+    return rational_text(Fraction(value))

@@ -34,6 +34,7 @@ from flint import arb, fmpq
 from kinecert.certificates.canonical import rational_text
 
 from ..arith.arbfun import arb_endpoints
+from ..arith.numbers import angle_text
 from ..arith.precision import workprec
 from ..designfile import Claim, Design
 from ..figures import decimal_down, decimal_up, enclosure
@@ -47,11 +48,15 @@ from .line_inference import LineInference
 from .line_inference import infer_line as _infer_line
 from .model import (
     TAU,
+    Chain,
     Linkage,
     StraightLine,
     branch,
     certificate_design,
+    chart_angle,
+    follow_chain,
     point_values,
+    single_chart_shift,
     tau_interval,
     tracer_position,
 )
@@ -72,6 +77,9 @@ def decide_linkage_claim(design: Design, claim: Claim, options: Options) -> Clai
     linkage: Linkage = design.model
     sl = next(c for c in linkage.claims if c.index == claim.index)
     opts = options.for_claim(claim)
+    drv = linkage.driver
+    if single_chart_shift(drv.range[0], drv.range[1], drv.unit) is None:
+        return _ChainDecision(design, linkage, claim, sl, opts).run()
     return _Decision(design, linkage, claim, sl, opts).run()
 
 
@@ -104,7 +112,7 @@ class _Decision:
         return {"kind": self.claim.kind, "tracer": sl.tracer,
                 "line": None if sl.line is None else [rational_text(v.as_rational()) for v in sl.line],
                 "tolerance": None if sl.tolerance is None else rational_text(sl.tolerance),
-                "range": [rational_text(sl.range[0]), rational_text(sl.range[1])], "unit": self.unit}
+                "range": [angle_text(sl.range[0]), angle_text(sl.range[1])], "unit": self.unit}
 
     def prov(self) -> dict:
         """Provenance: the design file and the claim's index, and what the checker cannot verify."""
@@ -151,10 +159,10 @@ class _Decision:
 
     # ------------------------------------------------------------------ the decision
     def run(self) -> ClaimResult:
-        linkage, sl = self.linkage, self.sl
-        br = self.branch = self.in_theta(_branch(linkage, self.tau_lo, self.claim_tau[1], self.opts))
+        sl = self.sl
+        br = self.branch = self.follow()
         self.branch_figures(br)
-        if not br.pieces or br.reached <= self.claim_tau[0]:
+        if not self.reaches(br):
             return self.undecided(f"the certified branch does not reach the claim range: {br.reason}")
         line = sl.line
         if line is not None and not all(v.is_rational() for v in line):
@@ -168,7 +176,7 @@ class _Decision:
         if line is None:
             return self.exact_inferred(br)
         self.figures["line"] = {"a": str(line[0]), "b": str(line[1]), "c": str(line[2])}
-        complete = br.reached >= self.claim_tau[1]
+        complete = self.covers(br)
         proof = self.prove(br, line)
         if proof.status == "proved" and complete:
             return self.proved_on_line(proof, br, line)
@@ -189,7 +197,7 @@ class _Decision:
     def exact_inferred(self, br: BranchResult) -> ClaimResult:
         """No line given: prove an inferred line exactly, or refute by three non-collinear positions;
         never a distance to the inferred line (it is a guess, not the claim)."""
-        guess = _infer_line(br, self.tracer, self.claim_tau)
+        guess = self.infer(br)
         self.figures["line_inference"] = guess.figures()
         if guess.line is None:
             return self.refute_noncollinear(br, f"no line inferred ({guess.reason})", high=guess.noncollinear)
@@ -197,7 +205,7 @@ class _Decision:
         self.figures["line"] = {"a": str(line[0]), "b": str(line[1]), "c": str(line[2]), "inferred": True}
         proof = self.prove(br, line)
         if proof.status == "proved":
-            if br.reached >= self.claim_tau[1]:
+            if self.covers(br):
                 return self.proved_on_line(proof, br, line)
             return self.proved_on_part(br)
         return self.refute_noncollinear(br, f"the inferred line {_line_text(line)} could not be proved "
@@ -212,8 +220,7 @@ class _Decision:
 
     def proved_on_line(self, proof, br: BranchResult, line) -> ClaimResult:
         self.figures["max_deviation"] = {"lo": "0", "hi": "0"}
-        doc = tower_certificate(proof, br, self.tracer, line, self.cert_claim(), self.prov())
-        return self.result(Verdict.PROVED, certificate=doc)
+        return self.result(Verdict.PROVED, certificate=self.tower_doc(proof, br, line))
 
     def proved_on_part(self, br: BranchResult) -> ClaimResult:
         self.figures["max_deviation"] = {"lo": "0", "hi": "0", "over": "branch_range_covered"}
@@ -223,13 +230,13 @@ class _Decision:
     def tolerance(self, br: BranchResult, line) -> ClaimResult:
         tol = fmpq(self.sl.tolerance.numerator, self.sl.tolerance.denominator)
         if line is None:
-            line = fitted_line(self.linkage, br, self.sl.tracer, self.claim_tau)
+            line = self.fit(br)
             if line is None:
                 return self.undecided("no line was given and too few tracer positions were sampled to fit one")
             self.figures["line"] = {"a": str(line[0]), "b": str(line[1]), "c": str(line[2]), "fitted": True}
         else:
             self.figures["line"] = {"a": str(line[0]), "b": str(line[1]), "c": str(line[2])}
-        complete = br.reached >= self.claim_tau[1]
+        complete = self.covers(br)
         if complete and self.sl.line is not None and self.on_line_at_sampled_max(br, line):
             # the tracer may be exactly on the line, where the mean-value bound converges only as O(h²):
             # the exact proof (distance identically 0 <= tolerance) decides at once
@@ -250,8 +257,7 @@ class _Decision:
             return self.undecided(f"the maximum distance exceeds the tolerance {self.sl.tolerance} only at the "
                                   "end of the claim range's outer τ enclosure: no witness inside the range")
         if deviation.hi is not None and deviation.hi <= tol and complete:
-            doc = _deviation().branch_max_certificate(deviation, self.cert_claim(), "PROVED", self.prov(), whole=br)
-            return self.result(Verdict.PROVED, certificate=doc)
+            return self.result(Verdict.PROVED, certificate=self.bound_doc(deviation, "PROVED", br))
         if not complete:
             return self.undecided(f"the certified branch stops before the end of the claim range: {br.reason}")
         return self.undecided(f"the certified maximum deviation [{decimal_down(deviation.lo, 6)}, "
@@ -290,14 +296,41 @@ class _Decision:
         return result
 
     def refuted(self, deviation, line, tol) -> ClaimResult:
-        doc = _deviation().branch_max_certificate(deviation, self.cert_claim(), "REFUTED", self.prov(),
-                                                  whole=self.branch)
-        return self.result(Verdict.REFUTED, certificate=doc)
+        return self.result(Verdict.REFUTED, certificate=self.bound_doc(deviation, "REFUTED", self.branch))
 
     def refute_noncollinear(self, br: BranchResult, why: str, high: bool = False) -> ClaimResult:
         """REFUTED by three certified tracer positions (inside the claim range) that are certainly not
         collinear, else UNDECIDED with ``why``. ``high``: the line inference already saw three
         non-collinear positions at high precision, so a failed 53-bit search is retried at 256 bits."""
+        witnesses = self.noncollinear(br, high)
+        if witnesses is None:
+            return self.undecided(f"{why}; no three certified non-collinear tracer positions in the claim range "
+                                  "either")
+        return self.result(Verdict.REFUTED, certificate=self.bound_doc(witnesses, "REFUTED", br))
+
+    # ------------------------------------------------------------------ the single τ chart (hooks)
+    def follow(self):
+        return self.in_theta(_branch(self.linkage, self.tau_lo, self.claim_tau[1], self.opts))
+
+    def reaches(self, br) -> bool:
+        return bool(br.pieces) and br.reached > self.claim_tau[0]
+
+    def covers(self, br) -> bool:
+        return br.reached >= self.claim_tau[1]
+
+    def infer(self, br):
+        return _infer_line(br, self.tracer, self.claim_tau)
+
+    def fit(self, br):
+        return fitted_line(self.linkage, br, self.sl.tracer, self.claim_tau)
+
+    def tower_doc(self, proof, br, line) -> dict:
+        return tower_certificate(proof, br, self.tracer, line, self.cert_claim(), self.prov())
+
+    def bound_doc(self, result, verdict: str, br) -> dict:
+        return _deviation().branch_max_certificate(result, self.cert_claim(), verdict, self.prov(), whole=br)
+
+    def noncollinear(self, br, high: bool):
         part = restrict(br, self.witness_tau[0], self.witness_tau[1])
         witnesses = None
         if part is not None:
@@ -305,11 +338,173 @@ class _Decision:
                 witnesses = _deviation().noncollinear_witnesses(part.system, TAU, part, self.tracer, prec=prec)
                 if witnesses is not None:
                     break
-        if witnesses is None:
-            return self.undecided(f"{why}; no three certified non-collinear tracer positions in the claim range "
-                                  "either")
-        doc = _deviation().branch_max_certificate(witnesses, self.cert_claim(), "REFUTED", self.prov(), whole=br)
-        return self.result(Verdict.REFUTED, certificate=doc)
+        return witnesses
+
+
+class _ChainDecision(_Decision):
+    """A claim whose driver range leaves [-3π/4, 3π/4] (mod 2π): through θ = π, or a full turn. The branch is
+    a chain of chart segments over the WHOLE driver range (verify/linkages/model.py, "Charts";
+    ``follow_chain``), and the claim range is a stretch of it between two positions (segment, parameter):
+    outer ones (``locate`` with the outer side of each bound) for "for every θ", inner ones for witnesses.
+    The decisions are those of _Decision; the proofs run per segment, in each segment's chart (its system
+    and tracer), and the certificates hold the whole chain (kinds branch-max and tower-norm with chained
+    data.branch; certificates/check/branches.py)."""
+
+    def __init__(self, design: Design, linkage: Linkage, claim: Claim, sl: StraightLine, opts: Options):
+        self.design, self.linkage, self.claim, self.sl, self.opts = design, linkage, claim, sl, opts
+        self.unit = linkage.driver.unit
+        self.tracer = tracer_position(linkage, sl.tracer)
+        self.figures: dict = {}
+        self.figures["assembly"] = linkage.assembly.figure()
+
+    def tracer_in(self, segment):
+        return segment.model.points[self.sl.tracer]
+
+    def follow(self) -> Chain:
+        chain = _chain(self.linkage, self.opts)
+        lo, hi = self.sl.range
+        self.outer = (chain.locate(lo, up=False), chain.locate(hi, up=True))
+        self.inner = (chain.locate(lo, up=True), chain.locate(hi, up=False))
+        return chain
+
+    def position_text(self, position, up: bool) -> str:
+        s, p = position
+        lo, hi = arb_endpoints(chart_angle(self.branch.segments[s].half_turns, p, self.unit))
+        return decimal_up(hi, 12) if up else decimal_down(lo, 12)
+
+    def branch_figures(self, chain: Chain) -> None:
+        lo, hi = self.sl.range
+        reached = chain.reached()
+        complete = self.covers(chain)
+        if complete:
+            covered_hi = angle_text(hi)
+        elif reached is None or self.outer[0] is None or not reached > self.outer[0]:
+            covered_hi = angle_text(lo)
+        else:
+            covered_hi = self.position_text(reached, False)
+        self.figures["branch_range_covered"] = {"lo": angle_text(lo), "hi": covered_hi, "unit": self.unit,
+                                                "complete": complete}
+        sing = []
+        if chain.stop is not None:
+            m, a, b = chain.stop
+            sing.append({"lo": decimal_down(arb_endpoints(chart_angle(m, a, self.unit))[0], 12),
+                         "hi": decimal_up(arb_endpoints(chart_angle(m, b, self.unit))[1], 12),
+                         "unit": self.unit, "reason": chain.reason})
+        self.figures["singularities"] = sing
+        self.figures["branch_pieces"] = chain.pieces
+        self.figures["chart_segments"] = [{"chart": seg.parameter, "half_turns": seg.half_turns,
+                                           "pieces": len(seg.branch.pieces)} for seg in chain.segments]
+        if self.linkage.driver.full_turn:
+            self.figures["closes"] = chain.closes
+
+    # positions and parts
+    def reaches(self, chain: Chain) -> bool:
+        reached = chain.reached()
+        return reached is not None and self.outer[0] is not None and reached > self.outer[0]
+
+    def covers(self, chain: Chain) -> bool:
+        reached = chain.reached()
+        return reached is not None and self.outer[1] is not None and reached >= self.outer[1]
+
+    def parts(self, chain: Chain, ends) -> list:
+        """[(segment index, the segment's branch clipped to the stretch, tracer)] between two positions."""
+        first, last = ends
+        out = []
+        if first is None or last is None:
+            return out
+        for s, seg in enumerate(chain.segments):
+            if not seg.branch.pieces or s < first[0] or s > last[0]:
+                continue
+            lo = first[1] if s == first[0] else seg.branch.t0
+            hi = last[1] if s == last[0] else seg.branch.t1
+            part = restrict(seg.branch, lo, hi)
+            if part is not None:
+                out.append((s, part, self.tracer_in(seg)))
+        return out
+
+    def largest(self, parts):
+        return max(parts, key=lambda item: item[1].reached - item[1].t0, default=None)
+
+    # the hooks of _Decision
+    def infer(self, chain: Chain):
+        best = self.largest(self.parts(chain, self.outer))
+        if best is None:   # not reached: run() decides before (reaches)
+            seg = chain.segments[0]
+            best = (0, seg.branch, self.tracer_in(seg))
+        _, part, tracer = best
+        return _infer_line(part, tracer, (part.t0, part.reached))
+
+    def fit(self, chain: Chain):
+        pts = []
+        for s, part, _ in self.parts(chain, self.outer):
+            pts += list(sample_tracer(self.linkage, part, self.sl.tracer, (part.t0, part.reached),
+                                      model=chain.segments[s].model))
+        return _fit(np.array(pts))
+
+    def prove(self, chain: Chain, line):
+        from .exact import prove_on_chain
+
+        proof = prove_on_chain(self.linkage, chain, self.sl.tracer, line)
+        self.figures["exact_method"] = proof.status if proof.status != "proved" else "tower-norm"
+        self.figures["tower_depth"] = proof.depth
+        return proof
+
+    def tower_doc(self, proof, chain: Chain, line) -> dict:
+        from .exact import chain_certificate
+
+        return chain_certificate(proof, chain, self.tracer, line, self.cert_claim(), self.prov())
+
+    def bound_doc(self, result, verdict: str, chain: Chain) -> dict:
+        return _deviation().chain_branch_max_certificate(result, chain, self.tracer, self.cert_claim(), verdict,
+                                                         self.prov())
+
+    def on_line_at_sampled_max(self, chain: Chain, line) -> bool:
+        parts = self.parts(chain, self.outer)
+        return bool(parts) and _deviation().chain_deviation_witness(parts, line).lo == 0
+
+    def deviation(self, chain: Chain, line, stop_above):
+        parts = self.parts(chain, self.outer)
+        if not parts:
+            return None
+        result = _deviation().chain_max_deviation(parts, line, rtol=RTOL, atol=ATOL, seconds=self.opts.seconds,
+                                                  stop_above=stop_above)
+        if result.hi is None:
+            self.figures["max_deviation"] = {"lo": decimal_down(result.lo, 12), "hi": None}
+        else:
+            self.figures["max_deviation"] = enclosure(result.lo, result.hi, 12)
+        self.figures["max_deviation_converged"] = bool(result.converged)
+        return result
+
+    def witness(self, chain: Chain, line, tol: fmpq):
+        parts = self.parts(chain, self.inner)
+        if not parts:
+            return None
+        result = _deviation().chain_deviation_witness(parts, line)
+        if not result.lo > tol:
+            result = _deviation().chain_max_deviation(parts, line, rtol=RTOL, atol=ATOL,
+                                                      seconds=min(self.opts.seconds, WITNESS_SECONDS), stop_above=tol)
+        return result
+
+    def noncollinear(self, chain: Chain, high: bool):
+        best = self.largest(self.parts(chain, self.inner))
+        if best is None:
+            return None
+        s, part, tracer = best
+        param = chain.segments[s].parameter
+        for prec in (53, NONCOLLINEAR_PREC) if high else (53,):
+            found = _deviation().noncollinear_witnesses(part.system, param, part, tracer, prec=prec)
+            if found is not None:
+                return _deviation().ChainDeviation.of([(s, found)], None)
+        return None
+
+
+def _chain(linkage: Linkage, opts: Options) -> Chain:
+    """The certified chain over the whole driver range, cached per linkage."""
+    cache = linkage.__dict__.setdefault("_branches", {})
+    if "chain" not in cache:
+        drv = linkage.driver
+        cache["chain"] = follow_chain(linkage, linkage.assembly, drv.range[0], drv.range[1], seconds=opts.seconds)
+    return cache["chain"]
 
 
 def _line_text(line) -> str:
@@ -343,11 +538,12 @@ def _branch(linkage: Linkage, t0: fmpq, t1: fmpq, opts: Options) -> BranchResult
 
 
 # the coupler curve in floats (hints) ---------------------------------------------------------------
-def sample_tracer(linkage: Linkage, br: BranchResult, name: str, t_range) -> np.ndarray:
-    """Float tracer positions along the certified branch (Newton from each piece's point; a hint)."""
+def sample_tracer(linkage: Linkage, br: BranchResult, name: str, t_range, model=None) -> np.ndarray:
+    """Float tracer positions along the certified branch (Newton from each piece's point; a hint), in the
+    chart of ``model`` (default: the τ chart's)."""
     from ..solve.hints import newton_float
 
-    model = linkage.model
+    model = linkage.model if model is None else model
     lo, hi = float(t_range[0]), float(t_range[1])
     out = []
     for piece in br.pieces:
@@ -365,7 +561,10 @@ def fitted_line(linkage, br, tracer, t_range) -> tuple[Fraction, Fraction, Fract
     """A least-squares line through the sampled coupler curve, rounded to rationals (a hint: the
     tolerance claim is then decided for this line; PROVED for it proves "within tolerance of some
     line", a distance above the tolerance refutes nothing). None with fewer than two samples."""
-    pts = sample_tracer(linkage, br, tracer, t_range)
+    return _fit(sample_tracer(linkage, br, tracer, t_range))
+
+
+def _fit(pts: np.ndarray) -> tuple[Fraction, Fraction, Fraction] | None:
     if len(pts) < 2:
         return None
     a, b, c, _ = fit_line(pts)

@@ -621,3 +621,123 @@ def _fraction(value):
 
     return Fraction(value) if isinstance(value, str) else value
 
+
+
+# chains of chart segments ------------------------------------------------------------------------
+@dataclass
+class ChainDeviation:
+    """The maximum distance over a stretch of a chain of chart segments (verify/linkages/model.py, "Charts"):
+    ``parts`` [(segment index, DeviationResult over that segment's part, in its chart)], combined: lo the
+    largest lower bound, hi the largest upper bound (None if some part has none), ``witnesses``
+    [(segment index, Configuration)] of the part that shows lo (or the three non-collinear ones)."""
+
+    parts: list
+    line: tuple | None
+    lo: fmpq | None
+    hi: fmpq | None
+    witnesses: list = field(default_factory=list)
+    converged: bool = False
+    reason: str | None = None
+    argmax: tuple | None = None
+
+    @classmethod
+    def of(cls, parts: list, line, rtol=RTOL, atol=ATOL, complete: bool = True) -> "ChainDeviation":
+        """Combined; ``complete`` False when some part of the stretch was not bounded (then hi is None)."""
+        if line is None:   # non-collinear witnesses (one part)
+            (s, r), = parts
+            return cls(parts, None, None, None, [(s, c) for c in r.witnesses], True)
+        lo = max(r.lo for _, r in parts)
+        his = [r.hi for _, r in parts]
+        hi = None if not complete or any(h is None for h in his) else max(his)
+        best_s, best = max(parts, key=lambda item: item[1].lo)
+        converged = hi is not None and hi - lo <= max(to_fmpq(atol), to_fmpq(rtol) * hi)
+        reason = next((r.reason for _, r in parts if r.reason), None)
+        argmax = None if best.argmax is None else (best_s, best.argmax)
+        return cls(parts, line, lo, hi, [(best_s, c) for c in best.witnesses], converged, reason, argmax)
+
+
+def chain_deviation_witness(parts: list, line) -> ChainDeviation:
+    """``deviation_witness`` on every part [(segment index, clipped branch, tracer in its chart)]."""
+    results = [(s, deviation_witness(br.system, br.parameter, br, tracer, line)) for s, br, tracer in parts]
+    return ChainDeviation.of(results, line)
+
+
+def chain_max_deviation(parts: list, line, *, rtol=RTOL, atol=ATOL, prec: int = 53, seconds: float = 60.0,
+                        stop_above=None) -> ChainDeviation:
+    """``max_deviation`` over every part [(segment index, clipped branch, tracer in its chart)], combined
+    (ChainDeviation). The parts are refined in the order of their sampled maxima, each to a gap of
+    max(atol, rtol·(the best lower bound so far)): the combined gap hi - lo is then at most
+    max(atol, rtol·hi). With ``stop_above``: stop at the first part whose lower bound exceeds it."""
+    began = time.monotonic()
+    quick = {s: deviation_witness(br.system, br.parameter, br, tracer, line).lo for s, br, tracer in parts}
+    order = sorted(parts, key=lambda item: -quick[item[0]])
+    best_lo = fmpq(0)
+    stop = None if stop_above is None else to_fmpq(stop_above)
+    results = []
+    for s, br, tracer in order:
+        left = max(seconds - (time.monotonic() - began), 0.5)
+        r = max_deviation(br.system, br.parameter, br, tracer, line, rtol=rtol,
+                          atol=max(to_fmpq(atol), to_fmpq(rtol) * best_lo), prec=prec, seconds=left,
+                          stop_above=stop_above)
+        results.append((s, r))
+        best_lo = max(best_lo, r.lo)
+        if stop is not None and r.lo > stop:
+            break
+    complete = len(results) == len(parts)
+    if not complete:   # the stretch is then the processed parts only if they are contiguous: keep the best
+        results = [max(results, key=lambda item: item[1].lo)]
+    results.sort(key=lambda item: item[0])
+    return ChainDeviation.of(results, line, rtol, atol, complete)
+
+
+def chain_branch_max_certificate(result: ChainDeviation, chain, tracer, claim: dict, verdict: str,
+                                 prov: dict) -> dict:
+    """Kind ``branch-max`` over a chain (certificates/check/branch_max.py, chained data): ``data.branch`` the
+    whole chain (model.chain_data), ``data.range`` the stretch [[segment, t], [segment, t]] the bound is
+    about (the parts' union), ``data.tracer`` the tracer in the τ chart (the checker rebuilds the σ chart's),
+    leaves and witnesses naming their segment and piece."""
+    from ..solve.proofs import _box, _document, _matrix, _point, _q
+    from ..solve.proofs import check_prec as cert_prec
+    from .model import chain_data
+
+    if result.line is not None and (claim or {}).get("tolerance") is not None:
+        tol = to_fmpq(_fraction(claim["tolerance"]))
+        if (verdict == "PROVED" and (result.hi is None or result.hi > tol)) or \
+                (verdict == "REFUTED" and not result.lo > tol):
+            raise ValueError(f"verdict {verdict} does not follow from [{result.lo}, {result.hi}] and tolerance {tol}")
+    offsets = {}
+    for s, r in result.parts:   # each part's pieces are segment s's pieces from an offset on, clipped
+        whole = chain.segments[s].branch
+        offsets[s] = next(k for k, p in enumerate(whole.pieces) if p.t_hi > r.branch.t0)
+        for k, p in enumerate(r.branch.pieces):
+            q = whole.pieces[offsets[s] + k]
+            if not (q.t_lo <= p.t_lo and p.t_hi <= q.t_hi and q.box == p.box):
+                raise ValueError("a part is not a clipping of its chain segment")
+    prec = max(r.prec for _, r in result.parts)
+    X, Y, W = _tracer_polys(tracer)
+    names = list(X.context().names())
+
+    def config(s: int, c: Configuration) -> dict:
+        return {"segment": s, "t": _q(c.t), "piece": c.piece + offsets[s], "box": _box(c.box),
+                "point": _point(c.point), "preconditioner": _matrix(c.preconditioner)}
+
+    leaves = []
+    if result.line is not None and result.hi is not None:
+        for s, r in result.parts:
+            for leaf in r.leaves:
+                centre = None if leaf.centre is None else {"t": _q(leaf.centre.t), "box": _box(leaf.centre.box),
+                                                           "point": _point(leaf.centre.point)}
+                leaves.append({"segment": s, "piece": leaf.piece + offsets[s], "t": [_q(leaf.t_lo), _q(leaf.t_hi)],
+                               "box": _box(leaf.box), "point": _point(leaf.point),
+                               "preconditioner": _matrix(leaf.preconditioner), "centre": centre})
+    (s0, r0), (s1, r1) = result.parts[0], result.parts[-1]
+    data = {"prec": cert_prec(prec), "branch": chain_data(chain),
+            "range": [[s0, _q(r0.branch.t0)], [s1, _q(r1.branch.reached)]],
+            "tracer": [poly_text(p, names) for p in (X, Y, W)],
+            "line": None if result.line is None else [_q(v) for v in result.line],
+            "bound": None if result.line is None else [_q(result.lo), None if result.hi is None else _q(result.hi)],
+            "pieces": leaves, "witnesses": [config(s, c) for s, c in result.witnesses]}
+    method = {"name": "branch-and-bound over t, along a chain of chart segments",
+              "steps": "per chart segment: re-certified parametric Krawczyk sub-pieces; natural and mean-value "
+                       "forms in t (dx/dt = -J^-1 F_t enclosed); Krawczyk witnesses"}
+    return _document("branch-max", claim, verdict, chain.tau_model.system, method, data, prov)

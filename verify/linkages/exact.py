@@ -43,7 +43,7 @@ from ..arith.tower import Element, Tower
 from ..solve.parametric import BranchResult
 from ..solve.proofs import _document, _q, branch_certificate
 from .construction import NotConstructible, Step, plan, realize
-from .model import TAU, PointPoly
+from .model import PointPoly, chain_data, point_values
 
 PIN_PREC = 192
 
@@ -102,23 +102,27 @@ class _Hom:
         return out
 
 
-def prove_on_line(linkage, assembly, branch: BranchResult, tracer: PointPoly, line) -> ExactResult:
-    """Try the exact proof that ``tracer`` stays on ``line`` (a, b, c rationals) along ``branch``."""
+def prove_on_line(linkage, assembly, branch: BranchResult, tracer: PointPoly, line, model=None) -> ExactResult:
+    """Try the exact proof that ``tracer`` stays on ``line`` (a, b, c rationals) along ``branch``, a branch of
+    ``model``'s system (default ``linkage.model``; ``prove_on_chain`` passes a σ chart's model, with the
+    linkage's crank radius negated for the construction)."""
     start = time.perf_counter()
     try:
         steps = plan(linkage, assembly)
     except NotConstructible as exc:
         return ExactResult("undecided", f"no exact proof: {exc}", seconds=time.perf_counter() - start)
-    system = linkage.model.system
+    model = linkage.model if model is None else model
+    system = model.system
     names = list(system.names)
+    parameter = system.parameters[0]
     assign: dict[str, tuple[str, int]] = {}
-    for joint, (i, j) in linkage.model.joint_unknowns.items():
+    for joint, (i, j) in model.joint_unknowns.items():
         assign[names[i]] = (joint, 0)
         assign[names[j]] = (joint, 1)
-    ctx = fmpq_mpoly_ctx.get((TAU,), "lex")
+    ctx = fmpq_mpoly_ctx.get((parameter,), "lex")
     tower = Tower(ctx)
     points = realize(steps, tower, ctx.gens()[0])
-    hom = _Hom(tower, names, assign, points, names.index(TAU))
+    hom = _Hom(tower, names, assign, points, names.index(parameter))
 
     def done(status, reason=None, **kw):
         return ExactResult(status, reason, steps, assign, tower.depth, seconds=time.perf_counter() - start, **kw)
@@ -126,7 +130,7 @@ def prove_on_line(linkage, assembly, branch: BranchResult, tracer: PointPoly, li
     for i, f in enumerate(system.equations):
         if hom(f):
             return done("undecided", f"no exact proof: the dyad construction does not satisfy the model's "
-                                     f"equation {i} ({linkage.model.equations_of[i]}) identically")
+                                     f"equation {i} ({model.equations_of[i]}) identically")
     a, b, c = (fmpq(v.numerator, v.denominator) for v in line)
     X, Y, W = tracer.homogeneous
     phi = hom(X * a + Y * b + W * c)
@@ -222,4 +226,62 @@ def certificate(result: ExactResult, branch: BranchResult, tracer: PointPoly, li
     method = {"name": "tower-norm",
               "steps": "dyad construction over a tower of quadratic extensions, norm of the tracer's distance, "
                        "branch pin"}
+    return _document("tower-norm", claim, "PROVED", system, method, data, prov)
+
+
+# chains of chart segments -----------------------------------------------------------------------------
+def prove_on_chain(linkage, chain, tracer_name: str, line) -> ExactResult:
+    """The exact proof along a chain of chart segments (verify/linkages/model.py, "Charts"): the construction
+    and the pin in one segment's chart — a τ segment if there is one (the tower over Q[τ]), else a σ segment
+    (the same construction with the crank radius -r, over Q[σ]) — and the conclusion along the whole chain
+    by the identity theorem (the chain is one connected analytic branch of regular configurations; see
+    certificates/check/tower_norm.py). ``pin["segment"]`` names the segment."""
+    from dataclasses import replace
+    from types import SimpleNamespace
+
+    from ..solve.hints import newton_float
+
+    segments = [k for k, seg in enumerate(chain.segments) if seg.branch.pieces]
+    order = sorted(segments, key=lambda k: chain.segments[k].half_turns % 2)
+    result = ExactResult("undecided", "no certified chart segment")
+    tried = set()
+    for k in order:
+        seg = chain.segments[k]
+        chart = seg.half_turns % 2
+        if chart in tried:
+            continue
+        tried.add(chart)
+        model = seg.model
+        drv = linkage.driver
+        built = linkage if chart == 0 else replace(linkage, driver=replace(drv, length=-drv.length))
+        piece = seg.branch.pieces[len(seg.branch.pieces) // 2]
+        t = float((piece.t_lo + piece.t_hi) / 2)
+        x, ok = newton_float(model.system, [float(v) for v in piece.box.midpoint()], [t])
+        if not ok:
+            x = [float(v) for v in piece.box.midpoint()]
+        here = SimpleNamespace(tau0=t, positions=point_values(model, x, t))   # the construction's signs (a hint)
+        result = prove_on_line(built, here, seg.branch, model.points[tracer_name], line, model=model)
+        if result.status == "proved":
+            result.pin["segment"] = k
+            return result
+        if result.status == "off-line":
+            return result
+    return result
+
+
+def chain_certificate(result: ExactResult, chain, tracer: PointPoly, line, claim: dict, prov: dict) -> dict:
+    """The tower-norm certificate (verdict PROVED) of a proof along a chain (``prove_on_chain``): data.branch the
+    chain (model.chain_data), data.tracer the tracer in the τ chart, data.pin with its segment."""
+    if result.status != "proved":
+        raise ValueError("only a proved result has a tower-norm certificate")
+    system = chain.tau_model.system
+    assign = {var: [point, "xy"[coord]] for var, (point, coord) in result.assign.items()}
+    X, Y, W = (poly_text(p, system.names) for p in tracer.homogeneous)
+    data = {"prec": PIN_PREC, "branch": chain_data(chain), "steps": [s.to_json() for s in result.steps],
+            "assign": assign, "tracer": [X, Y, W], "line": [_q(fmpq(v.numerator, v.denominator)) for v in line],
+            "pin": {"segment": result.pin["segment"], "t": _q(result.pin["t"]), "piece": result.pin["piece"],
+                    "level": result.pin["level"], "identical": result.pin["identical"]}}
+    method = {"name": "tower-norm",
+              "steps": "dyad construction over a tower of quadratic extensions in one chart, norm of the tracer's "
+                       "distance, branch pin; the identity theorem along the chain of chart segments"}
     return _document("tower-norm", claim, "PROVED", system, method, data, prov)

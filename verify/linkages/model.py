@@ -25,10 +25,21 @@ and the system in the unknowns above is then square (the crank point is a free j
 and one bar fewer; an attached crank point: two equations E = K instead of its bar).
 
 Driver range. Stored exactly as written: rationals in radians (``unit = "rad"``, the default) or in
-degrees (``unit = "deg"``: rational degrees, θ = value·π/180, never rounded to radians). The range
-must be increasing and shorter than 2π (360°), decided exactly (π is irrational, so an Arb comparison
-at a rising precision decides it). ``tau_interval`` turns a θ range into an OUTER rational enclosure
-of the τ range: the branch certified over it covers slightly more than the driver range, never less.
+degrees (``unit = "deg"``: rational degrees, θ = value·π/180, never rounded to radians), or in radians
+exact multiples of π ("pi/2", "-3*pi/4", "2*pi": verify/arith/numbers.PiMultiple), or ``"full"`` (one
+full turn [0, 2π], [0, 360] in degrees). The range must be increasing and at most one full turn,
+decided exactly (π is irrational, so an Arb comparison at a rising precision decides it).
+``tau_interval`` turns a θ range into an OUTER rational enclosure of the τ range: the branch certified
+over it covers slightly more than the driver range, never less.
+
+Charts. τ = tan(θ/2) is infinite at θ = π (mod 2π). The second chart is σ = tan((θ - π)/2) = -cot(θ/2),
+the τ of the crank turned by π: K(σ) = pivot + r((σ² - 1), -2σ)/(1 + σ²) (``build_model(linkage, SIGMA)``:
+the τ model with the crank radius -r). Both have the same unknowns; at one crank angle both systems have
+the same real solutions. An angle is written θ = mπ + 2 atan(p) with m ("half-turns") even in the τ chart
+and odd in the σ chart; ``chart_plan`` cuts a θ range at the angles π/2 + kπ (where |τ| = |σ| = 1) into
+segments on which |p| <= 1 (up to the outer pads), and ``follow_chain`` certifies the branch along
+them, chained at each junction (p = 1 in one chart is p = -1 in the next: the same angle). A driver range
+inside [-3π/4, 3π/4] (mod 2π) keeps the single τ chart (``single_chart_shift``), as before charts existed.
 
 Assembly. ``assemble`` uses the certified enumeration of every assembly at the first driver value
 (verify/linkages/assembly.py) and the file's choice among them (the top-level ``assembly = N``, an index
@@ -41,6 +52,7 @@ from __future__ import annotations
 
 import math
 import re
+import time
 from dataclasses import dataclass, field
 from fractions import Fraction
 from functools import cached_property
@@ -49,16 +61,15 @@ from typing import Any
 import numpy as np
 from flint import arb, fmpq, fmpq_mpoly
 
-from kinecert.certificates.canonical import rational_text
-
 from ..arith.arbfun import arb_endpoints, to_fmpq
-from ..arith.box import _round_dyadic
-from ..arith.numbers import Surd, parse_number
+from ..arith.box import Box, _round_dyadic, dyadic_between
+from ..arith.numbers import Angle, PiMultiple, Surd, angle_arb, angle_parts, angle_text, compare_angles, \
+    parse_number, parts_arb, parts_sign
 from ..arith.polynomial import PolySystem, TermList, poly_text
 from ..arith.precision import workprec
 from ..arith.radicals import lift as lift_surd
 from ..arith.radicals import radical_equation, radical_name, radicands
-from ..designfile import Claim, Fields, increasing_interval, number_pair, parse_claims
+from ..designfile import Claim, Fields, angle_interval, number_pair, parse_claims
 from ..errors import DesignError
 from ..solve.hints import FloatProgram, newton_float
 from ..solve.parametric import BranchResult, follow_branch
@@ -66,6 +77,7 @@ from ..solve.parametric import BranchResult, follow_branch
 FORMAT = "kinecert.linkage/1"
 NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z", re.ASCII)
 TAU = "tau"
+SIGMA = "sigma"   # the second chart's parameter: σ = tan((θ - π)/2) = -cot(θ/2) (module docstring, "Charts")
 STRAIGHT_LINE_FIELDS = ("tracer", "line", "tolerance", "range")
 
 
@@ -112,14 +124,21 @@ class Slide:
 class Driver:
     """The crank: ``point`` turns about the fixed joint ``pivot`` at distance ``length``.
 
-    ``range`` holds the exact values as written, in ``unit`` ("rad" or "deg").
+    ``range`` holds the exact values as written, in ``unit`` ("rad" or "deg"): rationals, or (radians)
+    exact multiples of π (verify/arith/numbers.PiMultiple).
     """
 
     pivot: str
     point: str
     length: Surd
-    range: tuple[Fraction, Fraction]
+    range: tuple[Angle, Angle]
     unit: str = "rad"
+
+    @property
+    def full_turn(self) -> bool:
+        """The range is exactly one full turn (θ1 - θ0 = 2π, decided exactly)."""
+        (r0, p0), (r1, p1) = (angle_parts(v, self.unit) for v in self.range)
+        return r0 == r1 and p1 - p0 == 2
 
     def tau_range(self, prec: int = 128) -> tuple[fmpq, fmpq]:
         return tau_interval(self.range[0], self.range[1], self.unit, prec)
@@ -133,7 +152,7 @@ class StraightLine:
     tracer: str
     line: tuple[Surd, Surd, Surd] | None
     tolerance: Fraction | None
-    range: tuple[Fraction, Fraction]
+    range: tuple[Angle, Angle]
 
 
 @dataclass(eq=False)
@@ -179,6 +198,16 @@ class Linkage:
     def model(self) -> LinkageModel:
         return build_model(self)
 
+    def chart_model(self, half_turns: int) -> LinkageModel:
+        """The model in the chart of θ = mπ + 2 atan(p) (m = ``half_turns``): ``model`` (τ) for m even, the σ
+        chart's (the crank point pivot + r((σ² - 1), -2σ)/(1 + σ²)) for m odd."""
+        if half_turns % 2 == 0:
+            return self.model
+        cached = self.__dict__.get("_sigma_model")
+        if cached is None:
+            cached = self.__dict__["_sigma_model"] = build_model(self, SIGMA)
+        return cached
+
 
 # parsing --------------------------------------------------------------------------------------
 def _check_name(name: Any, where: str) -> str:
@@ -200,19 +229,10 @@ def _bar_ends(text: Any, where: str, known: set[str] | None = None) -> tuple[str
     return a, b
 
 
-def _less_than_2pi(width: Fraction, unit: str) -> bool:
-    if unit == "deg":
-        return width < 360
-    w = fmpq(width.numerator, width.denominator)
-    prec = 64
-    while True:   # 2π is irrational: the comparison is decided at some finite precision
-        with workprec(prec):
-            diff = arb(w) - 2 * arb.pi()
-            if diff < 0:
-                return True
-            if diff > 0:
-                return False
-        prec *= 2
+def _at_most_2pi(lo: Angle, hi: Angle, unit: str) -> bool:
+    """hi - lo <= 2π, decided exactly (π is irrational: Arb at a rising precision unless it is exact)."""
+    (r0, p0), (r1, p1) = angle_parts(lo, unit), angle_parts(hi, unit)
+    return parts_sign(r1 - r0, p1 - p0 - 2) <= 0
 
 
 def parse_linkage(doc: dict, path: str, *, choose: bool = True):
@@ -328,15 +348,15 @@ def parse_linkage(doc: dict, path: str, *, choose: bool = True):
         raise DesignError(f"the crank's second point {cpoint!r} is a ground point: it cannot turn",
                           field=df.path("crank"))
     unit = df.string("unit", "rad", choices=("rad", "deg"))
-    drange = increasing_interval(df.raw("range"), df.path("range"))
-    if not _less_than_2pi(drange[1] - drange[0], unit):
-        raise DesignError(f"the driver range must be shorter than 2π, got [{drange[0]}, {drange[1]}] {unit}",
-                          field=df.path("range"))
+    drange = angle_interval(df.raw("range"), df.path("range"), unit)
+    if not _at_most_2pi(drange[0], drange[1], unit):
+        raise DesignError(f"the driver range must be at most one full turn (2π), got [{angle_text(drange[0])}, "
+                          f"{angle_text(drange[1])}] {unit}", field=df.path("range"))
     crank_bar = next(b for b in bars if {b.a, b.b} == {pivot, cpoint})
     driver = Driver(pivot, cpoint, crank_bar.length, drange, unit)
 
     claims = parse_claims(top, {"straight-line": STRAIGHT_LINE_FIELDS})
-    parsed = tuple(_straight_line(c, known, drange) for c in claims)
+    parsed = tuple(_straight_line(c, known, drange, unit) for c in claims)
     linkage = Linkage(name, joints, tuple(bars), attached, tuple(slides), driver, ground, parsed,
                       assembly_index=assembly_index)
     if choose:
@@ -353,7 +373,7 @@ def _line(value: Any, where: str) -> tuple[Surd, Surd, Surd]:
     return a, b, c
 
 
-def _straight_line(claim: Claim, known: set[str], drange) -> StraightLine:
+def _straight_line(claim: Claim, known: set[str], drange, unit: str = "rad") -> StraightLine:
     f = Fields(claim.fields, f"claims[{claim.index}]", STRAIGHT_LINE_FIELDS)
     tracer = f.string("tracer")
     if tracer not in known:
@@ -366,10 +386,10 @@ def _straight_line(claim: Claim, known: set[str], drange) -> StraightLine:
             raise DesignError(f"a tolerance must be positive, got {tol}", field=f.path("tolerance"))
     rng = drange
     if f.has("range"):
-        rng = increasing_interval(f.raw("range"), f.path("range"))
-        if rng[0] < drange[0] or rng[1] > drange[1]:
-            raise DesignError(f"the claim range [{rng[0]}, {rng[1]}] is not inside the driver range "
-                              f"[{drange[0]}, {drange[1]}]", field=f.path("range"))
+        rng = angle_interval(f.raw("range"), f.path("range"), unit)
+        if compare_angles(rng[0], drange[0], unit) < 0 or compare_angles(rng[1], drange[1], unit) > 0:
+            raise DesignError(f"the claim range [{angle_text(rng[0])}, {angle_text(rng[1])}] is not inside the "
+                              f"driver range [{angle_text(drange[0])}, {angle_text(drange[1])}]", field=f.path("range"))
     return StraightLine(claim.index, tracer, line, tol, rng)
 
 
@@ -404,7 +424,8 @@ def _attach(U, V, u, v):
 # the polynomial system ------------------------------------------------------------------------
 @dataclass(frozen=True)
 class PointPoly:
-    """A point (x, y) / (1 + τ²)^k with polynomial numerators over the model's context."""
+    """A point (x, y) / (1 + p²)^k with polynomial numerators over the model's context (p = τ or σ, the
+    context's last name: the chart's parameter)."""
 
     x: fmpq_mpoly
     y: fmpq_mpoly
@@ -412,8 +433,7 @@ class PointPoly:
 
     @property
     def denominator(self) -> fmpq_mpoly:
-        ctx = self.x.context()
-        tau = ctx.gens()[ctx.names().index(TAU)]
+        tau = self.x.context().gens()[-1]
         return (1 + tau * tau) ** self.k
 
     @property
@@ -441,8 +461,12 @@ class LinkageModel:
         return self.system.context
 
 
-def build_model(linkage: Linkage) -> LinkageModel:
-    """The exact polynomial model (DESIGN.md; module docstring). DesignError if dof != 1."""
+def build_model(linkage: Linkage, chart: str = TAU) -> LinkageModel:
+    """The exact polynomial model (DESIGN.md; module docstring) in the chart ``chart``: τ = tan(θ/2), or σ =
+    tan((θ - π)/2) (the crank point pivot - r((1 - σ²), 2σ)/(1 + σ²): the τ model of the crank turned by π,
+    i.e. with the crank radius -r). DesignError if dof != 1."""
+    if chart not in (TAU, SIGMA):
+        raise ValueError(f"unknown chart {chart!r}")
     dof = linkage.dof()
     if dof != 1:
         raise DesignError(
@@ -459,7 +483,7 @@ def build_model(linkage: Linkage) -> LinkageModel:
     rads = radicands(surds)
     rad_names = [radical_name(m) for m in rads]
     variables = [f"{c}_{n}" for n in unknown_joints for c in ("x", "y")] + rad_names
-    ctx = PolySystem.make_context(variables, [TAU])
+    ctx = PolySystem.make_context(variables, [chart])
     gens = ctx.gens()
     tau = gens[-1]
     w = 1 + tau * tau
@@ -478,7 +502,7 @@ def build_model(linkage: Linkage) -> LinkageModel:
     for i, n in enumerate(unknown_joints):
         points[n] = PointPoly(gens[2 * i], gens[2 * i + 1], 0)
     piv = points[drv.pivot]
-    r = lift(drv.length)
+    r = lift(drv.length) * (1 if chart == TAU else -1)
     crank = PointPoly(piv.x * w + r * (1 - tau * tau), piv.y * w + r * 2 * tau, 1)
     if drv.point in linkage.joints:
         points[drv.point] = crank
@@ -515,7 +539,7 @@ def build_model(linkage: Linkage) -> LinkageModel:
     for m in rads:
         equations.append(radical_equation(m, root_of[m]))
         origin.append(radical_name(m))
-    system = PolySystem.from_polys(equations, variables, [TAU])
+    system = PolySystem.from_polys(equations, variables, [chart])
     if not system.is_square:   # cannot happen when dof = 1; kept as a guard
         raise DesignError(f"{system.neqs} equations in {system.nvars} unknowns (expected a square system)",
                           field="bars")
@@ -547,7 +571,7 @@ def certificate_design(linkage: Linkage) -> dict:
         "attached": [[e.name, e.on[0], e.on[1], text(e.u), text(e.v)] for e in linkage.attached.values()],
         "slides": [[sl.point, *(text(c) for c in sl.line)] for sl in linkage.slides if sl.point not in ground],
         "driver": {"pivot": drv.pivot, "point": drv.point, "length": text(drv.length),
-                   "range": [rational_text(drv.range[0]), rational_text(drv.range[1])], "unit": drv.unit},
+                   "range": [angle_text(drv.range[0]), angle_text(drv.range[1])], "unit": drv.unit},
     }
 
 
@@ -612,7 +636,7 @@ class Assembly:
         return {"index": self.index, "of": self.of, "chosen_by": self.chosen_by}
 
 
-def _theta_float(value: Fraction, unit: str) -> float:
+def _theta_float(value: Angle, unit: str) -> float:
     return float(value) * (math.pi / 180 if unit == "deg" else 1.0)
 
 
@@ -649,23 +673,39 @@ def assemble(linkage: Linkage) -> Assembly:
 
 
 # the driver in tau = tan(theta/2) ----------------------------------------------------------------
+def _exact_angle(value) -> Angle:
+    """An angle as a Fraction or PiMultiple (fmpq, int and Fraction are rationals)."""
+    if isinstance(value, PiMultiple):
+        return value
+    q = to_fmpq(value)
+    return Fraction(int(q.p), int(q.q))
+
+
+def _theta_ball(value: Angle, unit: str) -> arb:
+    """θ in radians, a ball at the current precision (a rational in degrees: value·π/180)."""
+    if isinstance(value, PiMultiple):
+        return angle_arb(value, unit)
+    q = fmpq(value.numerator, value.denominator)
+    return arb(q) * (arb.pi() / 180) if unit == "deg" else arb(q)   # as ever: catalog bytes unchanged
+
+
 def tau_interval(theta_lo, theta_hi, unit: str = "rad", prec: int = 128, inner: bool = False) -> tuple[fmpq, fmpq]:
     """Rational (dyadic) bounds lo < tan(θ_lo/2) and hi > tan(θ_hi/2): an OUTER enclosure of the τ range
     (a superset, for claims "for every θ"); with ``inner`` lo > tan(θ_lo/2) and hi < tan(θ_hi/2), an
     INNER one (a subset, where a witness "at some θ in the range" must lie).
 
-    θ in radians (or degrees with ``unit="deg"``), exact rationals. τ = tan(θ/2) is increasing on
-    (-π, π); the range is first shifted by a multiple of 2π (which does not change the configuration)
-    so that it lies in (-π, π), checked with Arb. A range containing an odd multiple of π (τ = ±∞)
-    raises DesignError: not supported by this parametrisation.
+    θ in radians (or degrees with ``unit="deg"``), exact rationals or multiples of π. τ = tan(θ/2) is
+    increasing on (-π, π); the range is first shifted by a multiple of 2π (which does not change the
+    configuration) so that it lies in (-π, π), checked with Arb. A range containing an odd multiple of π
+    (τ = ±∞) raises DesignError: not supported by this parametrisation (``chart_plan`` covers such ranges
+    with two charts).
     """
-    lo_q, hi_q = to_fmpq(theta_lo), to_fmpq(theta_hi)
-    if not lo_q < hi_q:
+    lo_q, hi_q = (_exact_angle(v) for v in (theta_lo, theta_hi))
+    if compare_angles(lo_q, hi_q, unit) >= 0:
         raise DesignError(f"expected an increasing θ range, got [{lo_q}, {hi_q}]", field="driver.range")
     with workprec(prec):
         pi = arb.pi()
-        scale = pi / 180 if unit == "deg" else arb(1)
-        a, b = arb(lo_q) * scale, arb(hi_q) * scale
+        a, b = (_theta_ball(v, unit) for v in (lo_q, hi_q))
         k = round(float(((a + b) / 2 / (2 * pi)).mid()))
         a, b = a - 2 * k * pi, b - 2 * k * pi
         if not (a > -pi and b < pi):
@@ -703,3 +743,319 @@ def branch(linkage: Linkage, assembly: Assembly, tau_range=None, prec: int = 53,
         if ok and np.all(np.isfinite(nx)):
             x = nx
     return follow_branch(model.system, TAU, [t0, t1], [float(v) for v in x], prec=prec, seconds=seconds)
+
+
+# charts: τ = tan(θ/2) and σ = tan((θ - π)/2), and chains of chart segments ------------------------
+SINGLE_CHART = Fraction(3, 4)   # a driver range inside [-3π/4, 3π/4] + 2πk keeps the single τ chart
+MAX_SEGMENTS = 8                # a range of at most 2π needs at most 4
+
+
+def chart_parameter(half_turns: int) -> str:
+    return TAU if half_turns % 2 == 0 else SIGMA
+
+
+def single_chart_shift(theta_lo: Angle, theta_hi: Angle, unit: str) -> int | None:
+    """k with [θ_lo, θ_hi] - 2πk inside [-3π/4, 3π/4] (decided exactly), else None: then the branch is a chain."""
+    (r0, p0), (r1, p1) = angle_parts(theta_lo, unit), angle_parts(theta_hi, unit)
+    with workprec(128):
+        k = round(float(((parts_arb(r0, p0) + parts_arb(r1, p1)) / 2 / (2 * arb.pi())).mid()))
+    if parts_sign(r0, p0 - 2 * k + SINGLE_CHART) >= 0 and parts_sign(r1, p1 - 2 * k - SINGLE_CHART) <= 0:
+        return k
+    return None
+
+
+def chart_of(theta: Angle, unit: str) -> int:
+    """The m with θ - mπ in [-π/2, π/2): the chart (and turn) in which θ's parameter is in [-1, 1)."""
+    r, p = angle_parts(theta, unit)
+    if r == 0:
+        return math.floor(p + Fraction(1, 2))
+    prec = 64
+    while True:   # θ/π + 1/2 is irrational (r != 0): its floor is decided at some precision
+        with workprec(prec):
+            lo, hi = arb_endpoints(parts_arb(r, p) / arb.pi() + arb(fmpq(1, 2)))
+            if math.floor(Fraction(int(lo.p), int(lo.q))) == math.floor(Fraction(int(hi.p), int(hi.q))):
+                return math.floor(Fraction(int(lo.p), int(lo.q)))
+        prec *= 2
+
+
+def chart_bound(theta: Angle, unit: str, half_turns: int, up: bool, prec: int = 128) -> fmpq | None:
+    """A dyadic rational p with p >= tan((θ - mπ)/2) (``up``) or p <= it, padded like ``tau_interval``;
+    None unless θ - mπ is in (-π, π) (m = ``half_turns``)."""
+    r, p = angle_parts(theta, unit)
+    q = p - half_turns
+    if not (parts_sign(r, q + 1) > 0 and parts_sign(r, q - 1) < 0):
+        return None
+    with workprec(prec):
+        lo, hi = arb_endpoints((parts_arb(r, q) / 2).tan())
+    pad = fmpq(1, 2 ** 60)
+    if up:
+        return _round_dyadic(hi + pad * (1 + abs(hi)), 64, down=False)
+    return _round_dyadic(lo - pad * (1 + abs(lo)), 64, down=True)
+
+
+def chart_plan(theta_a: Angle, theta_b: Angle, unit: str) -> list[tuple[int, fmpq, fmpq]]:
+    """Segments (m, p_lo, p_hi) covering [θ_a, θ_b] (outer at both ends): from the chart of θ_a, cut where
+    θ - mπ = π/2 (p = 1, continued at p = -1 in chart m + 1), ending in the chart where θ_b - mπ <= π/2."""
+    m = chart_of(theta_a, unit)
+    lo = chart_bound(theta_a, unit, m, up=False)
+    rb, pb = angle_parts(theta_b, unit)
+    plan = []
+    while len(plan) < MAX_SEGMENTS:
+        if parts_sign(rb, pb - m - Fraction(1, 2)) <= 0:
+            plan.append((m, lo, chart_bound(theta_b, unit, m, up=True)))
+            return plan
+        plan.append((m, lo, fmpq(1)))
+        m, lo = m + 1, fmpq(-1)
+    raise DesignError(f"the range [{angle_text(theta_a)}, {angle_text(theta_b)}] {unit} needs more than "
+                      f"{MAX_SEGMENTS} chart segments", field="driver.range")
+
+
+def chart_value(theta: Angle, unit: str, half_turns: int) -> float:
+    """tan((θ - mπ)/2) in floats (a hint)."""
+    from ..solve.hints import tan_float
+
+    r, p = angle_parts(theta, unit)
+    return tan_float((float(r) + float(p - half_turns) * math.pi) / 2)
+
+
+def chart_angle(half_turns: int, p, unit: str, prec: int = 128) -> arb:
+    """The ball of θ = mπ + 2 atan(p) in ``unit``."""
+    with workprec(prec):
+        value = half_turns * arb.pi() + 2 * arb(to_fmpq(p)).atan()
+        return value * 180 / arb.pi() if unit == "deg" else value
+
+
+def start_chart(linkage: Linkage) -> tuple[int, LinkageModel, float]:
+    """The chart of the driver's first angle θ0 in which its parameter is moderate: (half-turns m, the chart's
+    model, the parameter's float value). The single τ chart (m = 2k) when the driver range keeps it, else
+    the chart of θ0 with |p| <= 1. (For the assembly at θ0 and the start of the branch.)"""
+    drv = linkage.driver
+    k = single_chart_shift(drv.range[0], drv.range[1], drv.unit)
+    m = 2 * k if k is not None else chart_of(drv.range[0], drv.unit)
+    return m, linkage.chart_model(m), chart_value(drv.range[0], drv.unit, m)
+
+
+def start_enclosure(linkage: Linkage, prec: int = 128) -> tuple[LinkageModel, tuple[fmpq, fmpq]]:
+    """The model of ``start_chart`` and a rational interval holding the driver's first angle's parameter in
+    that chart (Arb at ``prec`` bits), for the certified assemblies at θ0 (verify/linkages/assembly.py): the
+    chart in which the parameter is moderate, so that θ0 near π is no (false) singularity."""
+    drv = linkage.driver
+    m, model, _ = start_chart(linkage)
+    r, p = angle_parts(drv.range[0], drv.unit)
+    with workprec(prec):
+        lo, hi = arb_endpoints((parts_arb(r, p - m) / 2).tan())
+    return model, (lo, hi)
+
+
+@dataclass
+class Segment:
+    """The certified branch in one chart (``half_turns`` m: θ = mπ + 2 atan(p)). ``junction``: a box
+    (box, point, preconditioner) certified in this chart at branch.t0 inside this segment's first box and
+    the previous segment's last box, when the previous last piece's Krawczyk image at the junction does
+    not lie in this first box (certificates/check/branches.py)."""
+
+    half_turns: int
+    model: LinkageModel
+    branch: BranchResult
+    junction: tuple | None = None
+
+    @property
+    def parameter(self) -> str:
+        return self.model.system.parameters[0]
+
+
+@dataclass
+class Chain:
+    """The branch through the assembly over ``plan`` (chart_plan): the segments certified so far (the last
+    may be incomplete). ``stop`` (m, lo, hi): where it stopped, in that chart; ``closes``: for a full turn,
+    True when the configuration at θ0 + 2π is certified to be the start configuration, False when it is
+    certified to be another one, None otherwise."""
+
+    plan: list[tuple[int, fmpq, fmpq]]
+    segments: list[Segment]
+    unit: str = "rad"
+    tau_model: LinkageModel | None = None   # the τ chart's model (the certificates' problem)
+    reason: str | None = None
+    stop: tuple[int, fmpq, fmpq] | None = None
+    closes: bool | None = None
+    seconds: float = 0.0
+
+    @property
+    def complete(self) -> bool:
+        return len(self.segments) == len(self.plan) and bool(self.segments) and self.segments[-1].branch.complete
+
+    @property
+    def pieces(self) -> int:
+        return sum(len(seg.branch.pieces) for seg in self.segments)
+
+    def reached(self) -> tuple[int, fmpq] | None:
+        """The last certified position (segment index, parameter), or None."""
+        for i in range(len(self.segments) - 1, -1, -1):
+            if self.segments[i].branch.pieces:
+                return i, self.segments[i].branch.reached
+        return None
+
+    def locate(self, theta: Angle, up: bool) -> tuple[int, fmpq] | None:
+        """A position (segment index, p) of the plan whose angle is >= θ (``up``) or <= θ, as close as the
+        pads allow: the first planned segment whose range holds the bound of θ's parameter in its chart."""
+        for i, (m, lo, hi) in enumerate(self.plan):
+            p = chart_bound(theta, self.unit, m, up)
+            if p is not None and lo <= p <= hi:
+                return i, p
+        return None
+
+
+def _continue_float(system: PolySystem, x: np.ndarray, p_from: float, p_to: float) -> np.ndarray:
+    """Float Newton continuation of a root from p_from to p_to in steps of 0.01 (a hint)."""
+    steps = max(1, math.ceil(abs(p_to - p_from) / 0.01))
+    for i in range(1, steps + 1):
+        nx, ok = newton_float(system, x, [p_from + (p_to - p_from) * i / steps])
+        if ok and np.all(np.isfinite(nx)):
+            x = nx
+    return x
+
+
+def certified_inside(system: PolySystem, outer: Box, t: fmpq, prec: int = 53) -> tuple | None:
+    """A box Z inside ``outer`` with K(Z, t) in the interior of Z (Z holds one root of F(., t)), as
+    (Z, point, preconditioner); None if the contraction from ``outer`` does not reach one."""
+    from ..solve.hints import float_systems, floats_to_fmpq_matrix, midpoint_inverse
+    from ..solve.krawczyk import krawczyk_image, widen_within
+
+    xs, ok = newton_float(system, [float(v) for v in outer.midpoint()], [float(t)])
+    if not (ok and np.all(np.isfinite(xs))):
+        xs = np.array([float(v) for v in outer.midpoint()])
+    inv = midpoint_inverse(float_systems(system).jacobian(np.asarray(xs, dtype=float), np.array([float(t)])))
+    if inv is None:
+        return None
+    Y = tuple(tuple(r) for r in floats_to_fmpq_matrix(inv))
+    current, tbox = outer, Box((t,), (t,))
+    for _ in range(8):
+        y = current.dyadic_midpoint()
+        image = krawczyk_image(system, current, y, Y, tbox, prec)
+        if not all(b.is_finite() for b in image):
+            return None
+        K = Box.from_arbs(image)
+        if current.contains_interior(K):
+            return current, tuple(y), Y
+        met = K.intersection(current)
+        if met is None:
+            return None
+        nxt = widen_within(met, current, prec)
+        if nxt is None or nxt == current:
+            return None
+        current = nxt
+    return None
+
+
+def _end_image(segment: Segment, prec: int) -> Box:
+    from ..solve.krawczyk import krawczyk_image
+
+    last, t = segment.branch.pieces[-1], segment.branch.reached
+    return Box.from_arbs(krawczyk_image(segment.model.system, last.box, last.point, last.preconditioner,
+                                        Box((t,), (t,)), prec))
+
+
+def follow_chain(linkage: Linkage, assembly: Assembly, theta_a: Angle, theta_b: Angle, prec: int = 53,
+                 seconds: float = 60.0) -> Chain:
+    """The certified branch through the assembly (at θ_a) over [θ_a, θ_b] along ``chart_plan``'s segments
+    (module docstring, "Charts"). Each segment is verify.parametric.follow_branch in its chart; the next
+    one starts where the previous ends, from the float root there (the unknowns are the same in both
+    charts), and is joined to it by the Krawczyk image of the previous last piece at the junction, or by
+    a box certified inside both boxes (``certified_inside``). The chain stops (``reason``, ``stop``) where a
+    segment stops (a dead centre) or a junction cannot be certified. For a full turn, ``closes`` compares
+    the configurations at θ_a and θ_a + 2π."""
+    unit = linkage.driver.unit
+    began = time.monotonic()
+    plan = chart_plan(theta_a, theta_b, unit)
+    chain = Chain(plan, [], unit, linkage.model)
+    m0 = plan[0][0]
+    model = linkage.chart_model(m0)
+    x = _continue_float(model.system, np.array(assembly.x, dtype=np.float64), chart_value(theta_a, unit, m0),
+                        float(plan[0][1]))
+    previous: Segment | None = None
+    for i, (m, lo, hi) in enumerate(plan):
+        model = linkage.chart_model(m)
+        if previous is not None:
+            end = _end_image(previous, prec)
+            nx, ok = newton_float(model.system, [float(v) for v in end.midpoint()], [float(lo)])
+            x = nx if ok and np.all(np.isfinite(nx)) else np.array([float(v) for v in end.midpoint()])
+        left = max(seconds - (time.monotonic() - began), 1.0)
+        br = follow_branch(model.system, chart_parameter(m), [lo, hi], [float(v) for v in x], prec=prec,
+                           seconds=left)
+        segment = Segment(m, model, br)
+        if previous is not None and br.pieces and not br.pieces[0].box.contains(end):
+            outer = br.pieces[0].box.intersection(previous.branch.pieces[-1].box)
+            segment.junction = None if outer is None else certified_inside(model.system, outer, lo, prec)
+            if segment.junction is None:
+                chain.reason = (f"the configuration at the chart junction θ = {_theta_text(m, lo, unit)} {unit} "
+                                "could not be certified in both charts")
+                chain.stop = (m, lo, lo)
+                break
+        chain.segments.append(segment)
+        if not br.complete:
+            where = br.singularity
+            chain.stop = None if where is None else (m, where[0], where[1])
+            chain.reason = br.reason
+            if where is not None and (br.reason or "").startswith("no certified piece beyond"):
+                chain.reason = (f"no certified piece beyond θ = {_theta_text(m, where[0], unit)} {unit} "
+                                "(singular configuration?)")
+            break
+        previous = segment
+    if chain.complete and linkage.driver.full_turn and compare_angles(theta_a, linkage.driver.range[0], unit) == 0:
+        chain.closes = _closes(chain, prec)
+    chain.seconds = time.monotonic() - began
+    return chain
+
+
+def _theta_text(half_turns: int, p, unit: str) -> str:
+    from ..figures import decimal_down
+
+    return decimal_down(arb_endpoints(chart_angle(half_turns, p, unit))[0], 12)
+
+
+def _closes(chain: Chain, prec: int) -> bool | None:
+    """After a full turn: is the configuration at θ_a + 2π (the last segment, two half-turns after the
+    first, the same chart) the start configuration? The last piece's Krawczyk image at a parameter value
+    both end pieces cover inside the first piece's box: yes (it is that box's only root); the two images
+    disjoint: no (two different roots); else a certified box inside both: yes."""
+    from ..solve.krawczyk import krawczyk_image
+
+    first, last = chain.segments[0], chain.segments[-1]
+    if last.half_turns != first.half_turns + 2 or not first.branch.pieces or not last.branch.pieces:
+        return None
+    p0, pl = first.branch.pieces[0], last.branch.pieces[-1]
+    a, b = max(p0.t_lo, pl.t_lo), min(p0.t_hi, pl.t_hi)
+    if a > b:
+        return None
+    t = a if a == b else dyadic_between(a, b)
+    system, tbox = first.model.system, Box((t,), (t,))
+    k_last = Box.from_arbs(krawczyk_image(system, pl.box, pl.point, pl.preconditioner, tbox, prec))
+    if p0.box.contains(k_last):
+        return True
+    k_first = Box.from_arbs(krawczyk_image(system, p0.box, p0.point, p0.preconditioner, tbox, prec))
+    if k_first.is_disjoint(k_last):
+        return False
+    outer = p0.box.intersection(pl.box)
+    if outer is not None and certified_inside(system, outer, t, prec) is not None:
+        return True
+    return None
+
+
+def chain_data(chain: Chain, upto: int | None = None) -> dict:
+    """The certificate data of a chain (``data.branch`` of kinds branch-max and tower-norm over a chain;
+    certificates/check/branches.py): its segments with pieces, each with its chart's problem (``problem``
+    is the system in (unknowns; tau) or (unknowns; sigma)), its branch (kind branch's data) and, when the
+    direct junction test does not hold, the junction box."""
+    from ..solve.proofs import _box, _matrix, _point, _problem, branch_certificate
+
+    segments = []
+    for seg in chain.segments[:upto]:
+        if not seg.branch.pieces:
+            break
+        entry = {"half_turns": seg.half_turns, "problem": _problem(seg.model.system),
+                 "branch": branch_certificate(seg.branch, None, "PROVED", {})["data"]}
+        if seg.junction is not None:
+            box, point, precond = seg.junction
+            entry["junction"] = {"box": _box(box), "point": _point(point), "preconditioner": _matrix(precond)}
+        segments.append(entry)
+    return {"segments": segments}
