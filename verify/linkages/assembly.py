@@ -312,7 +312,8 @@ def _scale(linkage: Linkage) -> fmpq:
     hence every figure, must not depend on them)."""
     values = [abs(float(c)) for p in linkage.ground.values() for c in p] + [float(b.length) for b in linkage.bars]
     top = max(values + [1.0])
-    return fmpq(2) ** max(0, math.ceil(math.log2(top)) + 1)
+    mantissa, exponent = math.frexp(top)   # top = mantissa * 2**exponent, 1/2 <= mantissa < 1: exact
+    return fmpq(2) ** max(0, exponent - (mantissa == 0.5) + 1)
 
 
 # parameter enclosures ---------------------------------------------------------------------------------

@@ -102,8 +102,9 @@ def _float_step(kind: str, args: dict, pts: dict, tau: float, sign: int = 1) -> 
         r1, r2 = float(args["d1sq"]), float(args["d2sq"])
         dx, dy = qx - px, qy - py
         D = dx * dx + dy * dy
-        a = (r1 - r2 + D) / (2 * D)
-        h = math.sqrt(max(r1 * D - (r1 - r2 + D) ** 2 / 4, 0.0)) / D
+        t = r1 - r2 + D
+        a = t / (2 * D)
+        h = math.sqrt(max(r1 * D - t * t / 4, 0.0)) / D   # products only (libm pow may differ by CPU)
         return px + a * dx - sign * h * dy, py + a * dy + sign * h * dx
     if kind == "slide":
         px, py = pts[args["from"]]
