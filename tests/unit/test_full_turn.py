@@ -158,6 +158,11 @@ def test_the_assembly_chart_near_pi_is_the_moderate_one():
 
     tau = math.tan(3.1415922 / 2)
     assert condition(linkage.model, tau) < 1e-9 < 1e-3 < condition(model, p)
+    # the certified assemblies are enumerated in that chart (verify/linkages/assembly.py), the branch is a chain
+    _, linkage, _ = _parse(doc)
+    d = linkage.driver
+    chain = follow_chain(linkage, linkage.assembly, d.range[0], d.range[1])
+    assert chain.complete and [s.half_turns for s in chain.segments] == [1]
 
 
 # chains: a full turn, a dead centre ----------------------------------------------------------------------
@@ -490,3 +495,40 @@ def test_an_exact_proof_across_chart_junctions():
     doc = copy.deepcopy(r.certificate)
     doc["data"]["pin"]["segment"] = 2
     assert not check_document(seal(doc)).valid
+
+
+@lru_cache(maxsize=None)
+def _single_chart_with_pi():
+    """Peaucellier over [-π/8, π/8]: the single τ chart, the range written with π (texts "-1/8*pi", "1/8*pi")."""
+    doc = _doc("peaucellier")
+    doc["driver"]["range"] = ["-pi/8", "pi/8"]
+    return _decide(doc)[0]
+
+
+def test_a_single_chart_certificate_takes_angles_written_with_pi():
+    r = _single_chart_with_pi()
+    assert r.verdict is Verdict.PROVED and r.certificate["claim"]["range"] == ["-1/8*pi", "1/8*pi"]
+    assert "data" in r.certificate and "segments" not in r.certificate["data"]["branch"]
+    assert "[-1/8*pi, 1/8*pi] rad" in _valid(r.certificate).established
+
+
+def test_forged_angles_of_a_single_chart_certificate_are_rejected():
+    good = _single_chart_with_pi().certificate
+    doc = copy.deepcopy(good)
+    doc["claim"]["range"] = ["-1/8*pi", "1/4*pi"]       # beyond the certified branch
+    _rejected(doc, "PROVED does not follow")
+    doc = copy.deepcopy(good)
+    doc["claim"]["range"] = ["1/8*pi", "-1/8*pi"]       # decreasing
+    _rejected(doc, "must be increasing")
+    doc = copy.deepcopy(good)
+    doc["claim"]["range"] = ["-1/8*pi", "2/16*pi"]      # not canonical
+    assert not check_document(seal(doc)).valid
+    doc = copy.deepcopy(good)
+    doc["claim"]["range"] = ["-1/8*pi", "pi/8"]         # not the certificate spelling
+    _rejected(doc, "claim.range[1]")
+    doc = copy.deepcopy(good)
+    doc["design"]["driver"]["range"][1] = "-1/4*pi"     # the driver's range decreasing
+    _rejected(doc, "design.driver.range")
+    doc = copy.deepcopy(good)
+    doc["design"]["driver"]["range"][0] = "-1/7*pi"     # another start: no piece holds it
+    _rejected(doc, "no piece holds the design's start")
