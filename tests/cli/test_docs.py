@@ -126,14 +126,10 @@ def test_the_readme_links_the_docs():
         assert (ROOT / doc).is_file()
 
 
-OUTSIDE = ("../" + "shared", "shared/" + "DESIGN.md")   # (split: this file does not name them itself)
-OWN_TEXT = ["README.md", "docs/formats.md", "docs/cli.md", "docs/certificates.md", "kinecert/report.py",
-            "kinecert/api.py", "kinecert/__init__.py", "kinecert/plots/linkages.py", "kinecert/run_check.py"]
-
-
+OUTSIDE = ("../" + "shared", "DESIGN" + ".md", "STYLE" + ".md")   # (split: this file does not name them itself)
 def test_nothing_refers_to_files_outside_the_repository():
-    """No tracked text file names ../shared; the README, the docs and the output modules name no
-    DESIGN.md (a file outside the repository)."""
+    """No tracked text file names the shared design notes outside the repository (their folder, or the
+    design or style note by name)."""
     files = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True).stdout.split()
     bad = []
     for name in files:
@@ -142,6 +138,6 @@ def test_nothing_refers_to_files_outside_the_repository():
                 not path.is_file() or path.stat().st_size > 2_000_000:
             continue
         text = path.read_text(encoding="utf-8", errors="replace")
-        if any(o in text for o in OUTSIDE) or (name in OWN_TEXT and "DESIGN.md" in text):
+        if any(o in text for o in OUTSIDE):
             bad.append(name)
     assert bad == [], bad

@@ -1,4 +1,4 @@
-"""The number grammar of DESIGN.md ("Numbers in input files") and exact Surd arithmetic (verify/arith/numbers.py)."""
+"""The number grammar of docs/formats.md ("Numbers") and exact Surd arithmetic (verify/arith/numbers.py)."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Exact numbers of the design-file grammar: rationals and sums of rational multiples of square roots.
 
-DESIGN.md, "Numbers in input files": TOML integers, TOML floats read exactly as decimals, and strings
+docs/formats.md, "Numbers": TOML integers, TOML floats read exactly as decimals, and strings
 holding an integer, a decimal, a rational, or a sum of terms ``q``, ``q*sqrt(r)``, ``sqrt(r)``,
 ``sqrt(r)/n`` (q, r rational, r >= 0). Every value is represented exactly as a :class:`Surd`,
 ``sum_i c_i * sqrt(m_i)`` with rational ``c_i`` and distinct square-free integers ``m_i >= 1``.

@@ -57,7 +57,7 @@ from ..solve.krawczyk import krawczyk_image, widen_within
 from ..solve.parametric import BranchResult
 from ..solve.progress import tick
 
-RTOL = fmpq(1, 10 ** 9)    # default relative gap hi - lo <= RTOL * hi (DESIGN.md: max_deviation figures)
+RTOL = fmpq(1, 10 ** 9)    # default relative gap hi - lo <= RTOL * hi (docs/formats.md: max_deviation figures)
 ATOL = fmpq(1, 10 ** 15)   # default absolute floor of the gap
 
 

@@ -1,6 +1,6 @@
 """Exact proof that a linkage's tracer moves on a line: tower norm + branch pin (certificate kind tower-norm).
 
-Method (DESIGN.md, "A proof pattern known to be sound"): a dyad-by-dyad construction
+Method (a proof pattern known to be sound): a dyad-by-dyad construction
 (verify/linkages/construction.py) gives every point in homogeneous coordinates over a tower of quadratic
 extensions T_k of Q[τ] (verify/arith/tower.py). With the model's polynomial system F and the tracer
 (X/W, Y/W) as polynomials in the unknowns, ``hom`` substitutes the construction (x_J = X_J/Z_J) and
@@ -8,7 +8,7 @@ clears the Z's. The proof consists of
 
 1. E_i = hom(F_i) = 0 in T_k for every equation: the construction solves the model identically;
 2. the relative norm N_{j+1..k}(Φ) = 0 in T_j for Φ = hom(aX + bY + cW), j the largest level where it
-   already vanishes (j = 0: the full norm N(Φ) of DESIGN.md): at our values of w_1..w_j, the product
+   already vanishes (j = 0: the full norm N(Φ)): at our values of w_1..w_j, the product
    of the 2^(k−j) conjugates of Φ that keep them vanishes;
 3. the pin, at a rational τ0 in a piece of the certified branch (verify.parametric): our construction
    (all signs +1, every radicand > 0) lies strictly inside the piece's box — so it IS the certified

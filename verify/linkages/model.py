@@ -1,7 +1,7 @@
 """Planar bar-and-joint linkages (format ``kinecert.linkage/1``): parsing, the polynomial model,
 the certified assemblies at the first driver value, and the certified branch over the driver range.
 
-Model (DESIGN.md, "Planar linkage"). Points are joints (fixed, or free, optionally with a ``near`` position) and
+Model (docs/formats.md, "kinecert.linkage/1"). Points are joints (fixed, or free, optionally with a ``near`` position) and
 attached points E = U + u (V - U) + v rot90(V - U), rot90(x, y) = (-y, x), rigid with a bar "U-V".
 Points whose position follows from fixed joints alone (fixed joints, and attached points hanging on
 bars between such points) are *ground* points: their exact coordinates are Surds, bars between two
@@ -462,7 +462,7 @@ class LinkageModel:
 
 
 def build_model(linkage: Linkage, chart: str = TAU) -> LinkageModel:
-    """The exact polynomial model (DESIGN.md; module docstring) in the chart ``chart``: τ = tan(θ/2), or σ =
+    """The exact polynomial model (docs/formats.md; module docstring) in the chart ``chart``: τ = tan(θ/2), or σ =
     tan((θ - π)/2) (the crank point pivot - r((1 - σ²), 2σ)/(1 + σ²): the τ model of the crank turned by π,
     i.e. with the crank radius -r). DesignError if dof != 1."""
     if chart not in (TAU, SIGMA):
