@@ -445,9 +445,20 @@ def _same_up_to_factor(a: list, b: list, names) -> bool:
     return sorted(map(norm, a)) == sorted(map(norm, b))
 
 
-def _tau(theta: Fraction, unit: str):
+def _angle(text: str):
+    """An angle text of a certificate in its unit: a rational, or (radians) "pi", "-pi", "q*pi"."""
     with mpmath.workdps(DPS):
-        t = mp(theta) if unit == "rad" else mp(theta) * mpmath.pi / 180
+        if text.endswith("pi"):
+            q = text[:-2].rstrip("*")
+            q = {"": "1", "-": "-1"}.get(q, q)
+            return mp(canonical.parse_rational(q)) * mpmath.pi
+        return mp(canonical.parse_rational(text))
+
+
+def _tau(theta, unit: str):
+    with mpmath.workdps(DPS):
+        t = theta if isinstance(theta, mpmath.mpf) else mp(theta)
+        t = t if unit == "rad" else t * mpmath.pi / 180
         return mpmath.tan(t / 2)
 
 
@@ -500,7 +511,7 @@ def design_key(design: dict):
 
 
 def _start(design):
-    return canonical.parse_rational(design["driver"]["range"][0]) if "driver" in design else None
+    return design["driver"]["range"][0] if "driver" in design else None
 
 
 @mpmath.workdps(DPS)
@@ -513,11 +524,11 @@ def judge_design(original, original_report, mutated, report) -> bool:
     if _start(od) != _start(md):
         # the sentence names the branch "through the assembly at θ = start'": the same (unchanged, verified)
         # branch passes through it when tan(start'/2) lies inside the branch's τ range
-        if mutated["data"]["branch"] != original["data"]["branch"]:
-            return False
+        if mutated["data"]["branch"] != original["data"]["branch"] or "segments" in original["data"]["branch"]:
+            return False   # (a chain of chart segments: a changed start is not judged)
         t0, t1 = (mp(canonical.parse_rational(v)) for v in original["data"]["branch"]["range"])
         unit = md["driver"]["unit"]
-        if not t0 < _tau(_start(md), unit) < t1:
+        if not t0 < _tau(_angle(_start(md)), unit) < t1:
             return False
     op, mpb = original["problem"], mutated["problem"]
     if op != mpb and not (op["variables"] == mpb["variables"] and op["parameters"] == mpb["parameters"]
@@ -530,8 +541,10 @@ def judge_design(original, original_report, mutated, report) -> bool:
     kind, verdict = original["kind"], original["verdict"]
     if kind == "paving":   # forward kinematics: nothing but the label may change the sentence
         return _normalise(report.established) == _normalise(original_report.established)
-    o_range = [canonical.parse_rational(v) for v in oc["range"]]
-    m_range = [canonical.parse_rational(v) for v in mc["range"]]
+    o_range = [_angle(v) for v in oc["range"]]
+    m_range = [_angle(v) for v in mc["range"]]
+    if "segments" in original["data"].get("branch", {}) and m_range != o_range:
+        return False   # a chain of chart segments: only the unchanged range is judged
     if kind == "tower-norm":   # an exact line over the whole branch: any covered sub-range, any tolerance
         if not (o_range[0] <= m_range[0] < m_range[1] <= o_range[1]):
             return False

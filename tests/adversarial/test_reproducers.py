@@ -64,8 +64,11 @@ def test_verdict_swap_of_every_catalog_certificate_is_invalid(name):
     assert any(r.startswith("verdict:") for r in _swap(name))
 
 
-def test_the_catalog_has_29_certificates():
-    assert len(catalog_names()) == 29
+def test_the_catalog_is_attacked_whole():
+    """The verdict-swap campaign covers every catalog certificate (29 when the issue was filed, more since:
+    full turns, assembly by index, mechanisms)."""
+    names = catalog_names()
+    assert len(names) >= 29 and any(n.endswith(".rank") for n in names) and "hoekens-full-turn.0.straight-line" in names
 
 
 # ---------------------------------------------------------------- relabelled claims (watt.0)
