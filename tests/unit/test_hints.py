@@ -291,7 +291,6 @@ def test_the_guard_sees_each_kind_of_forbidden_operation():
     assert forbidden_calls("import numpy as np\nnp.maximum(a, b) * c + np.sqrt(d)\nsum(v)\nmath.sqrt(2)\n") == []
 
 
-@pytest.mark.xfail(strict=True, reason="bug: verify/linkages/model.py (assembly, chart values) uses libm's math.tan "
-                                       "and LAPACK's SVD for hints; use hints.tan_float / power_float (owner: model.py)")
 def test_model_assembly_has_no_kernel_dependent_float_operation():
+    """Regression: the assembly used libm's tan and LAPACK's SVD for hints."""
     assert forbidden_calls((ROOT / "verify/linkages/model.py").read_text()) == []

@@ -71,7 +71,7 @@ from ..arith.radicals import lift as lift_surd
 from ..arith.radicals import radical_equation, radical_name, radicands
 from ..designfile import Claim, Fields, angle_interval, number_pair, parse_claims
 from ..errors import DesignError
-from ..solve.hints import FloatProgram, newton_float
+from ..solve.hints import FloatProgram, newton_float, power_float, tan_float
 from ..solve.parametric import BranchResult, follow_branch
 
 FORMAT = "kinecert.linkage/1"
@@ -592,7 +592,7 @@ def point_values(model: LinkageModel, x: np.ndarray, tau: float) -> dict[str, tu
     for name, P in model.points.items():
         prog = FloatProgram([TermList.of(P.x), TermList.of(P.y)], n)
         px, py = prog(vals)
-        d = (1 + tau * tau) ** P.k
+        d = power_float(1 + tau * tau, P.k)
         out[name] = (float(px) / d, float(py) / d)
     return out
 
@@ -623,7 +623,7 @@ class Assembly:
     positions: dict[str, tuple[float, float]]
     dof: int
     moved: tuple[str, float]            # the joint farthest from its near position, and how far ("", 0.0 if none)
-    condition: float                    # smallest / largest singular value of the Jacobian (floats, a hint)
+    condition: float                    # 1 / (|J|·|J⁻¹|) in the infinity norm at the assembly (floats, a hint)
     index: int = 0                      # in the order of the enumeration (from 0)
     of: int = 1                         # how many assemblies there are at the first driver value
     chosen_by: str = "only"
@@ -657,17 +657,21 @@ def assemble(linkage: Linkage) -> Assembly:
     found = enumeration.enumerate_assemblies(linkage)
     index, chosen_by, why = enumeration.choose(linkage, found, linkage.assembly_index)
     conf = found.configurations[index]
-    tau0 = math.tan(_theta_float(drv.range[0], drv.unit) / 2)
+    tau0 = tan_float(_theta_float(drv.range[0], drv.unit) / 2)
     x = conf.midpoint_floats()
     positions = {n: conf.position_floats(n) for n in conf.positions}
     nears = [(n, math.dist(positions[n], j.near)) for n, j in linkage.joints.items()
              if not j.is_fixed and j.near is not None]
     moved = max(nears, key=lambda item: item[1]) if nears else ("", 0.0)
-    from ..solve.hints import float_systems
+    from ..solve.hints import float_systems, inverse_float
 
     jac = float_systems(model.system).jacobian(x, np.array([tau0]))
-    sv = np.linalg.svd(jac, compute_uv=False)
-    cond = float(sv[-1] / sv[0]) if sv.size and np.all(np.isfinite(sv)) and sv[0] > 0 else 0.0
+    inv = inverse_float(jac) if np.all(np.isfinite(jac)) else None
+
+    def norm(m) -> float:   # the infinity norm, summed with fsum (the same bits on every CPU)
+        return max((math.fsum(abs(float(v)) for v in row) for row in m), default=0.0)
+
+    cond = 0.0 if inv is None or norm(jac) == 0 else 1.0 / (norm(jac) * norm(inv))
     return Assembly(model, tau0, x, positions, linkage.dof(), moved, cond, index, found.count, chosen_by, why,
                     conf.enclosure, found)
 
