@@ -130,7 +130,8 @@ class StraightLineClaim:
                        + (f" ({', '.join(joints)}{more})" if joints else ""))
         self.assumptions.append(
             f"the assembly at θ = {shown} {unit} (data.branch's start) is the one the design file means "
-            "(kinecert chose it from the file's near positions; the checker verifies the branch from it)")
+            "(kinecert enumerated the certified assemblies there and chose it by the file's assembly index or near "
+            "positions; the checker verifies the branch from it)")
         return {"claim": dict(claim), "tracer": name, "name": _quote(self.doc["design"]["name"]),
                 "tolerance": tol, "tau": (t0, t1), "through": through, "ends": (c0, c1),
                 "range_text": range_text}

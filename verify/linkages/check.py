@@ -118,10 +118,16 @@ class _Decision:
         """Provenance: the design file and the claim's index, and what the checker cannot verify."""
         prov = provenance({self.design.path: self.design.sha256}, [
             "the design data in the certificate are those of the design file as kinecert read it",
-            "the assembly at the first driver value is the one the design file means (chosen by kinecert "
-            "from the near positions; float Newton)"])
+            self.assembly_assumption()])
         prov["source"] = {"file": self.design.path, "claim": self.claim.index}
         return prov
+
+    def assembly_assumption(self) -> str:
+        a = self.linkage.assembly
+        how = {"only": "the only one", "assembly": "chosen by the file's assembly index",
+               "near": "chosen as the one certainly nearest to the file's near positions"}.get(a.chosen_by, a.chosen_by)
+        return (f"the assembly at the first driver value is the one the design file means: assembly {a.index} of "
+                f"the {a.of} certified assemblies there, {how}")
 
     def theta(self, t: fmpq, up: bool) -> str:
         """θ = 2 atan(τ) (in the driver's unit) as an outward-rounded decimal."""
