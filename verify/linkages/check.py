@@ -40,7 +40,7 @@ from ..designfile import Claim, Design
 from ..figures import decimal_down, decimal_up, enclosure
 from ..solve.hints import fit_line
 from ..solve.parametric import BranchResult
-from ..solve.proofs import provenance
+from ..solve.proofs import branch_certificate, partial_certificate, provenance
 from ..verdicts import ClaimResult, Options, Verdict
 from .exact import certificate as tower_certificate
 from .exact import prove_on_line
@@ -103,7 +103,16 @@ class _Decision:
                            figures=self.figures, certificate=certificate)
 
     def undecided(self, reason: str) -> ClaimResult:
-        return self.result(Verdict.UNDECIDED, reason)
+        """UNDECIDED with the reason, and a ``partial`` certificate of what was established: the certified
+        part of the branch (kind branch), when there is one."""
+        return self.result(Verdict.UNDECIDED, reason, certificate=self.partial(reason))
+
+    def partial(self, reason: str) -> dict | None:
+        br = self.__dict__.get("branch")
+        if not isinstance(br, BranchResult) or not br.pieces:
+            return None
+        part = branch_certificate(br, None, "PROVED", self.prov())
+        return partial_certificate([part], self.cert_claim(), reason, self.prov(), problem=part["problem"])
 
     def cert_claim(self) -> dict:
         """The certificate's claim: the design claim's own fields, which the independent checker compares
