@@ -32,25 +32,34 @@ def test_every_example_has_catalog_certificates():
 def test_catalog_certificate_is_valid(path):
     report = check_file(path)
     assert report.valid, report.reasons
-    assert report.verdict in ("PROVED", "REFUTED")
+    assert report.verdict in ("PROVED", "REFUTED") or (report.verdict, report.kind) == ("UNDECIDED", "partial")
+
+
+def _decide_as_make_certificates(root: Path, example: str) -> Path:
+    """Decide ``example`` as ``make certificates`` does — from a working directory holding examples/, into
+    certificates/catalog/ — but below ``root``: certificates name their design file relative to their own
+    folder, so the same layout gives the same bytes."""
+    root.mkdir(parents=True, exist_ok=True)
+    (root / "examples").symlink_to(ROOT / "examples")
+    proc = subprocess.run([sys.executable, "-m", "kinecert", "check", example, "--quiet",
+                           "--out", "certificates/catalog"], capture_output=True, text=True, timeout=600, cwd=root)
+    assert proc.returncode == 0, proc.stderr
+    return root / "certificates" / "catalog"
 
 
 def test_redeciding_gives_byte_identical_certificates(tmp_path):
-    example = "examples/robots/3rpr-fk.toml"  # relative: certificates name their inputs by relative path
-    for out in ("one", "two"):
-        proc = subprocess.run([sys.executable, "-m", "kinecert", "check", example, "--quiet",
-                               "--out", str(tmp_path / out)], capture_output=True, text=True, timeout=600,
-                              cwd=ROOT)
-        assert proc.returncode == 0, proc.stderr
+    example = "examples/robots/3rpr-fk.toml"
     name = "3rpr-fk.0.forward-kinematics.json"
-    first = (tmp_path / "one" / name).read_bytes()
-    assert first == (tmp_path / "two" / name).read_bytes()
+    first, second = ((_decide_as_make_certificates(tmp_path / run, example) / name).read_bytes()
+                     for run in ("one", "two"))
+    assert first == second
     catalog = ROOT / "certificates" / "catalog" / name
     assert first == catalog.read_bytes(), "certificates/catalog is stale: run `make certificates`"
 
 
 def test_catalog_verdicts_are_the_examples_expectations():
-    """Every claim of every example has the verdict its file expects in the catalog (UNDECIDED: none)."""
+    """Every claim of every example has the verdict its file expects in the catalog (UNDECIDED: a partial
+    certificate of what was established, or none)."""
     import tomllib
 
     from kinecert.certificates.check import load_certificate
@@ -61,16 +70,13 @@ def test_catalog_verdicts_are_the_examples_expectations():
             expect = claim.get("expect", "PROVED")
             cert = ROOT / "certificates" / "catalog" / f"{example.stem}.{i}.{claim['kind']}.json"
             if expect == "UNDECIDED":
-                assert not cert.exists(), cert
+                assert not cert.exists() or load_certificate(cert)["kind"] == "partial", cert
             else:
                 assert load_certificate(cert)["verdict"] == expect, cert
 
 
 def test_redeciding_a_linkage_gives_its_catalog_certificate(tmp_path):
-    example = "examples/linkages/peaucellier.toml"
-    proc = subprocess.run([sys.executable, "-m", "kinecert", "check", example, "--quiet", "--out", str(tmp_path)],
-                          capture_output=True, text=True, timeout=600, cwd=ROOT)
-    assert proc.returncode == 0, proc.stderr
     name = "peaucellier.0.straight-line.json"
-    assert (tmp_path / name).read_bytes() == (ROOT / "certificates" / "catalog" / name).read_bytes(), \
+    out = _decide_as_make_certificates(tmp_path, "examples/linkages/peaucellier.toml")
+    assert (out / name).read_bytes() == (ROOT / "certificates" / "catalog" / name).read_bytes(), \
         "certificates/catalog is stale: run `make certificates`"
