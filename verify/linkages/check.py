@@ -288,8 +288,17 @@ class _Decision:
         part = restrict(br, self.claim_tau[0], self.claim_tau[1])
         if part is None:
             return None
-        result = _deviation().max_deviation(part.system, TAU, part, self.tracer, line, rtol=RTOL, atol=ATOL,
-                                            seconds=self.opts.seconds, stop_above=stop_above)
+        # claims on the same tracer, line and range share one refinement (a tolerance claim and its
+        # tighter twin): the certified [lo, hi] does not depend on the tolerance when stop_above is None
+        cache = self.linkage.__dict__.setdefault("_deviations", {})
+        key = (self.sl.tracer, tuple(fmpq(v.numerator, v.denominator) if isinstance(v, Fraction) else v
+                                     for v in line), part.t0, part.t1, len(part.pieces), self.opts.seconds)
+        result = cache.get(key) if stop_above is None else None
+        if result is None:
+            result = _deviation().max_deviation(part.system, TAU, part, self.tracer, line, rtol=RTOL, atol=ATOL,
+                                                seconds=self.opts.seconds, stop_above=stop_above)
+            if stop_above is None and result.converged:
+                cache[key] = result
         if result.hi is None:
             self.figures["max_deviation"] = {"lo": decimal_down(result.lo, 12), "hi": None}
         else:
