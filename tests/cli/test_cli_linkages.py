@@ -63,7 +63,9 @@ def test_a_claim_range_over_a_dead_centre_is_undecided_with_the_covered_range(tm
     proc = run("check", "d.toml", "--json", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     claim = json.loads(proc.stdout)["claims"][0]
-    assert claim["verdict"] == "UNDECIDED" and claim["certificate"] is None
+    assert claim["verdict"] == "UNDECIDED" and claim["certificate"].endswith("d.0.straight-line.json")
+    partial = json.loads((tmp_path / claim["certificate"]).read_text())   # relative to the working directory
+    assert partial["kind"] == "partial" and partial["verdict"] == "UNDECIDED"   # what was established
     covered = claim["figures"]["branch_range_covered"]
     assert not covered["complete"] and float(covered["hi"]) < 1.4456   # the dead centre is at θ ≈ 1.44556
     (sing,) = claim["figures"]["singularities"]

@@ -109,8 +109,13 @@ def _same_with_and_without_near(doc: dict, near: dict):
         assert fa.pop("assembly") == {"index": asm.index, "of": asm.of, "chosen_by": "near"}
         assert fb.pop("assembly") == {"index": asm.index, "of": asm.of, "chosen_by": "assembly"}
         assert fa == fb
-        assert a.certificate == b.certificate
+        assert _proof(a.certificate) == _proof(b.certificate)   # the provenance says how the assembly was chosen
     return with_near
+
+
+def _proof(doc):
+    """A certificate without its provenance (which names how the file chose its assembly)."""
+    return None if doc is None else {k: v for k, v in doc.items() if k != "provenance"}
 
 
 @settings(max_examples=FEW, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
