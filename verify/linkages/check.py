@@ -119,7 +119,8 @@ class _Decision:
         with what the data establish (it states the result in its own words)."""
         sl = self.sl
         return {"kind": self.claim.kind, "tracer": sl.tracer,
-                "line": None if sl.line is None else [rational_text(v.as_rational()) for v in sl.line],
+                "line": None if sl.line is None else [rational_text(v.as_rational()) if v.is_rational() else str(v)
+                                                      for v in sl.line],   # (irrational: UNDECIDED, partial only)
                 "tolerance": None if sl.tolerance is None else rational_text(sl.tolerance),
                 "range": [angle_text(sl.range[0]), angle_text(sl.range[1])], "unit": self.unit}
 
