@@ -15,6 +15,17 @@ from .sentences import _approx, _bound_text, _line_text
 class BranchMaxKind:
     """Methods of the document checker (document._Check) for kind branch-max."""
 
+    def _not_collinear(self, rows) -> None:
+        """Three tracer points given as enclosures of homogeneous (X, Y, W), each with its path: every W
+        excludes 0 and det[X_i, Y_i, W_i] excludes 0 (the three points are not on one line)."""
+        for row, path in rows:
+            if not _excludes_zero(row[2]):
+                self.fail(path, f"the tracer's W does not exclude 0: {self.arith.fmt(row[2])}")
+        (a, b, c), (d, e, f), (g, h, i) = (row for row, _ in rows)
+        det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+        if not _excludes_zero(det):
+            self.fail("data.witnesses", f"the tracer determinant does not exclude 0: {self.arith.fmt(det)}")
+
     def _kind_branch_max(self, data) -> None:
         data = _object(data, "data", ("prec", "branch", "range", "tracer", "line", "bound", "pieces", "witnesses"))
         if isinstance(data["branch"], dict) and "segments" in data["branch"]:
@@ -53,15 +64,8 @@ class BranchMaxKind:
                 raise _Invalid("data", "without a line, bound is null and pieces is empty")
             if len(witnesses) != 3:
                 raise _Invalid("data.witnesses", f"without a line, expected 3 witnesses, got {len(witnesses)}")
-            rows = []
-            for vals, path in witnesses:
-                rows.append([arith.enclose(arith.compile(p), vals, {}) for p in (X, Y, W)])
-                if not _excludes_zero(rows[-1][2]):
-                    self.fail(path, f"the tracer's W does not exclude 0: {arith.fmt(rows[-1][2])}")
-            (a, b, c), (d, e, f), (g, h, i) = rows
-            det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
-            if not _excludes_zero(det):
-                self.fail("data.witnesses", f"the tracer determinant does not exclude 0: {arith.fmt(det)}")
+            self._not_collinear([([arith.enclose(arith.compile(p), vals, {}) for p in (X, Y, W)], path)
+                                 for vals, path in witnesses])
             sentence = ("the tracer points (X/W, Y/W) of data.tracer at three configurations of the branch "
                         "(data.witnesses) are not collinear")
             if setting is None:
@@ -265,15 +269,8 @@ class BranchMaxKind:
                 raise _Invalid("data", "without a line, bound is null and pieces is empty")
             if len(witnesses) != 3:
                 raise _Invalid("data.witnesses", f"without a line, expected 3 witnesses, got {len(witnesses)}")
-            rows = []
-            for vals, path, seg in witnesses:   # each row a homogeneous point (X, Y, W) of its chart
-                rows.append([arith.enclose(arith.compile(p), vals, {}) for p in chart(seg)["tracer"]])
-                if not _excludes_zero(rows[-1][2]):
-                    self.fail(path, f"the tracer's W does not exclude 0: {arith.fmt(rows[-1][2])}")
-            (a, b, c), (d, e, f), (g, h, i) = rows
-            det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
-            if not _excludes_zero(det):
-                self.fail("data.witnesses", f"the tracer determinant does not exclude 0: {arith.fmt(det)}")
+            self._not_collinear([([arith.enclose(arith.compile(p), vals, {}) for p in chart(seg)["tracer"]], path)
+                                 for vals, path, seg in witnesses])   # homogeneous points (X, Y, W) of their charts
             inside = self._positions_inside(segments, setting, positions)
             claim = dict(setting["claim"], line=None, tolerance=None)
             self.conclude(claim, {"REFUTED"} if inside else set(),

@@ -280,6 +280,15 @@ class _Decision:
                               f"{decimal_up(deviation.hi, 6) if deviation.hi is not None else '?'}] straddles "
                               f"the tolerance {self.sl.tolerance} ({deviation.reason or 'not refined further'})")
 
+    def deviation_figures(self, result):
+        """Report a certified deviation enclosure in the figures; returns it."""
+        if result.hi is None:
+            self.figures["max_deviation"] = {"lo": decimal_down(result.lo, 12), "hi": None}
+        else:
+            self.figures["max_deviation"] = enclosure(result.lo, result.hi, 12)
+        self.figures["max_deviation_converged"] = bool(result.converged)
+        return result
+
     def on_line_at_sampled_max(self, br: BranchResult, line) -> bool:
         """A hint: the certified distance at the polished sampled argmax does not exclude 0."""
         part = restrict(br, self.claim_tau[0], self.claim_tau[1])
@@ -300,12 +309,7 @@ class _Decision:
                                                 seconds=self.opts.seconds, stop_above=stop_above)
             if stop_above is None and result.converged:
                 cache[key] = result
-        if result.hi is None:
-            self.figures["max_deviation"] = {"lo": decimal_down(result.lo, 12), "hi": None}
-        else:
-            self.figures["max_deviation"] = enclosure(result.lo, result.hi, 12)
-        self.figures["max_deviation_converged"] = bool(result.converged)
-        return result
+        return self.deviation_figures(result)
 
     def witness(self, br: BranchResult, line, tol: fmpq):
         """A certified configuration at distance > ``tol`` from the line, INSIDE the claim range (the inner
@@ -493,12 +497,7 @@ class _ChainDecision(_Decision):
             return None
         result = _deviation().chain_max_deviation(parts, line, rtol=RTOL, atol=ATOL, seconds=self.opts.seconds,
                                                   stop_above=stop_above)
-        if result.hi is None:
-            self.figures["max_deviation"] = {"lo": decimal_down(result.lo, 12), "hi": None}
-        else:
-            self.figures["max_deviation"] = enclosure(result.lo, result.hi, 12)
-        self.figures["max_deviation_converged"] = bool(result.converged)
-        return result
+        return self.deviation_figures(result)
 
     def witness(self, chain: Chain, line, tol: fmpq):
         parts = self.parts(chain, self.inner)
