@@ -110,6 +110,8 @@ class BranchMaxKind:
             self.read.charge((len(self.equations) + 2 * self.n + 2) * (len(N) + len(W)), "data (derivatives)")
             derivs = [arith.compile(_derivative(p, v)) for p in (N, W) for v in list(range(self.n)) + [ti]]
             f_t = [arith.compile(_derivative(p, ti)) for p in self.equations]
+            forms = {"q_terms": q_terms, "derivs": derivs, "f_t": f_t, "ti": ti, "equations": list(self.equations),
+                     "N": N, "W": W}
             t_end = r0
             for j, leaf in enumerate(leaves):
                 path = f"data.pieces[{j}]"
@@ -122,8 +124,8 @@ class BranchMaxKind:
                 box = self.read.box(leaf["box"], f"{path}.box", self.n)
                 precond = self._on_branch(path, pieces[k], (ta, tb), box, leaf["point"], leaf["preconditioner"], at)
                 vals = at(arith.intervals(box), arith.span(ta, tb))
-                q = self._leaf_distance(path, leaf["centre"], box, (ta, tb), precond, vals, q_terms, derivs, f_t, at,
-                                        quotient, hi * hi * n2)
+                q = self._leaf_distance(path, leaf["centre"], box, (ta, tb), precond, vals, forms, at, quotient,
+                                        hi * hi * n2)
                 if q is None or _magnitude(q)[1] is None or _magnitude(q)[1] ** 2 > hi * hi * n2:
                     self.fail(path, f"the distance on this piece is not shown <= {_show(hi)}: q = "
                                     f"{'undefined' if q is None else arith.fmt(q)}")
@@ -166,10 +168,11 @@ class BranchMaxKind:
                         "outside the claim's θ range)")
         self.conclude(claim, verdicts, sentence)
 
-    def _leaf_distance(self, path, centre, box, t, precond, vals, q_terms, derivs, f_t, at, quotient, bound2):
-        """An enclosure of q = N/W over a leaf (None if W is not shown non-zero): the natural form, met with the
-        mean-value form when the leaf has a centre; in the fast path computed again in mpmath when its
-        magnitude is not shown <= sqrt(bound2). The centre's checks run (and fail) once."""
+    def _leaf_distance(self, path, centre, box, t, precond, vals, forms, at, quotient, bound2):
+        """An enclosure of q = N/W over a leaf (None if W is not shown non-zero): the natural form, or with a
+        centre the mean-value form (order 1) or the Taylor form of order 2; in the fast path computed again
+        in mpmath when its magnitude is not shown <= sqrt(bound2). The centre's checks run (and fail) once.
+        ``forms``: the chart's compiled q_terms, derivs (N, W in x then t), f_t, and ti (t's name index)."""
         checked = []
 
         def centre_once():
@@ -182,8 +185,7 @@ class BranchMaxKind:
             q, _, den = quotient(v, ar)
             if q is not None and centre is not None:
                 c = centre_once()
-                q = None if c is None else self._centred(ar, path, c, box, t, precond, v, q, den, q_terms, derivs,
-                                                          f_t, at)
+                q = None if c is None else self._centred(ar, path, c, box, t, precond, v, q, den, forms, at)
             return q
 
         def shown(q):
@@ -191,48 +193,112 @@ class BranchMaxKind:
         return self.arith.until(compute, shown)
 
     def _centre(self, path, centre, box, t, precond, at):
-        """The leaf's centre (tc, box): t = tc inside the leaf's t range, its box inside the leaf's box and
-        passing the Krawczyk test at t = tc (so it holds x(tc)); None if it fails."""
-        centre = _object(centre, f"{path}.centre", ("t", "box", "point"))
+        """The leaf's centre (tc, box, order): t = tc inside the leaf's t range, its box inside the leaf's box
+        and passing the Krawczyk test at t = tc (so it holds x(tc)); order 1 (absent) or 2. None if it fails."""
+        centre = _object(centre, f"{path}.centre", ("t", "box", "point"), ("order",))
         tc = self.read.rational(centre["t"], f"{path}.centre.t")
         cbox = self.read.box(centre["box"], f"{path}.centre.box", self.n)
+        order = _int(centre.get("order", 1), f"{path}.centre.order", 1, 2)
         if not (t[0] <= tc <= t[1] and _box_inside(cbox, box)):
             self.fail(f"{path}.centre", "centre t or box not inside the piece")
             return None
         cpoint = self.read.point(centre["point"], f"{path}.centre.point", self.n)
         self._krawczyk_strict(f"{path}.centre", cbox, cpoint, precond, at([], self.arith.num(tc)))
-        return tc, cbox
+        return tc, cbox, order
 
-    def _centred(self, ar, path, centre, box, t, precond, vals, q, den, q_terms, derivs, f_t, at):
-        """q(c) + q'(T)(T - c) with q = N/W along the branch, in the arithmetic ``ar``: x(c) from the centre's
-        Krawczyk box at t = c; x'(T) = -J^-1 F_t in V = -Y F_t + (I - Y J)[-r, r], r = |Y F_t| / (1 - |I - Y J|)
-        (inf-norms)."""
+    def _velocity(self, ar, path, system, box, vals, ym, f_t, cache):
+        """(M, x') over ``vals``: M = I - Y J and x' = -J^-1 F_t enclosed in V = -Y F_t + M[-r, r],
+        r = |Y F_t| / (1 - |M|) (inf-norms); None when an entry is unbounded or |M| >= 1 (a failure)."""
         n = self.n
-        tc, cbox = centre
-        nc, wc = (ar.enclose(p, [ar.mine(x) for x in at(ar.intervals(cbox), ar.num(tc))], {}) for p in q_terms)
-        qc = nc / wc if _excludes_zero(wc) else None
-        cache = {}
-        system = ar.own_system(self.system)
         jac = ar.jacobian(system, box, vals, cache)
         ft = [ar.enclose(p, vals, cache) for p in f_t]
-        ym = [[ar.num(v) for v in row] for row in precond]
         # (an identically zero entry of J adds Y_ik * 0 = 0 exactly: only system.rows[j] contribute)
         m = [[(ar.one if i == j else ar.zero) - sum((ym[i][k] * jac[k][j] for k in system.rows[j]), ar.zero)
               for j in range(n)] for i in range(n)]
         yb = [sum((ym[i][k] * ft[k] for k in range(n)), ar.zero) for i in range(n)]
         mag = [_magnitude(x)[1] for x in [e for row in m for e in row] + yb]
-        if qc is None or None in mag:
+        if None in mag:
             return None
         rho = max(sum(mag[i * n:(i + 1) * n]) for i in range(n))
         if rho >= 1:
             self.fail(f"{path}.preconditioner", "|I - Y J| >= 1 over the piece: no enclosure of dx/dt")
             return None
         r = ar.span(-max(mag[n * n:]) / (1 - rho), max(mag[n * n:]) / (1 - rho))
-        v = [ar.zero - yb[i] + sum((m[i][j] * r for j in range(n)), ar.zero) for i in range(n)]
-        d = [ar.enclose(p, vals, cache) for p in derivs]
+        return m, rho, [ar.zero - yb[i] + sum((m[i][j] * r for j in range(n)), ar.zero) for i in range(n)]
+
+    def _slope(self, ar, d, v, q, den):
+        """(N', W', q'): N' = N_t + N_x x', W' likewise, q' = (N' - q W') / W."""
+        n = self.n
         dn = d[n] + sum((d[j] * v[j] for j in range(n)), ar.zero)
         dw = d[2 * n + 1] + sum((d[n + 1 + j] * v[j] for j in range(n)), ar.zero)
-        return qc + (dn - q * dw) / den * (ar.span(*t) - ar.num(tc))
+        return dn, dw, (dn - q * dw) / den
+
+    def _centred(self, ar, path, centre, box, t, precond, vals, q, den, forms, at):
+        """In the arithmetic ``ar``, with x(c) from the centre's Krawczyk box at t = c: order 1, the
+        mean-value form q(c) + q'(T)(T - c); order 2, the Taylor form q(c) + q'(c)(T - c) + q''(T)(T - c)²/2
+        (Lagrange's remainder; (T - c)² in [0, max end distance²]), q'' = (N'' - 2 q' W' - q W'') / W with
+        x'' = -J^-1 G in -Y G + M[-r2, r2], r2 = |Y G| / (1 - |M|), G = F''(w, w), N'' = N''(w, w) + N_x x''
+        (w = (x', 1); second derivatives in (x, t))."""
+        tc, cbox, order = centre
+        q_terms, derivs, f_t = forms["q_terms"], forms["derivs"], forms["f_t"]
+        cvals = [ar.mine(x) for x in at(ar.intervals(cbox), ar.num(tc))]
+        nc, wc = (ar.enclose(p, cvals, {}) for p in q_terms)
+        qc = nc / wc if _excludes_zero(wc) else None
+        cache = {}
+        system = ar.own_system(self.system)
+        ym = [[ar.num(v) for v in row] for row in precond]
+        flow = self._velocity(ar, path, system, box, vals, ym, f_t, cache)
+        if qc is None or flow is None:
+            return None
+        m, rho, v = flow
+        dn, dw, qp = self._slope(ar, [ar.enclose(p, vals, cache) for p in derivs], v, q, den)
+        offset = ar.span(*t) - ar.num(tc)
+        if order == 1:
+            return qc + qp * offset
+        n = self.n
+        ccache = {}
+        at_centre = self._velocity(ar, path, system, cbox, cvals, ym, f_t, ccache)
+        if at_centre is None:
+            return None
+        qpc = self._slope(ar, [ar.enclose(p, cvals, ccache) for p in derivs], at_centre[2], qc, wc)[2]
+        f_second, nw_second = self._second_forms(forms)
+        w = v + [ar.one]
+        g = [self._pairs(ar, [ar.enclose(p, vals, cache) for p in row], w) for row in f_second]
+        yg = [sum((ym[i][k] * g[k] for k in range(n)), ar.zero) for i in range(n)]
+        mag = [_magnitude(x)[1] for x in yg]
+        if None in mag:
+            return None
+        r2 = ar.span(-max(mag) / (1 - rho), max(mag) / (1 - rho))
+        acc = [ar.zero - yg[i] + sum((m[i][j] * r2 for j in range(n)), ar.zero) for i in range(n)]
+        d = [ar.enclose(p, vals, cache) for p in derivs]
+        n2, w2 = (self._pairs(ar, [ar.enclose(p, vals, cache) for p in row], w) for row in nw_second)
+        n2 = n2 + sum((d[j] * acc[j] for j in range(n)), ar.zero)
+        w2 = w2 + sum((d[n + 1 + j] * acc[j] for j in range(n)), ar.zero)
+        qpp = (n2 - (qp + qp) * dw - q * w2) / den
+        reach = max((t[0] - tc) ** 2, (t[1] - tc) ** 2)
+        return qc + qpc * offset + qpp * ar.span(Fraction(0), reach) * ar.num(Fraction(1, 2))
+
+    def _pairs(self, ar, h, w):
+        """sum over j <= k of h_jk w_j w_k, doubled for j < k (h: the upper triangle, row by row)."""
+        total, i = ar.zero, 0
+        for j in range(len(w)):
+            for k in range(j, len(w)):
+                term = h[i] * w[j] * w[k]
+                total = total + (term if j == k else term + term)
+                i += 1
+        return total
+
+    def _second_forms(self, forms):
+        """The second derivatives in (x, t), upper triangles row by row, compiled once per chart: of every
+        equation ([[...] per equation]) and of N and W."""
+        if "f_second" not in forms:
+            names = list(range(self.n)) + [forms["ti"]]
+            polys = forms["equations"] + [forms["N"], forms["W"]]
+            self.read.charge(len(names) ** 2 * sum(len(p) for p in polys), "data (second derivatives)")
+            rows = [[self.arith.compile(_derivative(_derivative(p, a), b))
+                     for i, a in enumerate(names) for b in names[i:]] for p in polys]
+            forms["f_second"], forms["nw_second"] = rows[:-2], rows[-2:]
+        return forms["f_second"], forms["nw_second"]
 
     # ------------------------------------------------------------------ a chain of chart segments
     @contextmanager
@@ -369,14 +435,15 @@ class BranchMaxKind:
                     self.read.charge((len(self.equations) + 2 * n + 2) * (len(N) + len(TW)), "data (derivatives)")
                     ch["derivs"] = [arith.compile(_derivative(p, v)) for p in (N, TW) for v in list(range(n)) + [ti]]
                     ch["f_t"] = [arith.compile(_derivative(p, ti)) for p in ch["equations"]]
+                    ch.update(ti=ti, W=TW)
+                    ch["equations"] = list(ch["equations"])
                 box = self.read.box(leaf["box"], f"{path}.box", n)
                 with self._system_of(ch["system"]):
                     precond = self._on_branch(path, seg.pieces[k], (ta, tb), box, leaf["point"],
                                               leaf["preconditioner"], at)
                     vals = at(arith.intervals(box), arith.span(ta, tb))
-                    q = self._leaf_distance(path, leaf["centre"], box, (ta, tb), precond, vals, ch["q_terms"],
-                                            ch["derivs"], ch["f_t"], at, lambda v, ar: quotient(ch, v, ar),
-                                            hi * hi * n2)
+                    q = self._leaf_distance(path, leaf["centre"], box, (ta, tb), precond, vals, ch, at,
+                                            lambda v, ar: quotient(ch, v, ar), hi * hi * n2)
                 if q is None or _magnitude(q)[1] is None or _magnitude(q)[1] ** 2 > hi * hi * n2:
                     self.fail(path, f"the distance on this piece is not shown <= {_show(hi)}: q = "
                                     f"{'undefined' if q is None else arith.fmt(q)}")

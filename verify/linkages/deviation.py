@@ -101,6 +101,7 @@ class Leaf:
     centre: Configuration | None
     upper: fmpq | None
     trend: "_Trend | None" = field(default=None, compare=False, repr=False)   # hints for the next leaf
+    order: int = 1    # with a centre: 1 the mean-value form, 2 the Taylor form of order 2
 
 
 @dataclass(frozen=True)
@@ -186,6 +187,11 @@ class _Model:
             self.n2 = a * a + b * b
             self.nw = ArbProgram([TermList.of(N), TermList.of(W)], names)
             self.derivs = ArbProgram([TermList.of(p.derivative(v)) for p in (N, W) for v in range(n + 1)], names)
+            # second derivatives in (x, t), the upper triangle row by row: of every equation, of N and W
+            self.f_second = ArbProgram([TermList.of(p.derivative(j).derivative(k)) for p in system.equations
+                                        for j in range(n + 1) for k in range(j, n + 1)], names)
+            self.nw_second = ArbProgram([TermList.of(p.derivative(j).derivative(k)) for p in (N, W)
+                                         for j in range(n + 1) for k in range(j, n + 1)], names)
 
     # float hints
     def solve_float(self, x0, t: float):
@@ -303,27 +309,11 @@ def _interval(lo: fmpq, hi: fmpq) -> arb:
     return arb_from_interval(lo, hi)
 
 
-def _bound(model: _Model, box: Box, t_lo: fmpq, t_hi: fmpq, Y, centre: Configuration | None, parts=None):
-    """(natural upper, centred upper) of |q| over the leaf, at the caller's precision (None: no bound).
-    With ``parts`` a list, the balls q(c) and q'(S) of the mean-value form are appended to it (hints).
-
-    The formulas are those of certificates/check/branch_max.py (_kind_branch_max, _centred), in the same order.
-    """
+def _velocity(model: _Model, vals, Y):
+    """(m, rho, v) over ``vals`` (a box and t range or point): M = I - Y J, rho = |M|_inf and
+    v ⊇ every x'(t) = -J^-1 F_t there, v = -Y F_t + M [-r, r]^n with r = |Y F_t|_inf / (1 - rho);
+    None when rho >= 1 or an entry is not finite. (ym, the balls of Y, is returned too.)"""
     n = model.n
-    T = _interval(t_lo, t_hi)
-    vals = box.to_arbs() + [T]
-    num, den = model.nw(vals)
-    if not (den > 0 or den < 0):
-        return None, None
-    q = num / den
-    natural = _upper_abs(q)
-    if centre is None:
-        return natural, None
-    tc = centre.t
-    nc, wc = model.nw(centre.box.to_arbs() + [arb(tc)])
-    if not (wc > 0 or wc < 0):
-        return natural, None
-    qc = nc / wc
     jac = model.system.jacobian_arb(vals)
     ft = model.f_t(vals)
     ym = [[arb(v) for v in row] for row in Y]
@@ -332,22 +322,107 @@ def _bound(model: _Model, box: Box, t_lo: fmpq, t_hi: fmpq, Y, centre: Configura
     yb = [sum((ym[i][k] * ft[k] for k in range(n)), arb(0)) for i in range(n)]
     mags = [_upper_abs(x) for x in [e for row in m for e in row] + yb]
     if any(v is None for v in mags):
-        return natural, None
+        return None
     rho = max(sum(mags[i * n:(i + 1) * n]) for i in range(n))
     if rho >= 1:
-        return natural, None
-    beta = max(mags[n * n:])
-    r = beta / (1 - rho)
+        return None
+    r = max(mags[n * n:]) / (1 - rho)
     R = _interval(-r, r)
     v = [arb(0) - yb[i] + sum((m[i][j] * R for j in range(n)), arb(0)) for i in range(n)]
-    d = model.derivs(vals)
+    return ym, m, rho, v
+
+
+def _slope(model: _Model, d, v, q, den):
+    """(N', W', q') along the branch: N' = N_t + N_x v, W' likewise, q' = (N' - q W') / W (d: the first
+    derivatives of N and W, x then t)."""
+    n = model.n
     dn = d[n] + sum((d[j] * v[j] for j in range(n)), arb(0))
     dw = d[2 * n + 1] + sum((d[n + 1 + j] * v[j] for j in range(n)), arb(0))
-    qp = (dn - q * dw) / den
-    cent = qc + qp * (T - arb(tc))
+    return dn, dw, (dn - q * dw) / den
+
+
+def _pairs(h, w, start: int):
+    """sum over j <= k of (2 - [j = k]) h[start + index(j, k)] w_j w_k (a quadratic form in w, h holding the
+    upper triangle row by row); returns (the sum, the next start)."""
+    total, i = arb(0), start
+    for j in range(len(w)):
+        for k in range(j, len(w)):
+            term = h[i] * w[j] * w[k]
+            total += term if j == k else 2 * term
+            i += 1
+    return total, i
+
+
+def _curvature(model: _Model, vals, ym, m, rho, v, q, dw, qp, den):
+    """q'' over ``vals`` (None if not bounded): with w = (x', 1), G = F''(w, w) (the Hessian of F in
+    (x, t)), x'' = -J^-1 G lies in -Y G + M [-r2, r2]^n, r2 = |Y G|_inf / (1 - rho); N'' = N''(w, w) +
+    N_x x'', W'' likewise, and q'' = (N'' - 2 q' W' - q W'') / W (from N = q W)."""
+    n = model.n
+    w = list(v) + [arb(1)]
+    hf = model.f_second(vals)
+    g, i = [], 0
+    for _ in range(n):
+        value, i = _pairs(hf, w, i)
+        g.append(value)
+    yg = [sum((ym[a][k] * g[k] for k in range(n)), arb(0)) for a in range(n)]
+    mags = [_upper_abs(x) for x in yg]
+    if any(x is None for x in mags):
+        return None
+    r2 = max(mags) / (1 - rho)
+    R2 = _interval(-r2, r2)
+    acc = [arb(0) - yg[a] + sum((m[a][j] * R2 for j in range(n)), arb(0)) for a in range(n)]
+    hnw = model.nw_second(vals)
+    d = model.derivs(vals)
+    n2, i = _pairs(hnw, w, 0)
+    w2, _ = _pairs(hnw, w, i)
+    n2 = n2 + sum((d[j] * acc[j] for j in range(n)), arb(0))
+    w2 = w2 + sum((d[n + 1 + j] * acc[j] for j in range(n)), arb(0))
+    return (n2 - 2 * qp * dw - q * w2) / den
+
+
+def _bound(model: _Model, box: Box, t_lo: fmpq, t_hi: fmpq, Y, centre: Configuration | None, parts=None):
+    """(natural upper, centred upper, order) of |q| over the leaf, at the caller's precision (None: no bound):
+    the centred bound is the smaller of the mean-value form q(c) + q'(S)(S - c) (order 1) and the Taylor
+    form q(c) + q'(c)(S - c) + q''(S)(S - c)²/2 (order 2; (S - c)² = [0, max end distance²], x'(c) from
+    the centre's box). With ``parts`` a list, the balls q(c), q'(S), q'(c), q''(S) are appended (hints; None
+    for what was not bounded).
+
+    The formulas are those of certificates/check/branch_max.py (_centred, _taylor), in the same order.
+    """
+    T = _interval(t_lo, t_hi)
+    vals = box.to_arbs() + [T]
+    num, den = model.nw(vals)
+    if not (den > 0 or den < 0):
+        return None, None, 1
+    q = num / den
+    natural = _upper_abs(q)
+    if centre is None:
+        return natural, None, 1
+    tc = centre.t
+    cvals = centre.box.to_arbs() + [arb(tc)]
+    nc, wc = model.nw(cvals)
+    if not (wc > 0 or wc < 0):
+        return natural, None, 1
+    qc = nc / wc
+    flow = _velocity(model, vals, Y)
+    if flow is None:
+        return natural, None, 1
+    ym, m, rho, v = flow
+    dn, dw, qp = _slope(model, model.derivs(vals), v, q, den)
+    first = _upper_abs(qc + qp * (T - arb(tc)))
+    second, qpc, qpp = None, None, None
+    at_centre = _velocity(model, cvals, Y)
+    if at_centre is not None:
+        qpc = _slope(model, model.derivs(cvals), at_centre[3], qc, wc)[2]
+        qpp = _curvature(model, vals, ym, m, rho, v, q, dw, qp, den)
+        if qpp is not None:
+            reach = max((t_lo - tc) ** 2, (t_hi - tc) ** 2)
+            second = _upper_abs(qc + qpc * (T - arb(tc)) + qpp * _interval(fmpq(0), reach) / 2)
     if parts is not None:
-        parts += [qc, qp]
-    return natural, _upper_abs(cent)
+        parts += [qc, qp, qpc, qpp]
+    if second is not None and (first is None or second < first):
+        return natural, second, 2
+    return natural, first, 1
 
 
 def _leaf(model: _Model, piece: int, parent: Leaf, t_lo: fmpq, t_hi: fmpq, prec: int) -> Leaf | None:
@@ -368,9 +443,9 @@ def _leaf(model: _Model, piece: int, parent: Leaf, t_lo: fmpq, t_hi: fmpq, prec:
     Y = tuple(tuple(r) for r in Y)
     centre = _configuration(model, box, piece, tc, prec, precond=Y)
     with workprec(prec):
-        natural, centred = _bound(model, box, t_lo, t_hi, Y, centre)
+        natural, centred, order = _bound(model, box, t_lo, t_hi, Y, centre)
     if centred is not None and (natural is None or centred < natural):
-        return Leaf(piece, t_lo, t_hi, box, tuple(y), Y, centre, centred)
+        return Leaf(piece, t_lo, t_hi, box, tuple(y), Y, centre, centred, order=order)
     return Leaf(piece, t_lo, t_hi, box, tuple(y), Y, None, natural)
 
 
@@ -378,7 +453,7 @@ def _piece_leaf(model: _Model, k: int, piece, prec: int) -> Leaf | None:
     """The branch piece itself as a leaf (its box already passes over its t interval), natural form."""
     Y = tuple(tuple(r) for r in piece.preconditioner)
     with workprec(prec):
-        natural, _ = _bound(model, piece.box, piece.t_lo, piece.t_hi, Y, None)
+        natural, _, _ = _bound(model, piece.box, piece.t_lo, piece.t_hi, Y, None)
     if natural is None:
         return None
     return Leaf(k, piece.t_lo, piece.t_hi, piece.box, tuple(piece.point), Y, None, natural)
@@ -434,16 +509,23 @@ def _fast_leaf(model: _Model, piece: int, outer: Box, t_lo: fmpq, t_hi: fmpq, gu
         centre = _configuration(model, box, piece, tc, prec, precond=Y)
     parts: list = []
     with workprec(prec):
-        natural, centred = _bound(model, box, t_lo, t_hi, Y, centre, parts)
+        natural, centred, order = _bound(model, box, t_lo, t_hi, Y, centre, parts)
     trend = None
     if parts and centre is not None and centre.lower is not None:
-        qc, qp = parts
+        qc, qp, qpc, qpp = parts
         sign = -1.0 if float(qc.mid()) < 0 else 1.0
-        slope = sign * float(qp.mid())
-        q_end = float(centre.lower) + slope * float(t_hi - tc)
-        trend = _Trend(q_end, slope, float(qp.rad()) / h, xc + dx * float(t_hi - tc), dx, h)
+        half = float(t_hi - tc)
+        if order == 2:   # |q| ≈ |q(c)| + s (t - c) + κ (t - c)² ... with κ h²/2 the bound's Q⁺ h²/8
+            slope = sign * (float(qpc.mid()) + float(qpp.mid()) * half)
+            ends = arb_endpoints(qpp)
+            kappa = max(float(ends[1]) if sign > 0 else -float(ends[0]), 0.0) / 4
+        else:            # the mean-value form's q'(S) radius, about linear in h
+            slope = sign * float(qp.mid())
+            kappa = float(qp.rad()) / h
+        q_end = float(centre.lower) + slope * half
+        trend = _Trend(q_end, slope, kappa, xc + dx * half, dx, h)
     if centred is not None and (natural is None or centred < natural):
-        return Leaf(piece, t_lo, t_hi, box, y, Y, centre, centred, trend)
+        return Leaf(piece, t_lo, t_hi, box, y, Y, centre, centred, trend, order)
     return Leaf(piece, t_lo, t_hi, box, y, Y, None, natural, trend)
 
 
@@ -506,7 +588,7 @@ def _march(model: _Model, parent: Leaf, target: float, prec: int, counts: dict, 
     while a < b:
         if time.monotonic() > deadline:   # the rest in one leaf: the parent's box over [a, b] (natural form)
             with workprec(prec):
-                natural, _ = _bound(model, parent.box, a, b, parent.preconditioner, None)
+                natural, _, _ = _bound(model, parent.box, a, b, parent.preconditioner, None)
             if natural is None:
                 return None
             children.append(Leaf(parent.piece, a, b, parent.box, parent.point, parent.preconditioner, None, natural))
@@ -845,8 +927,7 @@ def branch_max_certificate(result: DeviationResult, claim: dict | None, verdict:
     leaves = []
     if result.line is not None and result.hi is not None:
         for leaf in result.leaves:
-            centre = None if leaf.centre is None else {"t": _q(leaf.centre.t), "box": _box(leaf.centre.box),
-                                                       "point": _point(leaf.centre.point)}
+            centre = _centre_data(leaf, _q, _box, _point)
             leaves.append({"piece": leaf.piece + offset, "t": [_q(leaf.t_lo), _q(leaf.t_hi)], "box": _box(leaf.box),
                            "point": _point(leaf.point), "preconditioner": _matrix(leaf.preconditioner),
                            "centre": centre})
@@ -859,6 +940,16 @@ def branch_max_certificate(result: DeviationResult, claim: dict | None, verdict:
               "steps": "re-certified parametric Krawczyk sub-pieces; natural and mean-value forms in t "
                        "(dx/dt = -J^-1 F_t enclosed); Krawczyk witnesses"}
     return _document("branch-max", claim, verdict, system, method, data, prov)
+
+
+def _centre_data(leaf: Leaf, _q, _box, _point) -> dict | None:
+    """A leaf's ``centre`` object: t, box, point, and ``order`` 2 when its bound is the Taylor form."""
+    if leaf.centre is None:
+        return None
+    out = {"t": _q(leaf.centre.t), "box": _box(leaf.centre.box), "point": _point(leaf.centre.point)}
+    if leaf.order == 2:
+        out["order"] = 2
+    return out
 
 
 def _fraction(value):
@@ -970,8 +1061,7 @@ def chain_branch_max_certificate(result: ChainDeviation, chain, tracer, claim: d
     if result.line is not None and result.hi is not None:
         for s, r in result.parts:
             for leaf in r.leaves:
-                centre = None if leaf.centre is None else {"t": _q(leaf.centre.t), "box": _box(leaf.centre.box),
-                                                           "point": _point(leaf.centre.point)}
+                centre = _centre_data(leaf, _q, _box, _point)
                 leaves.append({"segment": s, "piece": leaf.piece + offsets[s], "t": [_q(leaf.t_lo), _q(leaf.t_hi)],
                                "box": _box(leaf.box), "point": _point(leaf.point),
                                "preconditioner": _matrix(leaf.preconditioner), "centre": centre})
