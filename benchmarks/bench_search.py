@@ -60,7 +60,7 @@ def lm_speed(problem, starts: int, scipy_starts: int, reps: int) -> dict:
     times, roots = [], 0
     for _ in range(reps):
         t = time.perf_counter()
-        out = lm_batch(problem.evaluate, X0, opts)
+        out = lm_batch(problem.lm_system, X0, opts)
         times.append(time.perf_counter() - t)
         roots = int(np.sum(out.status == ROOT))
     batched = starts / statistics.median(times)

@@ -65,7 +65,7 @@ def run_chunk(spec_dict: dict, starts: int, k: int) -> dict:
     X0 = problem.sample(rng, hi - lo)
     keep = spec.near_miss if problem.shape == "over" else None
     opts = LMOptions(batch=128)
-    found, counts = deflated_search(problem.evaluate, X0, opts, scale=problem.scale, accept=problem.accept,
+    found, counts = deflated_search(problem.lm_system, X0, opts, scale=problem.scale, accept=problem.accept,
                                     images=problem.images, keep_stationary=keep)
     sols = [{"x": [float(v) for v in f.x], "residual": float(f.residual), "starts": [lo + s for s in f.starts],
              "via": f.via} for f in found]

@@ -27,9 +27,10 @@ from fractions import Fraction
 from typing import Sequence
 
 import numpy as np
-from flint import fmpq
 
 from kinecert.verify.arith.polynomial import PolySystem
+
+from .polyeval import exact, system_builder
 
 STRUCTURAL = ("ax", "ay", "bx", "by", "ua", "va", "ub", "vb")
 # the order in which structural unknowns are fixed to make an under-determined system square: the
@@ -49,21 +50,12 @@ def fourbar_system(points: Sequence[tuple[Fraction, Fraction]], fixed: dict[str,
     """The exact path-synthesis system through ``points`` (rationals); ``fixed`` unknowns are constants."""
     fixed = dict(fixed or {})
     names = variables(len(points), tuple(fixed))
-    ctx = PolySystem.make_context(names)
-    gens = dict(zip(names, ctx.gens()))
+    _, gens, v = system_builder(names, fixed)
 
-    def v(name):
-        if name in fixed:
-            return ctx.constant(fmpq(fixed[name].numerator, fixed[name].denominator))
-        return gens[name]
-
-    def q(x: Fraction):
-        return fmpq(x.numerator, x.denominator)
-
-    p0x, p0y = (q(c) for c in points[0])
+    p0x, p0y = (exact(c) for c in points[0])
     eqs = []
     for j in range(1, len(points)):
-        pjx, pjy = (q(c) for c in points[j])
+        pjx, pjy = (exact(c) for c in points[j])
         c, s = gens[f"c{j}"], gens[f"s{j}"]
         for gx, gy, ux, uy in (("ax", "ay", "ua", "va"), ("bx", "by", "ub", "vb")):
             X, Y, U, V = v(gx), v(gy), v(ux), v(uy)

@@ -2,16 +2,25 @@
 
 Untrusted floats: a returned point is a candidate for verify/ to certify or refute, never a proof.
 
-Every start is one row of an (S, n) array; residuals F (S, m) and Jacobians J (S, m, n) of all rows
-come from one call, the damped normal equations (JᵀJ + λ·diag(JᵀJ)) δ = −JᵀF of all rows are one
-batched solve, and each row keeps its own damping λ (Levenberg 1944; Marquardt 1963).
+Every start is one row of an (S, n) array; residuals F (S, m) and Jacobians of all rows come from one
+call, the damped normal equations (JᵀJ + λ·diag(JᵀJ)) δ = −JᵀF of all rows are one batched solve, and
+each row keeps its own damping λ (Levenberg 1944; Marquardt 1963). No Python loop runs over the starts.
+
+Two layouts of J. Dense: J (S, m, n), normal matrices (S, n, n). Block-arrow (:class:`ArrowSystem`, the
+synthesis systems: K precision points, each with its own unknowns and equations, sharing the structural
+unknowns): J is K blocks [A_k | B_k], JᵀJ is an arrowhead matrix, and the normal equations are solved
+by eliminating each point's own unknowns (K small systems per start, stacked) and then the Schur
+complement in the shared unknowns (Triggs et al. 2000, "Bundle adjustment", §6.1): O(K) instead of
+O(K³) per start.
 
 Deflation (Farrell, Birkisson & Funke 2015): once roots r_1..r_k are known, the search runs on
 G(x) = M(x) F(x) with M(x) = Π_k ((ρ/‖(x − r_k)/s‖)^p + σ); G has the roots of F except r_1..r_k (M → ∞
 there; the radius ρ keeps M close to σ^k away from them, so that many known roots do not flatten the
-whole landscape), so a start that would fall into a known root is pushed to another one. Starts are processed
-in rounds of ``batch`` rows: the roots found in one round deflate the next. Results depend only on
-the starts and the options (no clock, no global state): the same starts give the same roots.
+whole landscape), so a start that would fall into a known root is pushed to another one. G' = M (J + F gᵀ)
+with g = ∇log M: the normal matrix is M² times JᵀJ plus a symmetric rank-2 term, solved with the
+arrowhead solver and the Sherman–Morrison–Woodbury formula. Starts are processed in rounds of ``batch``
+rows: the roots found in one round deflate the next. Results depend only on the starts and the options
+(no clock, no global state): the same starts give the same roots.
 """
 
 from __future__ import annotations
@@ -21,7 +30,36 @@ from typing import Callable
 
 import numpy as np
 
+from .polyeval import ArrowLayout
+
 Evaluate = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
+# below this many unknowns the dense normal equations are as cheap (one small solve per start): measured
+# on the nine-point four-bar (24 unknowns), dense ~1.4x faster; Watt-I2 (164 unknowns), arrow ~9x faster
+ARROW_FROM = 48
+
+
+class ArrowSystem:
+    """A system with a block-arrow Jacobian: ``blocks(X)`` gives F (S, m) and the blocks (S, K, rows,
+    shared + own) of ``layout``; calling it gives F and the dense J (S, m, n) like any ``Evaluate``."""
+
+    def __init__(self, layout: ArrowLayout, blocks: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]):
+        self.layout = layout
+        self.blocks = blocks
+
+    def __call__(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        F, Jb = self.blocks(X)
+        return F, dense_jacobian(Jb, self.layout)
+
+
+def dense_jacobian(Jb: np.ndarray, layout: ArrowLayout) -> np.ndarray:
+    """The dense J (S, m, n) of arrow blocks Jb (S, K, rows, shared + own)."""
+    S, K, r, _ = Jb.shape
+    ng, nl = layout.shared, layout.own
+    J = np.zeros((S, K, r, ng + K * nl))
+    J[:, :, :, :ng] = Jb[:, :, :, :ng]
+    for k in range(K):     # K blocks, not S starts
+        J[:, k, :, ng + k * nl:ng + (k + 1) * nl] = Jb[:, k, :, ng:]
+    return J.reshape(S, K * r, ng + K * nl)
 
 
 @dataclass(frozen=True)
@@ -51,44 +89,113 @@ class BatchResult:
     iterations: int
 
 
-def _deflated(evaluate: Evaluate, roots: np.ndarray, scale: np.ndarray, p: float, sigma: float,
-              rho: float) -> Evaluate:
-    """G = M F and its Jacobian M (J + F ⊗ ∇log M), for the known ``roots`` (k, n)."""
+def _deflation(X: np.ndarray, roots: np.ndarray, scale: np.ndarray, p: float, sigma: float, rho: float
+               ) -> tuple[np.ndarray, np.ndarray | None]:
+    """M(x) (S,) and g = ∇log M (S, n) for the known ``roots`` (k, n); (1, None) without roots."""
     if roots.shape[0] == 0:
-        return evaluate
-
-    def g(X):
-        F, J = evaluate(X)
-        D = (X[:, None, :] - roots[None, :, :]) / (scale * rho)   # (S, k, n)
-        q = np.maximum((D * D).sum(axis=2), 1e-300)               # squared scaled distances
-        qp = q ** (-p / 2)
-        m = qp + sigma
-        logM = np.sum(np.log(m), axis=1)
-        M = np.exp(np.minimum(logM, 600.0))
-        # d log m_k / dx = -p q^(-p/2 - 1) D / s / m_k
-        grad = ((-p * qp / q / m)[:, None, :] @ D)[:, 0, :] / (scale * rho)
-        G = M[:, None] * F
-        JG = M[:, None, None] * (J + F[:, :, None] * grad[:, None, :])
-        return G, JG
-
-    return g
+        return np.ones(X.shape[0]), None
+    D = (X[:, None, :] - roots[None, :, :]) / (scale * rho)   # (S, k, n)
+    q = np.maximum((D * D).sum(axis=2), 1e-300)               # squared scaled distances
+    qp = q ** (-p / 2)
+    m = qp + sigma
+    M = np.exp(np.minimum(np.sum(np.log(m), axis=1), 600.0))
+    # d log m_k / dx = -p q^(-p/2 - 1) D / s / m_k
+    grad = ((-p * qp / q / m)[:, None, :] @ D)[:, 0, :] / (scale * rho)
+    return M, grad
 
 
-def lm_batch(evaluate: Evaluate, X0: np.ndarray, options: LMOptions = LMOptions(),
+def _solve(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """Stacked solves A X = B; a singular system gives NaNs in its rows (the step is then rejected)."""
+    try:
+        return np.linalg.solve(A, B)
+    except np.linalg.LinAlgError:
+        flatA, flatB = A.reshape(-1, *A.shape[-2:]), B.reshape(-1, *B.shape[-2:])
+        out = np.full(flatB.shape, np.nan)
+        for i in range(flatA.shape[0]):   # only after a singular matrix: rare
+            try:
+                out[i] = np.linalg.solve(flatA[i], flatB[i])
+            except np.linalg.LinAlgError:
+                pass
+        return out.reshape(B.shape)
+
+
+def _dense_step(J, F, g, lam):
+    """The damped Gauss–Newton step of every row (dense J; g = ∇log M or None)."""
+    S, m, n = J.shape
+    if g is not None:
+        J = J + F[:, :, None] * g[:, None, :]
+    Jt = J.transpose(0, 2, 1)
+    A = Jt @ J
+    rhs = (Jt @ F[:, :, None])[:, :, 0]
+    d = np.einsum("sii->si", A)
+    damp = lam[:, None] * (d + 1e-12 * (1 + np.max(d, axis=1, keepdims=True)))
+    A[:, np.arange(n), np.arange(n)] += damp
+    return -_solve(A, rhs[:, :, None])[:, :, 0]
+
+
+def _arrow_step(Jb, F, g, lam, layout: ArrowLayout):
+    """The same step for block-arrow J: each point's own unknowns eliminated (stacked small solves),
+    then the Schur complement in the shared unknowns; the deflation's rank-2 term by Woodbury."""
+    S, K, r, w = Jb.shape
+    ng, nl = layout.shared, layout.own
+    Fb = F.reshape(S, K, r)
+    Jt = Jb.transpose(0, 1, 3, 2)
+    H = Jt @ Jb                                    # (S, K, w, w): A_kᵀA_k, A_kᵀB_k, B_kᵀB_k
+    ub = (Jt @ Fb[..., None])[..., 0]              # (S, K, w): A_kᵀF_k, B_kᵀF_k
+    u = np.concatenate([ub[:, :, :ng].sum(axis=1), ub[:, :, ng:].reshape(S, K * nl)], axis=1)
+    Hgg = H[:, :, :ng, :ng].sum(axis=1)
+    Hlg = H[:, :, ng:, :ng]
+    Hll = H[:, :, ng:, ng:]
+    d = np.concatenate([np.einsum("sii->si", Hgg), np.einsum("skii->ski", Hll).reshape(S, K * nl)], axis=1)
+    c = (F * F).sum(axis=1)
+    if g is not None:
+        d = d + 2 * u * g + c[:, None] * g * g
+        cols = np.stack([-(u + c[:, None] * g), u, g], axis=2)       # right-hand side, then U = [u, g]
+    else:
+        cols = -u[:, :, None]
+    damp = lam[:, None] * (d + 1e-12 * (1 + np.max(d, axis=1, keepdims=True)))
+    Hgg[:, np.arange(ng), np.arange(ng)] += damp[:, :ng]
+    Hll = Hll + damp[:, ng:].reshape(S, K, nl)[..., None] * np.eye(nl)
+    q = cols.shape[2]
+    Rg, Rl = cols[:, :ng], cols[:, ng:].reshape(S, K, nl, q)
+    sol = _solve(Hll, np.concatenate([Hlg, Rl], axis=3))             # Hll⁻¹ [Hlg | R_l]
+    Y, z = sol[..., :ng], sol[..., ng:]
+    Hgl = Hlg.transpose(0, 1, 3, 2)
+    schur = Hgg - (Hgl @ Y).sum(axis=1)
+    Zg = _solve(schur, Rg - (Hgl @ z).sum(axis=1))                   # (S, ng, q)
+    Zl = z - Y @ Zg[:, None]                                         # (S, K, nl, q)
+    Z = np.concatenate([Zg, Zl.reshape(S, K * nl, q)], axis=1)
+    if g is None:
+        return Z[:, :, 0]
+    # (P + U C Uᵀ)⁻¹ b = Z_b − Z_U (C⁻¹ + Uᵀ Z_U)⁻¹ Uᵀ Z_b, C = [[0, 1], [1, c]], C⁻¹ = [[−c, 1], [1, 0]]
+    U, Zb, ZU = cols[:, :, 1:], Z[:, :, 0], Z[:, :, 1:]
+    inner = U.transpose(0, 2, 1) @ ZU
+    inner[:, 0, 0] -= c
+    inner[:, 0, 1] += 1
+    inner[:, 1, 0] += 1
+    t = _solve(inner, (U.transpose(0, 2, 1) @ Zb[:, :, None]))
+    return Zb - (ZU @ t)[:, :, 0]
+
+
+def lm_batch(evaluate: Evaluate | ArrowSystem, X0: np.ndarray, options: LMOptions = LMOptions(),
              roots: np.ndarray | None = None, scale: np.ndarray | None = None) -> BatchResult:
-    """Levenberg–Marquardt from every row of ``X0`` at once (deflated by ``roots`` when given)."""
+    """Levenberg–Marquardt from every row of ``X0`` at once (deflated by ``roots`` when given).
+
+    ``evaluate``: F and J of X (any system), or an :class:`ArrowSystem` (block-arrow J: the fast path)."""
     X = np.array(X0, dtype=np.float64, copy=True)
     S, n = X.shape
     scale = np.ones(n) if scale is None else np.asarray(scale, dtype=np.float64)
     roots = np.zeros((0, n)) if roots is None or not options.deflate else np.asarray(roots, dtype=np.float64)
-    geval = _deflated(evaluate, roots, scale, options.power, options.shift, options.radius)
+    arrow = evaluate.layout if isinstance(evaluate, ArrowSystem) else None
+    ev = evaluate.blocks if arrow is not None else evaluate
+    defl = (scale, options.power, options.shift, options.radius)
     status = np.full(S, MAXITER, dtype=object)
     lam = np.full(S, options.lam0)
     active = np.ones(S, dtype=bool)
     with np.errstate(all="ignore"):
-        G, JG = geval(X)
-        cost = (G * G).sum(axis=1)
-        F = evaluate(X)[0] if roots.shape[0] else G
+        F, J = ev(X)
+        M, g = _deflation(X, roots, *defl)
+        cost = M * M * (F * F).sum(axis=1)
         it = 0
         for it in range(1, options.iterations + 1):
             res = np.max(np.abs(F), axis=1)
@@ -101,35 +208,22 @@ def lm_batch(evaluate: Evaluate, X0: np.ndarray, options: LMOptions = LMOptions(
             idx = np.nonzero(active)[0]
             if idx.size == 0:
                 break
-            Ja, Ga = JG[idx], G[idx]
-            Jt = Ja.transpose(0, 2, 1)
-            A = Jt @ Ja
-            g = (Jt @ Ga[:, :, None])[:, :, 0]
-            d = np.einsum("sii->si", A)
-            damp = lam[idx][:, None] * (d + 1e-12 * (1 + np.max(d, axis=1, keepdims=True)))
-            A[:, np.arange(n), np.arange(n)] += damp
-            ok = np.all(np.isfinite(A), axis=(1, 2)) & np.all(np.isfinite(g), axis=1)
-            step = np.zeros((idx.size, n))
-            if ok.any():
-                try:
-                    step[ok] = -np.linalg.solve(A[ok], g[ok][:, :, None])[:, :, 0]
-                except np.linalg.LinAlgError:
-                    for r in np.nonzero(ok)[0]:
-                        try:
-                            step[r] = -np.linalg.solve(A[r], g[r])
-                        except np.linalg.LinAlgError:
-                            ok[r] = False
+            ga = None if g is None else g[idx]
+            if arrow is not None:
+                step = _arrow_step(J[idx], F[idx], ga, lam[idx], arrow)
+            else:
+                step = _dense_step(J[idx], F[idx], ga, lam[idx])
+            ok = np.all(np.isfinite(step), axis=1)
+            step[~ok] = 0.0
             Xn = X[idx] + step
-            Gn, JGn = geval(Xn)
-            costn = (Gn * Gn).sum(axis=1)
+            Fn, Jn = ev(Xn)
+            Mn, gn = _deflation(Xn, roots, *defl)
+            costn = Mn * Mn * (Fn * Fn).sum(axis=1)
             accept = ok & np.isfinite(costn) & (costn < cost[idx])
             acc = idx[accept]
-            X[acc], G[acc], JG[acc], cost[acc] = Xn[accept], Gn[accept], JGn[accept], costn[accept]
-            if roots.shape[0]:
-                if acc.size:
-                    F[acc] = evaluate(X[acc])[0]
-            else:
-                F = G
+            X[acc], F[acc], J[acc], cost[acc] = Xn[accept], Fn[accept], Jn[accept], costn[accept]
+            if g is not None:
+                g[acc] = gn[accept]
             lam[acc] = np.maximum(lam[acc] / 3, 1e-12)
             rej = idx[~accept]
             lam[rej] = lam[rej] * 4

@@ -19,6 +19,7 @@ from kinecert.verify.arith.polynomial import PolySystem
 from . import fourbar as fb
 from . import stephenson as st
 from . import watt as wt
+from .lm import ARROW_FROM, ArrowSystem
 from .polyeval import BatchedSystem
 from .spec import SynthesisSpec
 
@@ -53,6 +54,19 @@ class _Problem:
     def evaluate(self, X):
         return self.batched.evaluate(X)
 
+    def evaluate_blocks(self, X):
+        return self.batched.evaluate_blocks(X, len(self.structural))
+
+    @property
+    def lm_system(self):
+        """What the LM search runs on: an :class:`~.lm.ArrowSystem` (the structural unknowns shared, each
+        precision point's angles its own) when the Jacobian has that layout and the system is large
+        enough for it to pay (``lm.ARROW_FROM`` unknowns), else ``evaluate``."""
+        if not hasattr(self, "_lm_system"):
+            layout = self.batched.arrow(len(self.structural)) if self.nvars >= ARROW_FROM else None
+            self._lm_system = self.evaluate if layout is None else ArrowSystem(layout, self.evaluate_blocks)
+        return self._lm_system
+
     def accept(self, x: np.ndarray) -> bool:
         return self.reject_reason(x) is None
 
@@ -74,14 +88,14 @@ class FourBarProblem(_Problem):
         self._barrier_length = self.size / 20
 
 
-    def evaluate(self, X):
-        """F and F' times a barrier m(x) = (1 + (L/|A0 − B0|)²)(1 + (L/|A − B|)²), L = size/20: the same
-        roots off the degenerate solution sets A0 = B0 and A = B, which would otherwise attract most
-        starts (m → ∞ there, faster than F → 0: deflation of a manifold, as in ``lm``)."""
-        F, J = self.batched.evaluate(X)
+    def _barrier(self, X):
+        """m(x) = (1 + (L/|A0 − B0|)²)(1 + (L/|A − B|)²), L = size/20, and ∇log m (S, 8): it multiplies F, so
+        that the roots stay and the degenerate solution sets A0 = B0 and A = B, which would otherwise
+        attract most starts, are repelled (m → ∞ there, faster than F → 0: deflation of a manifold, as in
+        ``lm``). Only the structural unknowns enter m."""
         L2 = self._barrier_length ** 2
         m = np.ones(X.shape[0])
-        grad = np.zeros_like(X)
+        grad = np.zeros((X.shape[0], 8))
         for (i, j, k, l) in ((0, 1, 2, 3), (4, 5, 6, 7)):
             dx, dy = X[:, i] - X[:, k], X[:, j] - X[:, l]
             q = np.maximum(dx * dx + dy * dy, 1e-300)
@@ -92,7 +106,22 @@ class FourBarProblem(_Problem):
             grad[:, j] += g * dy
             grad[:, k] -= g * dx
             grad[:, l] -= g * dy
-        return m[:, None] * F, m[:, None, None] * (J + F[:, :, None] * grad[:, None, :])
+        return m, grad
+
+    def evaluate(self, X):
+        """F and F' times the barrier m of ``_barrier`` (dense J)."""
+        F, J = self.batched.evaluate(X)
+        m, grad = self._barrier(X)
+        J[:, :, :8] += F[:, :, None] * grad[:, None, :]
+        return m[:, None] * F, m[:, None, None] * J
+
+    def evaluate_blocks(self, X):
+        """The same in block-arrow form (the barrier's gradient lies in the shared columns)."""
+        F, Jb = self.batched.evaluate_blocks(X, 8)
+        m, grad = self._barrier(X)
+        S, K, r, _ = Jb.shape
+        Jb[:, :, :, :8] += F.reshape(S, K, r)[..., None] * grad[:, None, None, :]
+        return m[:, None] * F, m[:, None, None, None] * Jb
 
     def sample(self, rng: np.random.Generator, count: int) -> np.ndarray:
         x0, x1, y0, y1 = self.region

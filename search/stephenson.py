@@ -25,9 +25,10 @@ from fractions import Fraction
 from typing import Sequence
 
 import numpy as np
-from flint import fmpq
 
 from kinecert.verify.arith.polynomial import PolySystem
+
+from .polyeval import exact, system_builder
 
 STRUCTURAL = ("a", "b", "c", "e", "f", "g", "h", "yA", "xD", "yD")
 FIX_ORDER = ("yA", "xD", "yD", "a", "b", "c", "e", "h", "f", "g")
@@ -47,18 +48,12 @@ def stephenson_system(points: Sequence[tuple[Fraction, Fraction]], fixed: dict[s
     """The exact system of eqs. (1)–(3) and the unit circles at every precision point (x_A = 0)."""
     fixed = dict(fixed or {})
     names = variables(len(points), tuple(fixed))
-    ctx = PolySystem.make_context(names)
-    gens = dict(zip(names, ctx.gens()))
-
-    def v(name):
-        if name in fixed:
-            return ctx.constant(fmpq(fixed[name].numerator, fixed[name].denominator))
-        return gens[name]
+    _, gens, v = system_builder(names, fixed)
 
     a, b, c, e, f, g, h, yA, xD, yD = (v(n) for n in STRUCTURAL)
     eqs = []
     for k, (xq, yq) in enumerate(points):
-        xq, yq = fmpq(xq.numerator, xq.denominator), fmpq(yq.numerator, yq.denominator)
+        xq, yq = exact(xq), exact(yq)
         C = [None] + [gens[f"C{i}_{k}"] for i in range(1, ANGLES + 1)]
         S = [None] + [gens[f"S{i}_{k}"] for i in range(1, ANGLES + 1)]
         eqs += [a * C[1] + b * C[2] - c * C[3] - xD, a * S[1] + b * S[2] - c * S[3] - (yD - yA),        # (1)

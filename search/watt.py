@@ -26,9 +26,10 @@ from fractions import Fraction
 from typing import Sequence
 
 import numpy as np
-from flint import fmpq
 
 from kinecert.verify.arith.polynomial import PolySystem
+
+from .polyeval import exact, system_builder
 
 STRUCTURAL = tuple(f"{p}{i}" for i in range(1, 8) for p in ("x", "y"))   # x1 y1 ... x7 y7 (Z_i = x_i + i y_i)
 ROTATIONS = (1, 2, 3, 5, 7)
@@ -48,13 +49,7 @@ def watt_system(points: Sequence[tuple[Fraction, Fraction]], fixed: dict[str, Fr
     """The exact system of eqs. (13a)–(13c) with Z8 = Z3 + Z4 + Z5 − Z6 − Z7 and the unit circles."""
     fixed = dict(fixed or {})
     names = variables(len(points), tuple(fixed))
-    ctx = PolySystem.make_context(names)
-    gens = dict(zip(names, ctx.gens()))
-
-    def v(name):
-        if name in fixed:
-            return ctx.constant(fmpq(fixed[name].numerator, fixed[name].denominator))
-        return gens[name]
+    _, gens, v = system_builder(names, fixed)
 
     Z = {i: (v(f"x{i}"), v(f"y{i}")) for i in range(1, 8)}
     Z[8] = tuple(Z[3][j] + Z[4][j] + Z[5][j] - Z[6][j] - Z[7][j] for j in (0, 1))
@@ -67,8 +62,7 @@ def watt_system(points: Sequence[tuple[Fraction, Fraction]], fixed: dict[str, Fr
     (p0x, p0y) = points[0]
     eqs = []
     for k in range(1, len(points)):
-        dx = fmpq((points[k][0] - p0x).numerator, (points[k][0] - p0x).denominator)
-        dy = fmpq((points[k][1] - p0y).numerator, (points[k][1] - p0y).denominator)
+        dx, dy = exact(points[k][0] - p0x), exact(points[k][1] - p0y)
         a1, a2, a3 = turn(1, 1, k), turn(2, 2, k), turn(3, 3, k)
         eqs += [a1[0] + a2[0] - a3[0], a1[1] + a2[1] - a3[1]]                                    # (13a)
         b4, b5 = turn(4, 2, k), turn(5, 5, k)
