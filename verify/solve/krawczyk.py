@@ -256,7 +256,7 @@ def certify_root(system: PolySystem, approx: Sequence, parameters: Box | None = 
     start = _validate_point(approx, system.nvars, "approx") if floats is None else None
     _parameter_balls(system, parameters)  # raises InputError when the box does not fit the parameters
     if _FLOAT_PATH and prec == FLOAT_PREC and _point_parameters(parameters):
-        fast = _certify_float_batch(system, [floats if floats is not None else start], parameters, inflations)[0]
+        fast = _certify_float_one(system, floats if floats is not None else start, parameters, inflations)
         if fast is not None:
             return fast
     if start is None:
@@ -481,33 +481,41 @@ def _chord_newton(cs, x, pm, y_inv, iterations: int = 8):
     return xs[0], steps[0], bool(ok[0]), float(contraction[0])
 
 
+def _absmax(values: list) -> float:
+    """max |v| of a list of floats, NaN when one is NaN (as numpy's max): exact, no rounding."""
+    m = max(map(abs, values))
+    return m if m == m and all(v == v for v in values) else math.nan
+
+
 def _chord_one(cs, x, pm, y_inv, iterations):
-    """:func:`_chord_batch` for one root: the same arithmetic, scalar bookkeeping."""
+    """:func:`_chord_batch` for one root: the same arithmetic (the same residuals, matvecs and
+    subtractions; maxima and comparisons of floats are exact, so taking them in Python changes no
+    decision), scalar bookkeeping. The caller holds ``np.errstate(all="ignore")``."""
     from ..arith.compiled_np import matvec
 
     n = cs.nvars
     xp = np.empty((1, cs.nnames))
     xp[0, n:] = pm
-    previous = np.inf
+    previous = math.inf
     contraction = 0.0
     step = np.zeros(n)
-    with np.errstate(all="ignore"):
-        for _ in range(iterations):
-            xp[0, :n] = x
-            step = matvec(y_inv, cs.residual(xp)[0])
-            size = float(np.abs(step).max())
-            scale = 1.0 + float(np.abs(x).max())
-            if not math.isfinite(size):
-                return x, step, False, contraction
-            if size > 1e-12 * scale and 0 < previous < np.inf:
-                contraction = max(contraction, size / previous)
-            if size <= 1e-15 * scale or (size <= 1e-8 * scale and size > previous / 2):
-                return x, step, True, contraction
-            x = x - step
-            if previous < np.inf and size * size <= 1e-17 * scale * previous:
-                return x, step * (size / previous), True, contraction
-            previous = size
-    return x, step, bool(previous <= 1e-8 * (1.0 + float(np.abs(x).max()))), contraction
+    residual = cs.residual_unchecked
+    for _ in range(iterations):
+        xp[0, :n] = x
+        step = matvec(y_inv, residual(xp)[0])
+        size = _absmax(step.tolist())
+        scale = 1.0 + _absmax(x.tolist())
+        if not math.isfinite(size):
+            return x, step, False, contraction
+        if size > 1e-12 * scale and 0 < previous < math.inf:
+            contraction = max(contraction, size / previous)
+        if size <= 1e-15 * scale or (size <= 1e-8 * scale and size > previous / 2):
+            return x, step, True, contraction
+        x = x - step
+        if previous < math.inf and size * size <= 1e-17 * scale * previous:
+            return x, step * (size / previous), True, contraction
+        previous = size
+    return x, step, bool(previous <= 1e-8 * (1.0 + _absmax(x.tolist()))), contraction
 
 
 def _chord_batch(cs, x, pm, y_inv, iterations: int = 8):
@@ -521,7 +529,8 @@ def _chord_batch(cs, x, pm, y_inv, iterations: int = 8):
 
     m, n = x.shape
     if m == 1:
-        xs, step, ok, contraction = _chord_one(cs, x[0], pm, y_inv[0], iterations)
+        with np.errstate(all="ignore"):
+            xs, step, ok, contraction = _chord_one(cs, x[0], pm, y_inv[0], iterations)
         return xs[None], step[None], np.array([ok]), np.array([contraction])
     x = x.copy()
     steps = np.zeros((m, n))
@@ -580,8 +589,58 @@ def _float_widen_within(klo, khi, olo, ohi, prec: int = FLOAT_PREC):
 
 
 def _exact_box(lo, hi) -> Box:
-    return Box._trusted(tuple(fmpq(*v.as_integer_ratio()) for v in lo.tolist()),
-                        tuple(fmpq(*v.as_integer_ratio()) for v in hi.tolist()))
+    return Box._trusted(_exact_point(lo), _exact_point(hi))
+
+
+def _exact_point(v) -> tuple[fmpq, ...]:
+    """The exact values of a float array, as rationals (a float is a dyadic p / 2^k)."""
+    return tuple(fmpq(p, q) for p, q in map(float.as_integer_ratio, v.tolist()))
+
+
+_UNSET = object()
+
+
+def _lazy_field(name: str, build):
+    """A RootResult field built from the float data on first access (and settable, so that the
+    dataclass's own __init__ and dataclasses.replace work on the subclass)."""
+    key = "_" + name
+
+    def get(self):
+        d = self.__dict__
+        value = d.get(key, _UNSET)
+        if value is _UNSET:
+            value = d[key] = build(d["_floats"])
+        return value
+
+    def put(self, value):
+        self.__dict__[key] = value
+
+    return property(get, put, doc=f"the exact {name} (built from its floats on first access)")
+
+
+class _FloatRootResult(RootResult):
+    """A CERTIFIED result of the float path that keeps its box, enclosure, point and preconditioner
+    as the float arrays they are exactly and builds the exact rationals on first access: the same
+    values, equal and hashing as the eager fields; the conversion (about 5n rationals, ~1 us each)
+    is paid only by a caller that reads them (a certificate does; a screen that wants the verdict
+    does not)."""
+
+    box = _lazy_field("box", lambda f: _exact_box(f[1], f[2]))
+    enclosure = _lazy_field("enclosure", lambda f: _exact_box(f[3], f[4]))
+    point = _lazy_field("point", lambda f: _exact_point(f[0]))
+    preconditioner = _lazy_field("preconditioner", lambda f: _exact_rows(f[5]))
+
+    @classmethod
+    def _make(cls, y, lo, hi, elo, ehi, inv, parameters, box=None, point=None) -> "_FloatRootResult":
+        out = object.__new__(cls)
+        d = out.__dict__
+        d.update(status=Status.CERTIFIED, prec=FLOAT_PREC, parameters=parameters, reason=None,
+                 _floats=(y, lo, hi, elo, ehi, inv))
+        if box is not None:
+            d["_box"] = box
+        if point is not None:
+            d["_point"] = point
+        return out
 
 
 class _Root:
@@ -669,27 +728,7 @@ def _certify_float_batch(system: PolySystem, starts, parameters: Box | None, inf
             klo, khi, krad = images.lo[b], images.hi[b], images.rad[b]
             finite = bool(np.all(np.isfinite(klo)) and np.all(np.isfinite(khi)))
             inside = finite and bool(np.all(klo > r.lo) and np.all(khi < r.hi))
-            if r.tight is None:
-                if inside:
-                    r.tight = (klo, khi, krad)
-                    _next_tightening(r, system, parameters)
-                elif not finite:
-                    r.rad = r.rad * 16
-                else:
-                    dist = np.maximum(np.abs(klo - r.y), np.abs(khi - r.y))
-                    r.rad = np.maximum(r.rad * 2, dist * 1.5 + r.floor)
-                continue
-            # tightening: the candidate box passed or not
-            if not inside:
-                r.lo, r.hi, r.rho = r.prev
-                _conclude(r, system, parameters)
-                continue
-            gained = float(np.max(khi - klo)) * 2 < float(np.max(r.tight[1] - r.tight[0]))
-            r.tight = (klo, khi, krad)
-            if not gained or r.tightenings >= 3:
-                _conclude(r, system, parameters)
-            else:
-                _next_tightening(r, system, parameters)
+            _advance(r, system, parameters, klo, khi, krad, finite, inside)
     return [r.result for r in roots]
 
 
@@ -719,17 +758,101 @@ def _conclude(r, system, parameters) -> None:
     klo, khi, krad = r.tight
     margin = np.minimum(klo - r.lo, r.hi - khi)
     need = np.maximum(_MARGIN_OF_RADIUS * krad, _MARGIN_ABS * (np.abs(r.y) + 1))
-    box = _exact_box(r.lo, r.hi)
-    point = tuple(fmpq(*v.as_integer_ratio()) for v in r.y.tolist())
-    if not np.all(margin >= need):
+    box = point = None
+    if not (margin >= need).all():
+        box, point = _exact_box(r.lo, r.hi), _exact_point(r.y)
         arb_outcome = krawczyk_test(system, box, point, r.inv, parameters, FLOAT_PREC)
         if arb_outcome.status is not Status.CERTIFIED:
             return   # r.result stays None: the Arb ladder decides
     enclosure = _float_widen_within(klo, khi, r.lo, r.hi)
     if enclosure is None:
         return
-    r.result = RootResult(Status.CERTIFIED, box, _exact_box(*enclosure), point, _exact_rows(r.inv),
-                          FLOAT_PREC, parameters)
+    r.result = _FloatRootResult._make(r.y, r.lo, r.hi, enclosure[0], enclosure[1], r.inv, parameters, box, point)
+
+
+def _certify_float_one(system: PolySystem, start, parameters: Box | None, inflations: int = 10):
+    """:func:`_certify_float_batch` for one start: the same arithmetic step for step (so the same
+    result bit for bit), without the batch's bookkeeping: one ``np.errstate`` for the whole root,
+    the engine's unchecked entry points, the decisions taken on Python floats (exact comparisons)."""
+    from ..arith.compiled_np import _gauss_jordan_one, compiled
+
+    cs = compiled(system)
+    pm, pr = _parameter_floats(system, parameters)
+    if not (cs.finite and np.all(np.isfinite(pm)) and np.all(np.isfinite(pr))):
+        return None
+    n = system.nvars
+    x = np.array([float(v) for v in start], dtype=np.float64)
+    if not all(map(math.isfinite, x.tolist())):
+        return None
+    xp = np.empty((1, cs.nnames))
+    xp[0, n:] = pm
+    with np.errstate(all="ignore"):
+        # Newton with a fixed inverse (a second one, at the root, when the steps contract slowly)
+        renew, ok, inv, step = False, False, None, None
+        for _ in range(3):
+            xp[0, :n] = x
+            jac = cs.jacobian_unchecked(xp)[0]
+            if n >= _GAUSS_JORDAN_FROM:
+                inv = _gauss_jordan_one(jac) if all(map(math.isfinite, jac.reshape(-1).tolist())) else None
+            else:
+                inv = _inverse(jac)
+            if inv is None:
+                return None
+            if renew:   # the renewed inverse: two more steps from the converged point
+                x, step, ok, _ = _chord_one(cs, x, pm, inv, 2)
+                break
+            x, step, ok, contraction = _chord_one(cs, x, pm, inv, 8)
+            renew = ok
+            if ok and contraction <= _CONTRACTION:
+                break
+        if not (ok and all(map(math.isfinite, x.tolist()))):
+            return None
+        r = _Root()
+        r.done, r.result = False, None
+        r.y, r.inv = x, inv
+        r.floor = 2.0 ** -(FLOAT_PREC - 12) * (np.abs(x) + 1)
+        r.rad = np.maximum(4 * np.abs(step), r.floor)
+        r.cap = np.maximum(2.0 ** -10 * (np.abs(x) + 1), 2.0 ** 20 * r.rad)
+        r.tries, r.tightenings, r.tight = 0, 0, None
+        y1, inv1 = x[None], inv[None]
+        while not r.done:
+            if r.tight is None:     # inflating: the next box around y
+                if r.tries >= inflations or bool((r.rad > r.cap).any()):
+                    return None
+                r.tries += 1
+                r.lo, r.hi, r.rho = _float_box(r.y, r.rad)
+            image = cs._krawczyk(y1, r.rho[None], inv1, pm, pr)
+            klo, khi, krad = image.lo[0], image.hi[0], image.rad[0]
+            finite = bool(np.isfinite(klo).all() and np.isfinite(khi).all())
+            inside = finite and bool((klo > r.lo).all() and (khi < r.hi).all())
+            _advance(r, system, parameters, klo, khi, krad, finite, inside)
+    return r.result
+
+
+def _advance(r, system, parameters, klo, khi, krad, finite: bool, inside: bool) -> None:
+    """One root's step after its Krawczyk image: the next inflation radius, the next tightening,
+    or the conclusion (shared by the batch and the single root, so both take the same steps)."""
+    if r.tight is None:
+        if inside:
+            r.tight = (klo, khi, krad)
+            _next_tightening(r, system, parameters)
+        elif not finite:
+            r.rad = r.rad * 16
+        else:
+            dist = np.maximum(np.abs(klo - r.y), np.abs(khi - r.y))
+            r.rad = np.maximum(r.rad * 2, dist * 1.5 + r.floor)
+        return
+    # tightening: the candidate box passed or not
+    if not inside:
+        r.lo, r.hi, r.rho = r.prev
+        _conclude(r, system, parameters)
+        return
+    gained = float(np.max(khi - klo)) * 2 < float(np.max(r.tight[1] - r.tight[0]))
+    r.tight = (klo, khi, krad)
+    if not gained or r.tightenings >= 3:
+        _conclude(r, system, parameters)
+    else:
+        _next_tightening(r, system, parameters)
 
 
 # batched entry points ----------------------------------------------------------------------------
