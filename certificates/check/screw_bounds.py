@@ -17,7 +17,7 @@ from fractions import Fraction
 from kinecert.certificates import canonical
 
 from .reading import _Invalid, _indices, _int, _list, _object
-from .screws import MechanismModel, _full_rank, _minor_rank, check_number, exact_mechanism_rank
+from .screws import MechanismModel, _full_rank, _minor_rank, _reciprocal_ranks, _rows, exact_mechanism_rank
 from .sentences import _quote
 
 
@@ -346,20 +346,14 @@ def _singular(check, model, data) -> None:
     for i, ((leg_name, _), P, leg) in enumerate(zip(model.legs, model.passive, legs)):
         where = f"data.legs[{i}]"
         leg = _object(leg, where, ("actuation", "passive_minor", "actuation_minor"))
-        A = [[check_number(check, model, x, f"{where}.actuation[{a}][{b}]")
-              for b, x in enumerate(_list(w, f"{where}.actuation[{a}]", 6))]
-             for a, w in enumerate(_list(leg["actuation"], f"{where}.actuation"))]
-        check.read.charge(len(A) * len(P) * 36 * d * d, where)
-        for a, w in enumerate(A):
-            for b, t in enumerate(P):
-                if not model.is_zero(model.reciprocal(w, t)):
-                    check.fail(f"{where}.actuation[{a}]", f"not reciprocal to passive twist {b} of leg {_quote(leg_name)}")
-                    return
-        rp = _minor_rank(check, model.doubled(P) if P else [], leg["passive_minor"], f"{where}.passive_minor")
-        ra = _minor_rank(check, model.doubled(A) if A else [], leg["actuation_minor"], f"{where}.actuation_minor")
-        if rp % d or ra % d or rp // d + ra // d != 6:
-            check.fail(where, f"the minors (sizes {rp}, {ra}) do not show rank(passive) + rank(V_i) = 6 over "
-                              f"{model.field}: the rows are not shown to span the leg's actuated constraint system")
+        A = _rows(check, model, leg["actuation"], f"{where}.actuation")
+        ranks = _reciprocal_ranks(
+            check, model, P, A, leg, where, "passive_minor", "actuation_minor",
+            row_fail=lambda a, b: (f"{where}.actuation[{a}]",
+                                   f"not reciprocal to passive twist {b} of leg {_quote(leg_name)}"),
+            rank_fail=f"rank(passive) + rank(V_i) = 6 over {model.field}: the rows are not shown to span the "
+                      "leg's actuated constraint system")
+        if ranks is None:
             return
         V += A
     check._screw_kernel = []

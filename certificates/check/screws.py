@@ -168,15 +168,7 @@ def mechanism_design(check, design: dict) -> MechanismModel:
             raise _Invalid("design.radius", "a ball radius is positive")
 
     def number(text, path):
-        poly = check.read.polynomial(text, path, names)
-        out = model.zero()
-        for exps, c in poly.items():
-            mask, factor = 0, 1
-            for j, e in enumerate(exps):
-                mask |= (e & 1) << j
-                factor *= ms[j] ** (e // 2)
-            out[mask] += c * factor
-        return out
+        return _radical_number(check.read, model, text, path, names)
 
     def vector(value, path):
         return [number(x, f"{path}[{i}]") for i, x in enumerate(_list(value, path, 3))]
@@ -270,22 +262,31 @@ def mechanism_design(check, design: dict) -> MechanismModel:
     return model
 
 
-def _reciprocal_pair(check, model, A, B, data, where, a_minor, b_minor, what) -> bool:
+def _reciprocal_ranks(check, model, A, B, data, where, a_minor, b_minor, *, row_fail, rank_fail):
     """Every row of B reciprocal to every row of A, and minors of D(A), D(B) of sizes summing to 6 * 2^k:
-    then B spans the reciprocal of span A exactly (B lies in it, and has rank >= 6 - rank A = its dim)."""
+    then B spans the reciprocal of span A exactly (B lies in it, and has rank >= 6 - rank A = its dim).
+    Returns (rank A, rank B) over the field, or None after a failure. ``row_fail(a, b)`` -> (path, text) of
+    a row a of B not reciprocal to row b of A; ``rank_fail`` names what the minors do not show."""
     d = model.degree
     check.read.charge(len(A) * len(B) * 36 * d * d, where)
     for a, w in enumerate(B):
         for b, t in enumerate(A):
             if not model.is_zero(model.reciprocal(w, t)):
-                check.fail(f"{where}", f"row {a} is not reciprocal to row {b} of {what}")
-                return False
+                check.fail(*row_fail(a, b))
+                return None
     ra = _minor_rank(check, model.doubled(A) if A else [], data[a_minor], f"{where}.{a_minor}")
     rb = _minor_rank(check, model.doubled(B) if B else [], data[b_minor], f"{where}.{b_minor}")
     if ra % d or rb % d or ra // d + rb // d != 6:
-        check.fail(where, f"the minors (sizes {ra}, {rb}) do not show rank + rank = 6 over {model.field} for {what}")
-        return False
-    return True
+        check.fail(where, f"the minors (sizes {ra}, {rb}) do not show {rank_fail}")
+        return None
+    return ra // d, rb // d
+
+
+def _reciprocal_pair(check, model, A, B, data, where, a_minor, b_minor, what) -> bool:
+    """:func:`_reciprocal_ranks` for a block of a series-parallel leg."""
+    return _reciprocal_ranks(check, model, A, B, data, where, a_minor, b_minor,
+                             row_fail=lambda a, b: (where, f"row {a} is not reciprocal to row {b} of {what}"),
+                             rank_fail=f"rank + rank = 6 over {model.field} for {what}") is not None
 
 
 def _rows(check, model, value, path):
@@ -407,23 +408,17 @@ def exact_mechanism_rank(check, model: MechanismModel, data) -> None:
             if T is None:
                 return
             model.legs[i] = (leg_name, T)
-        W = [[check_number(check, model, x, f"{where}.wrenches[{a}][{b}]") for b, x in enumerate(_list(w, f"{where}.wrenches[{a}]", 6))]
-             for a, w in enumerate(_list(leg["wrenches"], f"{where}.wrenches"))]
-        check.read.charge(len(W) * len(T) * 36 * d * d, where)
-        for a, w in enumerate(W):
-            for b, t in enumerate(T):
-                if not model.is_zero(model.reciprocal(w, t)):
-                    check.fail(f"{where}.wrenches[{a}]", f"not reciprocal to twist {b} of leg {_quote(leg_name)}")
-                    return
-        rt = _minor_rank(check, model.doubled(T) if T else [], leg["twist_minor"], f"{where}.twist_minor")
-        rw = _minor_rank(check, model.doubled(W) if W else [], leg["wrench_minor"], f"{where}.wrench_minor")
-        if rt % d or rw % d or rt // d + rw // d != 6:
-            check.fail(where, f"the minors (sizes {rt}, {rw}) do not show rank T + rank W = 6 over {model.field}: "
-                              "the wrenches are not shown to span the leg's reciprocal system")
+        W = _rows(check, model, leg["wrenches"], f"{where}.wrenches")
+        ranks = _reciprocal_ranks(
+            check, model, T, W, leg, where, "twist_minor", "wrench_minor",
+            row_fail=lambda a, b: (f"{where}.wrenches[{a}]", f"not reciprocal to twist {b} of leg {_quote(leg_name)}"),
+            rank_fail=f"rank T + rank W = 6 over {model.field}: the wrenches are not shown to span the leg's "
+                      "reciprocal system")
+        if ranks is None:
             return
         wrenches_all += W
         per_leg.append(W)
-        dims_W.append(rw // d)
+        dims_W.append(ranks[1])
     of = claim.get("of")
     names = [n for n, _ in model.legs]
     if kind in ("rank", "type"):
@@ -497,9 +492,10 @@ def exact_mechanism_rank(check, model: MechanismModel, data) -> None:
     check.conclude(base, {verdict}, f"{text}; the claimed {kind} {equals} is {verdict}")
 
 
-def check_number(check, model, text, path):
-    names = [f"sqrt{m}" for m in model.radicands]
-    poly = check.read.polynomial(text, path, names)
+def _radical_number(read, model, text, path, names):
+    """A number of Q(sqrt m_1, ...) read from ``text`` (a polynomial in the radicals ``names``, sorted like
+    model.radicands) as its coordinates on the basis of square-free radical products."""
+    poly = read.polynomial(text, path, names)
     out = model.zero()
     for exps, c in poly.items():
         mask, factor = 0, 1
@@ -508,6 +504,11 @@ def check_number(check, model, text, path):
             factor *= model.radicands[j] ** (e // 2)
         out[mask] += c * factor
     return out
+
+
+def check_number(check, model, text, path):
+    """A number of a certificate's data, its radicals named sqrt<m>."""
+    return _radical_number(check.read, model, text, path, [f"sqrt{m}" for m in model.radicands])
 
 
 def _pitch_form(check, model, S, form):
