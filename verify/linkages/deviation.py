@@ -116,6 +116,7 @@ class _Trend:
     x: np.ndarray
     dx: np.ndarray
     h: float
+    scaling: bool = False   # κ grows in proportion to the width (the Taylor form's q''(S) wrapping)
 
 
 @dataclass
@@ -523,7 +524,7 @@ def _fast_leaf(model: _Model, piece: int, outer: Box, t_lo: fmpq, t_hi: fmpq, gu
             slope = sign * float(qp.mid())
             kappa = float(qp.rad()) / h
         q_end = float(centre.lower) + slope * half
-        trend = _Trend(q_end, slope, kappa, xc + dx * half, dx, h)
+        trend = _Trend(q_end, slope, kappa, xc + dx * half, dx, h, order == 2)
     if centred is not None and (natural is None or centred < natural):
         return Leaf(piece, t_lo, t_hi, box, y, Y, centre, centred, trend, order)
     return Leaf(piece, t_lo, t_hi, box, y, Y, None, natural, trend)
@@ -560,6 +561,15 @@ def _predict(trend: _Trend, target: float, room: float) -> float:
     s = max(trend.slope, 0.0)
     k = max(trend.kappa, 0.0)
     h = 2 * d / (s + math.sqrt(s * s + 2 * k * d)) if s > 0 or k > 0 else 3 * trend.h
+    if trend.scaling and k > 0:   # κ(h) = κ h / h_last: the root of s⁺ h + κ h³ / (2 h_last) = d, by bisection
+        lo, hi = 0.0, 3 * trend.h
+        for _ in range(40):
+            mid = (lo + hi) / 2
+            if s * mid + k * mid ** 3 / (2 * trend.h) <= d:
+                lo = mid
+            else:
+                hi = mid
+        h = lo
     h = min(max(0.8 * h, trend.h / 8), 3 * trend.h)
     return min(h, room)
 
@@ -613,9 +623,12 @@ def _march(model: _Model, parent: Leaf, target: float, prec: int, counts: dict, 
             tries += 1
             continue
         tries += 1
+        retry = None
         if float(leaf.upper) > target and tries < MARCH_TRIES and leaf.trend is not None and \
                 t_hi - a > fmpq(1, 2 ** 48) * (1 + abs(a)):
-            h = min(_predict(_back(leaf.trend), target, room), 0.7 * float(t_hi - a))
+            retry = min(_predict(_back(leaf.trend), target, room), 0.7 * float(t_hi - a))
+        if retry is not None and max(retry, narrowest) < 0.99 * float(t_hi - a):   # (not the same leaf again)
+            h = retry
             continue
         children.append(leaf)
         tries = 0
@@ -751,7 +764,28 @@ def max_deviation(system: PolySystem, parameter: str, branch: BranchResult, trac
     _check_branch(branch, parameter)
     model = _Model(system, parameter, tracer, line)
     rtol, atol = to_fmpq(rtol), to_fmpq(atol)
-    stop = None if stop_above is None else to_fmpq(stop_above)
+    if stop_above is not None:
+        return _max_deviation(model, branch, rtol, atol, prec, seconds, to_fmpq(stop_above))
+    # without stop_above the result depends only on these data: claims that ask again (a tolerance claim
+    # and its tighter twin, on one chain part) share one converged refinement (whatever time budget it had)
+    cache = system.__dict__.get("_deviation_cache")
+    if cache is None:
+        cache = {}
+        object.__setattr__(system, "_deviation_cache", cache)
+    key = (tuple(str(p) for p in model.tracer), model.line, prec, rtol, atol, branch.t0, branch.reached,
+           tuple((p.t_lo, p.t_hi, p.box) for p in branch.pieces))
+    result = cache.get(key)
+    if result is None:
+        result = _max_deviation(model, branch, rtol, atol, prec, seconds, None)
+        if result.converged:
+            if len(cache) > 32:
+                cache.clear()
+            cache[key] = result
+    return result
+
+
+def _max_deviation(model: _Model, branch: BranchResult, rtol: fmpq, atol: fmpq, prec: int, seconds: float,
+                   stop: fmpq | None) -> DeviationResult:
     began = time.monotonic()
     result = DeviationResult(branch, model.tracer, model.line, fmpq(0), None, prec=prec)
     best = _best_witness(model, branch, prec)
