@@ -178,11 +178,12 @@ class _Solver:
             plo, phi = [], []
         self.plo = np.array(plo, dtype=np.float64)
         self.phi = np.array(phi, dtype=np.float64)
+        self.plo_t, self.phi_t = tuple(self.plo.tolist()), tuple(self.phi.tolist())
         self.pmid = [float(v) for v in parameters.midpoint()] if parameters is not None and parameters.dim else []
         self.n = n
         self.nodes: dict[int, tuple] = {}
         self.boxes: dict[int, Box] = {}
-        self.floats: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self.floats: dict[int, tuple[tuple, tuple]] = {}   # outward float endpoints of the boxes still open
         self.roots: list[CertifiedRoot] = []
         self.undecided: list[int] = []
         self.excluded_volume = fmpq(0)
@@ -196,28 +197,29 @@ class _Solver:
         self.reason: str | None = None
 
     # bookkeeping ----------------------------------------------------------------------------
-    def _new(self, box: Box, floats: tuple[np.ndarray, np.ndarray] | None = None) -> int:
-        """Register a box; ``floats`` are its outward float endpoints when already known exactly."""
+    def _new(self, box: Box, floats: tuple[tuple, tuple] | None = None) -> int:
+        """Register a box; ``floats`` are its outward float endpoints (tuples of Python floats) when
+        already known."""
         ident = len(self.boxes)
         self.boxes[ident] = box
         if floats is None:
             lo, hi = box.to_floats()
-            floats = (np.array(lo), np.array(hi))
+            floats = (tuple(lo), tuple(hi))
         self.floats[ident] = floats
         return ident
 
     def _split(self, ident: int, box: Box, dim: int, at: fmpq) -> tuple[int, int]:
         """Bisect, deriving the children's float endpoints from the parent's (exact when ``at`` is a float)."""
-        left, right = box.split(dim, at)
+        a, b = box.lo[dim], box.hi[dim]
+        if not a < at < b:
+            raise BoxError(f"cut {at} not strictly inside component {dim} [{a}, {b}]", field="box")
+        left = Box._trusted(box.lo, box.hi[:dim] + (at,) + box.hi[dim + 1:])
+        right = Box._trusted(box.lo[:dim] + (at,) + box.lo[dim + 1:], box.hi)
         lo, hi = self.floats[ident]
         f = float(at)
-        exact = float_to_fmpq(f) == at
-        down, up = (f, f) if exact else outward_float_bounds(at, at)
-        lhi = hi.copy()
-        lhi[dim] = up
-        rlo = lo.copy()
-        rlo[dim] = down
-        return self._new(left, (lo, lhi)), self._new(right, (rlo, hi))
+        down, up = (f, f) if fmpq(*f.as_integer_ratio()) == at else outward_float_bounds(at, at)
+        return (self._new(left, (lo, hi[:dim] + (up,) + hi[dim + 1:])),
+                self._new(right, (lo[:dim] + (down,) + lo[dim + 1:], hi)))
 
     def run(self) -> SolveResult:
         start = time.monotonic()
@@ -284,11 +286,10 @@ class _Solver:
 
     # one batch ------------------------------------------------------------------------------
     def _float_boxes(self, ids):
-        lo = np.empty((len(ids), self.n + len(self.plo)))
-        hi = np.empty_like(lo)
-        for k, ident in enumerate(ids):
-            lo[k, :self.n], hi[k, :self.n] = self.floats[ident]
-            lo[k, self.n:], hi[k, self.n:] = self.plo, self.phi
+        floats = self.floats
+        pairs = [floats[ident] for ident in ids]
+        lo = np.array([p[0] + self.plo_t for p in pairs], dtype=np.float64).reshape(len(ids), -1)
+        hi = np.array([p[1] + self.phi_t for p in pairs], dtype=np.float64).reshape(len(ids), -1)
         return lo, hi
 
     def _process_batch(self, ids):
@@ -325,37 +326,50 @@ class _Solver:
             excluded = (flo > 0) | (fhi < 0)
         self.contractions += calls
         gone = excluded.any(axis=1)
-        for k in np.flatnonzero(gone):
-            self._exclude(cur[int(k)], ("exclude", int(np.argmax(excluded[k]))))
+        for k in np.flatnonzero(gone).tolist():
+            self._exclude(cur[k], ("exclude", int(np.argmax(excluded[k]))))
         live = np.flatnonzero(~gone)
         if not len(live):
             return [], []
         plo, phi, pempty, passes = plo[live], phi[live], pempty[live], passes[live]
-        cur = [cur[int(k)] for k in live]
-        slots = [slots[int(k)] for k in live]
+        live_list = live.tolist()
+        cur = [cur[k] for k in live_list]
+        slots = [slots[k] for k in live_list]
         clo, chi = lo[live], hi[live]
         old_w = chi[:, :n] - clo[:, :n]
         shrunk = ((phi[:, :n] - plo[:, :n]) <= 0.8 * old_w).any(axis=1)
         keep = ~pempty
-        for r in np.flatnonzero(pempty | shrunk):
-            ident = cur[r]
-            if pempty[r]:
-                self.nodes[ident] = ("project", int(passes[r]), None, None)
-                continue
-            child, flo_c, fhi_c = self._project(ident, int(passes[r]), clo[r], chi[r], plo[r], phi[r])
-            self._drop_floats(ident)
-            cur[r] = child
-            clo[r, :n], chi[r, :n] = flo_c, fhi_c
+        rows = np.flatnonzero(shrunk & keep)
+        if len(rows):
+            # the projection nodes of all contracted boxes at once: a little slack (2^-40 relative,
+            # inside the box): a component contracted to a few ulps would leave a later Krawczyk
+            # image no room to fit strictly inside, and a checker that repeats the passes with other
+            # rounding still finds its result inside
+            with np.errstate(all="ignore"):
+                a, b = plo[rows, :n], phi[rows, :n]
+                pad = 2.0 ** -40 * (1.0 + np.maximum(np.abs(a), np.abs(b)))
+                down, up = a - pad, b + pad
+            olo, ohi = clo[rows, :n], chi[rows, :n]
+            inner_lo, inner_hi = down > olo, up < ohi
+            flo_c, fhi_c = np.where(inner_lo, down, olo), np.where(inner_hi, up, ohi)
+            clo[rows, :n], chi[rows, :n] = flo_c, fhi_c
+            for r, p, dl, uh, il, ih, fl, fh in zip(rows.tolist(), passes[rows].tolist(), down.tolist(),
+                                                     up.tolist(), inner_lo.tolist(), inner_hi.tolist(),
+                                                     flo_c.tolist(), fhi_c.tolist()):
+                cur[r] = self._project(cur[r], p, dl, uh, il, ih, tuple(fl), tuple(fh))
+        for r in np.flatnonzero(pempty).tolist():
+            self.nodes[cur[r]] = ("project", int(passes[r]), None, None)
+            self._drop_floats(cur[r])
         sel = np.flatnonzero(keep)
-        self.count += int(np.count_nonzero(shrunk[sel]))  # a contracted box is screened again
-        cur = [cur[int(r)] for r in sel]
-        slots = [slots[int(r)] for r in sel]
+        self.count += len(rows)  # a contracted box is screened again
+        sel_list = sel.tolist()
+        cur = [cur[r] for r in sel_list]
+        slots = [slots[r] for r in sel_list]
         clo, chi = clo[sel], chi[sel]
         if not cur:
             return [], []
         # a contracted box is screened by the centred form and Krawczyk below; its natural
         # enclosure (weaker on small boxes) is not evaluated again
-        excluded = np.zeros((len(cur), 1), dtype=bool)
         jlo, jhi = self.j_eval.evaluate(clo, chi)
         jlo = jlo.reshape(-1, n, n)
         jhi = jhi.reshape(-1, n, n)
@@ -384,21 +398,22 @@ class _Solver:
             k_lo, k_hi = np.where(inner_lo, k_down, blo), np.where(inner_hi, k_up, bhi)
             k_shrink = finite & ~k_empty & ~k_inside & ((k_hi - k_lo) <= 0.8 * (bhi - blo)).any(axis=1)
         nxt, nslots = [], []
+        centred_any = excluded_centred.any(axis=1).tolist()
+        centred_first = np.argmax(excluded_centred, axis=1).tolist()
+        k_empty_l, k_shrink_l, k_inside_l = k_empty.tolist(), k_shrink.tolist(), k_inside.tolist()
+        promising_l = promising.tolist()
         for k, ident in enumerate(cur):
             slot = slots[k]
-            if excluded[k].any():
-                self._exclude(ident, ("exclude", int(np.argmax(excluded[k]))))
-                continue
             box = self.boxes[ident]
-            if excluded_centred[k].any():
-                point = tuple(float_to_fmpq(float(v)) for v in centre[k, :n])
+            if centred_any[k]:
+                point = _exact_point(centre[k, :n])
                 # the float box holds the exact one; the certificate needs the centre in the exact box
-                if box.contains_point(point):
-                    self._exclude(ident, ("exclude_centred", int(np.argmax(excluded_centred[k])), point))
+                if _point_inside(box, point):
+                    self._exclude(ident, ("exclude_centred", centred_first[k], point))
                     continue
             # in Newton's regime (||I - Y J(B)|| < 1 estimated) the root near the box is certified now,
             # instead of a chain of float contractions over the next levels
-            if k_shrink[k] and promising[k]:
+            if k_shrink_l[k] and promising_l[k]:
                 # Newton's regime and K contracts: certify the root near the box and cover the box
                 # by a centred Krawczyk box (one Newton solve, no Arb test of the box itself); if
                 # that fails, the float contraction is recorded
@@ -406,21 +421,24 @@ class _Solver:
                 if covered is not None:
                     out[slot] = covered
                     continue
-            if k_empty[k] or k_shrink[k]:
-                point = tuple(float_to_fmpq(float(v)) for v in centre[k, :n])
-                if box.contains_point(point):
-                    precond = _fmpq_matrix(inverses[k])
-                    if k_empty[k]:
+            if k_empty_l[k] or k_shrink_l[k]:
+                point = _exact_point(centre[k, :n])
+                if _point_inside(box, point):
+                    # the float preconditioner, entries as Python floats (exact dyadics, written
+                    # exactly into the certificate)
+                    precond = tuple(map(tuple, inverses[k].tolist()))
+                    if k_empty_l[k]:
                         self._exclude(ident, ("contract", point, precond, box, None))
                         continue
-                    child = self._contract(ident, box, point, precond, k_lo[k], k_hi[k], inner_lo[k], inner_hi[k])
+                    child = self._contract(ident, box, point, precond, k_lo[k].tolist(), k_hi[k].tolist(),
+                                           inner_lo[k].tolist(), inner_hi[k].tolist())
                     if last:
                         out[slot] = (child,)
                     else:
                         nxt.append(child)
                         nslots.append(slot)
                     continue
-            out[slot] = self._process_box(ident, box, bool(promising[k] or k_inside[k]), smear[k])
+            out[slot] = self._process_box(ident, box, promising_l[k] or k_inside_l[k], smear[k])
         return nxt, nslots
 
     def _drop_floats(self, ident: int) -> None:
@@ -429,9 +447,9 @@ class _Solver:
     def _contract(self, ident: int, box: Box, point, precond, lo_f, hi_f, inner_lo, inner_hi) -> int:
         """Record a ``contract`` node onto the float box [lo_f, hi_f] (a float end strictly inside the
         parent's float box is exact; else the parent's exact end is kept); return the child."""
-        new_lo = tuple(float_to_fmpq(float(f)) if inside else a for a, f, inside in zip(box.lo, lo_f, inner_lo))
-        new_hi = tuple(float_to_fmpq(float(f)) if inside else b for b, f, inside in zip(box.hi, hi_f, inner_hi))
-        child = self._new(Box._trusted(new_lo, new_hi), (lo_f, hi_f))
+        new_lo = tuple(fmpq(*f.as_integer_ratio()) if inside else a for a, f, inside in zip(box.lo, lo_f, inner_lo))
+        new_hi = tuple(fmpq(*f.as_integer_ratio()) if inside else b for b, f, inside in zip(box.hi, hi_f, inner_hi))
+        child = self._new(Box._trusted(new_lo, new_hi), (tuple(lo_f), tuple(hi_f)))
         shrunk = self.boxes[child]
         self.nodes[ident] = ("contract", point, precond, shrunk, child)
         self._drop_floats(ident)
@@ -441,30 +459,20 @@ class _Solver:
         self.nodes[ident] = node
         self._drop_floats(ident)
 
-    def _project(self, ident: int, passes: int, lo, hi, plo, phi):
-        """Record a projection node (``passes`` passes) onto the contracted box, a little wider.
+    def _project(self, ident: int, passes: int, down, up, inner_lo, inner_hi, flo, fhi) -> int:
+        """Record a projection node (``passes`` passes) onto the contracted box [down, up] (float
+        lists, already widened a little); return the child.
 
-        Returns the child and its float endpoints: a padded float end inside the parent's float box
-        is the exact end (a float); otherwise the parent's exact end (and float) is kept.
+        A float end strictly inside the parent's float box is the exact end; otherwise the parent's
+        exact end is kept. ``flo``, ``fhi``: the child's float endpoints (tuples).
         """
-        n = self.n
         box = self.boxes[ident]
-        # a little slack (2^-40 relative, inside the box): a component contracted to a few ulps
-        # would leave a later Krawczyk image no room to fit strictly inside, and a checker that
-        # repeats the passes with other rounding still finds its result inside
-        with np.errstate(all="ignore"):
-            pad = 2.0 ** -40 * (1.0 + np.maximum(np.abs(plo[:n]), np.abs(phi[:n])))
-            down, up = plo[:n] - pad, phi[:n] + pad
-        inner_lo, inner_hi = down > lo[:n], up < hi[:n]
-        new_lo = tuple(float_to_fmpq(float(f)) if inside else a
-                       for a, f, inside in zip(box.lo, down, inner_lo))
-        new_hi = tuple(float_to_fmpq(float(f)) if inside else b
-                       for b, f, inside in zip(box.hi, up, inner_hi))
-        child = self._new(Box._trusted(new_lo, new_hi), (np.where(inner_lo, down, lo[:n]),
-                                                          np.where(inner_hi, up, hi[:n])))
-        shrunk = self.boxes[child]
-        self.nodes[ident] = ("project", passes, shrunk, child)
-        return child, self.floats[child][0], self.floats[child][1]
+        new_lo = tuple(fmpq(*f.as_integer_ratio()) if inside else a for a, f, inside in zip(box.lo, down, inner_lo))
+        new_hi = tuple(fmpq(*f.as_integer_ratio()) if inside else b for b, f, inside in zip(box.hi, up, inner_hi))
+        child = self._new(Box._trusted(new_lo, new_hi), (flo, fhi))
+        self.nodes[ident] = ("project", passes, self.boxes[child], child)
+        self._drop_floats(ident)
+        return child
 
     def _process_box(self, ident: int, box: Box, promising: bool, smear: np.ndarray):
         j = self._root_containing(box)
@@ -803,9 +811,15 @@ def _krawczyk_promising(jlo: np.ndarray, jhi: np.ndarray, with_inverses: bool = 
     return result
 
 
-def _fmpq_matrix(matrix: np.ndarray) -> tuple[tuple[fmpq, ...], ...]:
-    """A float matrix as exact rationals (the preconditioner a certificate records)."""
-    return tuple(tuple(float_to_fmpq(float(v)) for v in row) for row in matrix)
+def _exact_point(values: np.ndarray) -> tuple[fmpq, ...]:
+    """Float coordinates as exact rationals (the point a certificate records)."""
+    return tuple(fmpq(*v.as_integer_ratio()) for v in values.tolist())
+
+
+def _point_inside(box: Box, point: Sequence[fmpq]) -> bool:
+    """Closed containment of an exact point of the box's dimension (Box.contains_point without the
+    conversions)."""
+    return all(a <= x <= b for a, b, x in zip(box.lo, box.hi, point))
 
 
 @in_round_to_nearest

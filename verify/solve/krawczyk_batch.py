@@ -7,7 +7,7 @@ For boxes X (unknowns; parameters held as intervals P), points y in X and float 
 Every root of F in X lies in K(X) ∩ X; K(X) ∩ X = ∅ proves X root-free, K(X) ⊂ int X proves exactly
 one root. F(y, P) and J(X, P) are enclosed by the outward-rounded float engine
 (verify/arith/interval_np.py); every further product and sum here is an IEEE operation in
-round-to-nearest followed by one step outward (``numpy.nextafter``), so each result encloses the
+round-to-nearest followed by one step outward (verify/solve/outward_np.py), so each result encloses the
 exact one. Sums run over the index in a fixed order (k = 0, 1, ...), elementwise on arrays: no
 BLAS, no reduction whose order depends on the CPU (verify/README.md, DETERMINISM).
 
@@ -23,15 +23,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .outward_np import down, up
+
 _INF = np.inf
 
 
-def _up(x):
-    return np.nextafter(x, _INF, out=x)
-
-
-def _down(x):
-    return np.nextafter(x, -_INF, out=x)
+_up, _down = up, down   # one step outward, in place (verify/solve/outward_np.py)
 
 
 def _point_times(a, lo, hi):

@@ -12,8 +12,8 @@ One pass here applies this to every equation, term and unknown at once from the 
 the pass (a Jacobi step: all term enclosures, their prefix and suffix products over a term's
 factors, the sums of the other terms of each equation from prefix and suffix sums, all (term,
 unknown) pairs, as arrays over all boxes), and meets the projections of each unknown with the box.
-Every interval operation is inclusion-isotone and rounded outward (``numpy.nextafter`` after each
-IEEE operation, round-to-nearest), so every root of B lies in the contracted box, and an empty
+Every interval operation is inclusion-isotone and rounded outward (one step to the next float after
+each IEEE operation in round-to-nearest: verify/solve/outward_np.py), so every root of B lies in the contracted box, and an empty
 result proves B root-free.
 
 The certificate records the number of passes; the independent checker (certificates/check/
@@ -33,6 +33,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..arith.interval_np import outward_float_bounds
+from .outward_np import down, up
 
 PASSES = 1          # the default of ``contract``
 MAX_PASSES = 8      # the most passes one certificate node may record (the checker's limit)
@@ -42,8 +43,7 @@ STRAGGLERS = 4      # ... and while at least 1/STRAGGLERS of the boxes still do
 _INF = np.inf
 
 
-def _up(x):
-    return np.nextafter(x, _INF, out=x)
+_up = up     # succ() of every element, in place (verify/solve/outward_np.py)
 
 
 def _mul(a, b):
@@ -124,8 +124,8 @@ class ProjectionContractor:
         zero = (lo_t <= 0) & (hi_t >= 0)
         pos = lo_t > 0
         for k in range(2, self.degree + 1):
-            ad = np.nextafter(ad * a, -_INF)
-            bd = np.nextafter(bd * b, -_INF)
+            ad = down(ad * a)
+            bd = down(bd * b)
             au = _up(au * a)
             bu = _up(bu * b)
             if k % 2:  # increasing: x^k = sign(x) |x|^k at the ends
@@ -221,7 +221,7 @@ class ProjectionContractor:
             sq = self.pair_square[:, None]
             with np.errstate(invalid="ignore"):
                 r = _up(np.sqrt(np.fmax(q_hi, 0.0)))
-                s = np.fmax(np.nextafter(np.sqrt(np.fmax(q_lo, 0.0)), -_INF), 0.0)
+                s = np.fmax(down(np.sqrt(np.fmax(q_lo, 0.0))), 0.0)
             plo, phi = np.fmax(vlo, s), np.fmin(vhi, r)
             nlo, nhi = np.fmax(vlo, -r), np.fmin(vhi, -s)
             pos, neg = plo <= phi, nlo <= nhi
