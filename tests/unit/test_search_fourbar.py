@@ -1,6 +1,6 @@
 """search/fourbar.py, search/problems.py, search/triage.py, search/linkagefile.py: four-bar path synthesis on
-a planted instance (nine points on the coupler curve of a known four-bar, examples/synthesis/), its Roberts
-cognates, certified triage (Krawczyk / exclusion certificates the independent checker accepts; forgeries
+a planted instance (nine points on the coupler curve of a known four-bar, examples/synthesis/) found from
+random starts inside the bounds, its Roberts cognates, certified triage (Krawczyk / exclusion certificates the independent checker accepts; forgeries
 rejected), under- and over-determined point counts, dedup, and the linkage file of a certified design."""
 
 from __future__ import annotations
@@ -72,28 +72,40 @@ def test_the_planted_design_and_its_roberts_cognates_solve_the_system(problem):
     assert len(keys) == 1
 
 
+TRIPLE = [{0j, 4 + 0j}, {0j, C0}, {4 + 0j, C0}]                 # ground pivots of the planted triple
+
+
 @pytest.fixture(scope="module")
-def near_planted(problem):
-    """LM from starts near the planted design (structure within 0.3, angles within 0.3 rad)."""
-    rng = np.random.default_rng(0)
-    x = planted_vector(problem)
-    X0 = np.tile(x, (16, 1))
-    X0[:, :8] += rng.uniform(-0.3, 0.3, (16, 8))
-    th = np.arctan2(x[9::2], x[8::2]) + rng.uniform(-0.3, 0.3, (16, 8))
-    X0[:, 8::2], X0[:, 9::2] = np.cos(th), np.sin(th)
-    found, _ = deflated_search(problem.evaluate, X0, LMOptions(batch=16), scale=problem.scale,
-                               accept=problem.accept, images=problem.images)
-    return found
+def random_search(problem):
+    """LM with deflation from 128 random starts inside the bounds: chunk 3 of a campaign on the example
+    file in chunks of 128 (its seed, the campaign's sampler). About one random start in 170 reaches the
+    planted triple: of the first eight such chunks, numbers 1, 3, 4 and 5 do (measured)."""
+    X0 = problem.sample(np.random.default_rng([problem.spec.seed, 3]), 128)
+    found, counts = deflated_search(problem.lm_system, X0, LMOptions(batch=128), scale=problem.scale,
+                                    accept=problem.accept, images=problem.images)
+    return X0, found
 
 
-def test_the_searcher_finds_the_planted_design_and_both_cognates(problem, near_planted):
+@pytest.fixture(scope="module")
+def near_planted(random_search):
+    """The found roots that are the planted design, a cognate, or a relabelling of one."""
+    return [f for f in random_search[1] if grounds(f.x) in TRIPLE]
+
+
+def test_random_starts_in_the_bounds_find_the_planted_design_and_both_cognates(problem, random_search,
+                                                                                near_planted):
+    X0, found = random_search
+    x0, x1, y0, y1 = problem.region
+    assert np.all((X0[:, [0, 2]] >= x0) & (X0[:, [0, 2]] <= x1) & (X0[:, [1, 3]] >= y0) & (X0[:, [1, 3]] <= y1))
     designs = dedup(problem, [f.x for f in near_planted])
     triples = dedup(problem, [f.x for f in near_planted], by="cognate")
-    ground_sets = [grounds(x) for x in designs]
-    assert {0j, 4 + 0j} in ground_sets and {0j, C0} in ground_sets and {4 + 0j, C0} in ground_sets
+    assert {frozenset(grounds(x)) for x in designs} == {frozenset(t) for t in TRIPLE}
     assert len(triples) == 1 and len(designs) == 3
-    for f in near_planted:
-        assert residual(problem, f.x) < 1e-10
+    assert any(f.via is None and f.starts for f in near_planted)   # reached by a random start, not only an image
+    for f in found:      # roots reached by starts are polished; images (cognates) inherit their rounding
+        assert residual(problem, f.x) < (1e-10 if f.via is None else 1e-6)
+    # other designs through the same nine points are found too (a generic instance has many real ones)
+    assert len(dedup(problem, [f.x for f in found], by="cognate")) > 1
 
 
 def test_verify_certifies_the_planted_triple_with_checkable_certificates(problem, near_planted):
@@ -192,3 +204,15 @@ def test_hints_that_differ_in_their_last_bits_give_the_same_certificate_bytes(pr
     a = triage(problem, x)["certificate"]
     b = triage(problem, x * (1 + 4e-16) + 1e-16)["certificate"]
     assert a["sha256"] == b["sha256"]
+
+
+@pytest.mark.slow
+def test_a_campaign_on_the_example_file_certifies_the_planted_triple(problem, tmp_path):
+    """The whole campaign (random starts in chunks, deflation, dedup, triage of every design): 512 starts."""
+    from kinecert.search.campaign import Campaign
+
+    c = Campaign(problem.spec, tmp_path / "r.jsonl", starts=512)
+    summary = c.run(workers=1)
+    certified = [d for d in c.designs if c.triaged[c._triaged_id(d)]["verdict"] == CERTIFIED_DESIGN]
+    assert summary["verdicts"]["UNDECIDED"] == 0
+    assert all(any(grounds(d.x) == t for d in certified) for t in TRIPLE)
