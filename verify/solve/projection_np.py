@@ -101,6 +101,8 @@ class ProjectionContractor:
         self.pair_slot = np.array([p[1] for p in pairs], dtype=np.int64)
         self.pair_var = np.array([p[2] for p in pairs], dtype=np.int64)
         self.pair_square = np.array([p[3] == 2 for p in pairs], dtype=bool)
+        self.pair_eq = self.eq_of[self.pair_term]      # the equation and position of each pair's term
+        self.pair_pos = self.pos_of[self.pair_term]
         groups = [[k for k, p in enumerate(pairs) if p[2] == v] for v in range(nvars)]
         gmax = max([len(g) for g in groups] + [1])
         # each unknown's pairs, padded with the sentinel row npairs (the whole line)
@@ -187,29 +189,32 @@ class ProjectionContractor:
             t = self.pair_term[rows]
             before = prefix[j][:, t]
             rest[:, rows] = before if suffix[j + 1] is None else _mul(before, suffix[j + 1][:, t])
-        # the sums of the terms before and after each term of its equation
-        padded = np.zeros((2, self.neqs * self.tmax, m))
+        # the sums of the terms before and after each term of its equation: inclusive prefix sums
+        # P[i] = t_0 + ... + t_{i-1} (P[0] = 0) and suffix sums Q[i] = t_i + ... (Q[T] = 0) by doubling
+        # steps (Hillis-Steele: ceil(log2 T) array sums instead of T - 1), every sum rounded up
+        T = self.tmax
+        padded = np.zeros((2, self.neqs * T, m))
         padded[:, self.flat] = terms
-        padded = padded.reshape(2, self.neqs, self.tmax, m)
-        before = np.empty((self.tmax, 2, self.neqs, m))
-        after = np.empty_like(before)
-        before[0] = 0.0
-        after[self.tmax - 1] = 0.0
-        for j in range(1, self.tmax):
-            before[j] = _up(before[j - 1] + padded[:, :, j - 1])
-            k = self.tmax - 1 - j
-            after[k] = _up(after[k + 1] + padded[:, :, k + 1])
-        t = self.pair_term
-        where = (self.pos_of[t], slice(None), self.eq_of[t])
-        others = _up(before[where] + after[where])                # (npairs, 2, m)
+        padded = padded.reshape(2, self.neqs, T, m)
+        prefix_sums = np.zeros((2, self.neqs, T + 1, m))
+        prefix_sums[:, :, 1:] = padded
+        suffix_sums = np.zeros((2, self.neqs, T + 1, m))
+        suffix_sums[:, :, :T] = padded
+        head, tail = prefix_sums[:, :, 1:], suffix_sums[:, :, :T]
+        d = 1
+        while d < T:
+            head[:, :, d:] = _up(head[:, :, d:] + head[:, :, :-d])
+            tail[:, :, :-d] = _up(tail[:, :, :-d] + tail[:, :, d:])
+            d *= 2
+        others = _up(prefix_sums[:, self.pair_eq, self.pair_pos] + suffix_sums[:, self.pair_eq, self.pair_pos + 1])
         # q = -(others) / rest, for a cofactor excluding 0 (and both finite)
         neg_lo, hi_r = rest[0], rest[1]
         usable = ((neg_lo < 0) | (hi_r < 0)) & np.isfinite(neg_lo) & np.isfinite(hi_r)
-        usable &= np.isfinite(others[:, 0]) & np.isfinite(others[:, 1])
+        usable &= np.isfinite(others[0]) & np.isfinite(others[1])
         r0 = np.where(usable, neg_lo, -1.0)
         r1 = np.where(usable, hi_r, 1.0)
-        n0 = np.where(usable, others[:, 1], 0.0)   # -(others) stacked: (-lo, hi) = (hi_o, -lo_o)
-        n1 = np.where(usable, others[:, 0], 0.0)
+        n0 = np.where(usable, others[1], 0.0)   # -(others) stacked: (-lo, hi) = (hi_o, -lo_o)
+        n1 = np.where(usable, others[0], 0.0)
         # lo_N = -n0, hi_N = n1, lo_R = -r0, hi_R = r1: quotients n0/r0, -n0/r1, -n1/r0, n1/r1
         a, b, c, d = n0 / r0, n0 / r1, n1 / r0, n1 / r1
         q_neg_lo = _up(np.fmax(np.fmax(-a, b), np.fmax(c, -d)))
@@ -241,7 +246,7 @@ class ProjectionContractor:
         new_hi = np.fmin(hi[:, :n], np.fmin.reduce(ext_hi[self.groups], axis=1).T)
         empty = (new_lo > new_hi).any(axis=1)
         # the natural enclosure of each equation over the box: the sum of all its terms
-        total = _up(before[self.tmax - 1] + padded[:, :, self.tmax - 1])     # (2, neqs, m)
+        total = prefix_sums[:, :, T]                                            # (2, neqs, m)
         natural = ((total[0] < 0) | (total[1] < 0)).T                            # (m, neqs): misses 0
         return new_lo, new_hi, empty, natural
 
