@@ -231,15 +231,18 @@ class Campaign:
             path = self.certdir / f"{d.id}.{cert['kind']}.json"
             write_certificate(cert, path)
             rec["certificate"] = str(path)
-        if result["verdict"] == CERTIFIED_DESIGN and self.linkdir is not None and self.problem.kind == "watt-i2":
-            rec["linkage"] = None   # Watt-I2 design files: not written yet
-        elif result["verdict"] == CERTIFIED_DESIGN and self.linkdir is not None:
+        if result["verdict"] == CERTIFIED_DESIGN and self.linkdir is not None:
             from .linkagefile import decide_linkage_file, write_linkage_file
 
             x = np.array(result.get("point") or d.x) if len(result.get("point") or []) == d.x.size else d.x
-            path = write_linkage_file(self.problem, x, self.linkdir / f"{d.id}.toml", name=f"{self.spec.name} {d.id}")
-            rec["linkage"] = str(path)
-            rec["straight_line"] = decide_linkage_file(path)
+            try:
+                path = write_linkage_file(self.problem, x, self.linkdir / f"{d.id}.toml",
+                                          name=f"{self.spec.name} {d.id}")
+            except ValueError as exc:        # a bar of length 0: no linkage to write (recorded, not a verdict)
+                rec["linkage"], rec["straight_line"] = None, {"verdict": UNDECIDED, "reason": str(exc)}
+            else:
+                rec["linkage"] = str(path)
+                rec["straight_line"] = decide_linkage_file(path)
         return rec
 
     # the run -------------------------------------------------------------------------------------------

@@ -1,4 +1,5 @@
-"""A synthesised four-bar as a ``kinecert.linkage/1`` design file, and the straight-line decider on it.
+"""A synthesised four-bar, Stephenson-I or Watt-I2 as a ``kinecert.linkage/1`` design file, and the
+straight-line decider on it.
 
 The file's numbers are the candidate's (or the certified enclosure's midpoint) written as exact
 decimals of 15 significant digits: the file is a design within about 1e-14 of the certified one, not
@@ -90,9 +91,72 @@ def stephenson_text(problem, x: np.ndarray, name: str) -> str:
         *_claim(problem, "Q"), ""])
 
 
+def watt_text(problem, x: np.ndarray, name: str) -> str:
+    """A Watt-I2 of ``watt.py`` (Luo & Dai, Fig. 3): ground pivots G1, G3; the crank G1-J12 (link 1); link 2
+    the bar J12-J23 with J25 attached; link 3 the bar G3-J23 with J37 attached; link 7 the bar J37-J75;
+    link 5 the bar J25-J75 with the coupler point Q attached (Z5 from J25, Z8 from J75). Free joints
+    J12, J23, J75 (2·3 − 5 bars = 1 degree of freedom). Driver range: the crank angles at the precision
+    points (Δθ1 unwrapped from the first point)."""
+    from . import watt as wt
+
+    Z = wt.zs(x)
+    for what, z in (("Z2 (bar J12-J23)", Z[2]), ("Z3 (bar G3-J23)", Z[3]), ("Z5 - Z8 (bar J25-J75)", Z[5] - Z[8]),
+                    ("Z1 (the crank)", Z[1]), ("Z7 (bar J37-J75)", Z[7])):
+        if not abs(z) > 0:
+            raise ValueError(f"no linkage file: {what} has length 0")
+    g = wt.joints(x, problem.points[0])
+    base = cmath.phase(Z[1])
+    rel = [base]
+    for k in range(1, problem.npoints):
+        r1 = complex(*x[14 + 10 * (k - 1):16 + 10 * (k - 1)])
+        rel.append(base + cmath.phase(r1))
+    # unwrap along the precision points (consecutive points are less than a half turn apart of the crank)
+    for k in range(1, len(rel)):
+        while rel[k] - rel[k - 1] > math.pi:
+            rel[k] -= 2 * math.pi
+        while rel[k] - rel[k - 1] < -math.pi:
+            rel[k] += 2 * math.pi
+    k0 = int(np.argmin(rel))
+    pos = _watt_pose(x, g, k0)
+    w25, w37, wq = (Z[2] + Z[4]) / Z[2], Z[6] / Z[3], Z[5] / (Z[5] - Z[8])
+    return "\n".join([
+        *_header(problem, name, "Watt-I2 six-bar"),
+        "[joints]",
+        f"G1 = {{ fixed = [{_dec(g['G1'].real)}, {_dec(g['G1'].imag)}] }}",
+        f"G3 = {{ fixed = [{_dec(g['G3'].real)}, {_dec(g['G3'].imag)}] }}",
+        *[f"{j} = {{ near = [{_dec(pos[j].real)}, {_dec(pos[j].imag)}] }}" for j in ("J12", "J23", "J75")], "",
+        "[bars]",
+        f'"G1-J12" = {_dec(abs(Z[1]))}', f'"J12-J23" = {_dec(abs(Z[2]))}', f'"G3-J23" = {_dec(abs(Z[3]))}',
+        f'"J37-J75" = {_dec(abs(Z[7]))}', f'"J25-J75" = {_dec(abs(Z[5] - Z[8]))}', "",
+        "[attached]",
+        f'J25 = {{ on = "J12-J23", u = {_dec(w25.real)}, v = {_dec(w25.imag)} }}',
+        f'J37 = {{ on = "G3-J23", u = {_dec(w37.real)}, v = {_dec(w37.imag)} }}',
+        f'Q = {{ on = "J25-J75", u = {_dec(wq.real)}, v = {_dec(wq.imag)} }}', "",
+        "[driver]", 'crank = "G1-J12"', f"range = [{_angle(min(rel), False)}, {_angle(max(rel), True)}]", "",
+        *_claim(problem, "Q"), ""])
+
+
+def _watt_pose(x: np.ndarray, g: dict, k: int) -> dict[str, complex]:
+    """The joints of a Watt-I2 solution vector at precision point k (pose 0: ``g``)."""
+    from . import watt as wt
+
+    if k == 0:
+        return g
+    Z = wt.zs(x)
+    base = 14 + 10 * (k - 1)
+    r = {rot: complex(x[base + 2 * i], x[base + 2 * i + 1]) for i, rot in enumerate(wt.ROTATIONS)}
+    J12 = g["G1"] + Z[1] * r[1]
+    J23 = J12 + Z[2] * r[2]
+    J37 = g["G3"] + Z[6] * r[3]
+    return {"J12": J12, "J23": J23, "J25": J23 + Z[4] * r[2], "J37": J37, "J75": J37 + Z[7] * r[7]}
+
+
 def linkage_text(problem, x: np.ndarray, name: str) -> str:
+    """The design file of solution ``x`` of ``problem`` (ValueError when a bar of it has length 0)."""
     if getattr(problem, "kind", "four-bar") == "stephenson-i":
         return stephenson_text(problem, x, name)
+    if getattr(problem, "kind", "four-bar") == "watt-i2":
+        return watt_text(problem, x, name)
     pts = problem.points
     g = fb.pose0(x, pts[0])
     A0, B0 = g["A0"], g["B0"]

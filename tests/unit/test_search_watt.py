@@ -71,3 +71,45 @@ def test_the_planted_watt_design_through_15_points_is_certified(fifteen):
     out = triage(problem, x)
     assert out["verdict"] == CERTIFIED_DESIGN, out["reason"]
     assert check_document(out["certificate"]).valid
+
+
+def test_a_watt_design_becomes_a_linkage_file_that_kinecert_reads(fifteen, tmp_path):
+    """Five bars, three attached points (J25 on link 2, J37 on link 3, Q on link 5), the crank G1-J12 over
+    the crank angles of the precision points: one degree of freedom, loaded by kinecert as it is."""
+    from kinecert.formats import load_design
+    from kinecert.search.linkagefile import write_linkage_file
+
+    problem, x = fifteen
+    path = write_linkage_file(problem, x, tmp_path / "w.toml", name="planted Watt-I2")
+    design = load_design(path)
+    assert design.format == "kinecert.linkage/1" and design.name == "planted Watt-I2"
+    assert design.claims[0].kind == "straight-line"
+    text = path.read_text()
+    for bar, length in (("G1-J12", abs(JOINTS["J12"] - JOINTS["G1"])), ("J37-J75", abs(JOINTS["J75"] - JOINTS["J37"])),
+                        ("J25-J75", abs(JOINTS["J75"] - JOINTS["J25"]))):
+        line = next(ln for ln in text.splitlines() if ln.startswith(f'"{bar}"'))
+        assert abs(float(line.split('"')[3]) - length) < 1e-12
+    assert 'J12 = { near = ["1.2", "0.9"] }' in text        # the first driver value is the first point's
+    assert 'range = ["643501/1000000", "1571751/500000"]' in text    # crank angles 0.6435 + [0, 2.5]
+
+
+def test_a_watt_design_with_a_bar_of_length_zero_has_no_linkage_file(fifteen, tmp_path):
+    from kinecert.search.linkagefile import write_linkage_file
+
+    problem, x = fifteen
+    y = x.copy()
+    y[2:4] = 0                                                   # Z2 = 0: the bar J12-J23 vanishes
+    with pytest.raises(ValueError, match="Z2"):
+        write_linkage_file(problem, y, tmp_path / "w.toml", name="degenerate")
+    assert not (tmp_path / "w.toml").exists()
+
+
+@pytest.mark.slow
+def test_the_straight_line_decider_refutes_the_planted_watt_file(fifteen, tmp_path):
+    """The planted points are not collinear: an exact claim without a line, REFUTED (three certified
+    tracer positions off any line), through kinecert's own decider on the written file."""
+    from kinecert.search.linkagefile import decide_linkage_file, write_linkage_file
+
+    problem, x = fifteen
+    out = decide_linkage_file(write_linkage_file(problem, x, tmp_path / "w.toml", name="planted"))
+    assert out["verdict"] == "REFUTED", out
