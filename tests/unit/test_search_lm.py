@@ -107,3 +107,57 @@ def test_multistart_keeps_only_candidates_inside_the_domain():
     cands = multistart(system, dom, starts=50, seed=1)
     assert [round(c.point[0], 9) for c in cands] == [1.0]
     assert multistart(system, dom, starts=50, seed=1) == cands      # the same seed, the same candidates
+
+
+# block-arrow Jacobians ----------------------------------------------------------------------------------
+def _arrow_problem():
+    from kinecert.search.problems import make_problem
+    from kinecert.search.spec import load_spec
+    from pathlib import Path
+
+    return make_problem(load_spec(Path(__file__).resolve().parents[2] / "examples/synthesis/planted-fourbar.synthesis"))
+
+
+def test_the_synthesis_jacobian_is_block_arrow_and_its_blocks_are_the_dense_jacobian():
+    from kinecert.search.lm import dense_jacobian
+
+    problem = _arrow_problem()
+    layout = problem.batched.arrow(8)
+    assert (layout.shared, layout.blocks, layout.rows, layout.own) == (8, 8, 3, 2)
+    X = problem.sample(np.random.default_rng(0), 5)
+    F, Jb = problem.batched.evaluate_blocks(X, 8)
+    F2, J2 = problem.batched.evaluate(X)
+    assert np.array_equal(F, F2) and np.array_equal(dense_jacobian(Jb, layout), J2)
+    assert BatchedSystem(SYSTEM).arrow(1).blocks == 1       # y, z in every equation: one block
+    two = PolySystem.from_strings(["y^2 - x", "z^2 - x"], ["x", "y", "z"])
+    assert BatchedSystem(two).arrow(1) == type(layout)(1, 2, 1, 1)
+    shared_only = PolySystem.from_strings(["x - 1", "y^2 - x", "z^2 - x"], ["x", "y", "z"])
+    assert BatchedSystem(shared_only).arrow(1) is None      # an equation of the shared unknown alone
+    assert problem.batched.arrow(7).blocks == 1             # vb, in every point's equations, joins them all
+
+
+@pytest.mark.parametrize("deflated", [False, True])
+def test_the_arrow_step_is_the_dense_step(deflated):
+    from kinecert.search.lm import ArrowSystem, _arrow_step, _deflation, _dense_step
+
+    problem = _arrow_problem()
+    system = ArrowSystem(problem.batched.arrow(8), problem.evaluate_blocks)
+    X = problem.sample(np.random.default_rng(1), 6)
+    F, Jb = system.blocks(X)
+    _, J = problem.evaluate(X)
+    g = _deflation(X, problem.sample(np.random.default_rng(2), 3), problem.scale, 2.0, 1.0, 0.5)[1] if deflated else None
+    lam = np.logspace(-6, 1, 6)
+    a, b = _arrow_step(Jb, F, g, lam, system.layout), _dense_step(J, F, g, lam)
+    assert np.max(np.abs(a - b)) <= 1e-9 * np.max(np.abs(b))
+
+
+def test_lm_on_the_arrow_layout_finds_the_roots_the_dense_solver_finds():
+    from kinecert.search.lm import ArrowSystem
+
+    problem = _arrow_problem()
+    X0 = problem.sample(np.random.default_rng([0, 3]), 16)
+    arrow = lm_batch(ArrowSystem(problem.batched.arrow(8), problem.evaluate_blocks), X0, LMOptions(deflate=False))
+    dense = lm_batch(problem.evaluate, X0, LMOptions(deflate=False))
+    both = (arrow.status == ROOT) & (dense.status == ROOT)
+    assert both.sum() >= 2
+    assert np.max(np.abs(arrow.x[both] - dense.x[both])) < 1e-8
