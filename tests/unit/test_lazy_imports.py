@@ -44,3 +44,33 @@ def test_the_lazy_table_still_names_its_functions():
 
     assert FORMATS["kinecert.linkage/1"].decide.__name__ == "decide_linkage_claim"
     assert FORMATS["kinecert.robot/1"].parse.__name__ == "parse_robot"
+
+
+SOLVERS_NOT_FOR_A_BRANCH = ("kinecert.verify.solve.connectivity", "kinecert.verify.solve.identity",
+                            "kinecert.verify.solve.range_bound", "kinecert.verify.solve.exact_rank")
+
+
+def _decide_code(path: str) -> str:
+    return ("from kinecert.formats import FORMATS, load_design\n"
+            "from kinecert.verify.verdicts import Options\n"
+            f"d = load_design({path!r})\n"
+            "results = [FORMATS[d.format].decide(d, c, Options()) for c in d.claims]\n"
+            "assert all(r.as_expected for r in results)")
+
+
+def test_an_exact_straight_line_verdict_imports_only_what_it_uses():
+    """A small straight-line file: the certificate builders import no solver they do not call
+    (verify/solve/proofs.py), and numpy.ma (pulled in by np.unique) is not imported."""
+    mods = _modules_after(_decide_code("examples/linkages/scott-russell.toml"))
+    assert "kinecert.verify.solve.parametric" in mods          # (the probe did decide the claim)
+    assert [m for m in mods if m.startswith(SOLVERS_NOT_FOR_A_BRANCH)] == []
+    assert "numpy.ma" not in mods
+    assert [m for m in mods if m.split(".")[0] in HEAVY] == []
+
+
+def test_a_forward_kinematics_verdict_imports_no_branch_machinery():
+    mods = _modules_after(_decide_code("examples/robots/3rpr-fk.toml"))
+    assert "kinecert.verify.solve.branch_and_prune" in mods
+    unused = SOLVERS_NOT_FOR_A_BRANCH + ("kinecert.verify.solve.parametric", "kinecert.verify.linkages")
+    assert [m for m in mods if m.startswith(unused)] == [] and "numpy.ma" not in mods
+    assert [m for m in mods if m.split(".")[0] in HEAVY] == []

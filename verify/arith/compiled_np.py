@@ -541,9 +541,31 @@ class CompiledSystem:
             yy = np.broadcast_to(yy, (nb, n, n))
         if is_round_to_nearest():
             with np.errstate(all="ignore"):
-                return self._krawczyk(y, rho, yy, pmid, prad)
+                return self._krawczyk_chunked(y, rho, yy, pmid, prad)
         with round_to_nearest(), np.errstate(all="ignore"):
+            return self._krawczyk_chunked(y, rho, yy, pmid, prad)
+
+    _CHUNK_ELEMENTS = 1 << 16   # terms x boxes per chunk: the temporaries stay in cache (and off mmap)
+
+    def _krawczyk_chunked(self, y, rho, yy, pmid=None, prad=None) -> "KrawczykBatch":
+        """:meth:`_krawczyk` over a large batch in chunks of boxes (each box's image is computed by
+        the same operations whatever the chunk, so the bits do not change): a dense system's term
+        arrays for 64 boxes would otherwise be megabytes of fresh memory per operation."""
+        nb = y.shape[0]
+        per_box = self.f.cols.size + self.j.cols.size + self.nvars * (self.nvars + len(self._pattern_nz()))
+        chunk = max(4, self._CHUNK_ELEMENTS // max(per_box, 1))
+        if nb <= chunk:
             return self._krawczyk(y, rho, yy, pmid, prad)
+        npar = self.nnames - self.nvars
+        pm = None if not npar else np.broadcast_to(np.asarray(pmid, dtype=np.float64), (nb, npar))
+        pr = None if not npar else np.broadcast_to(np.asarray(prad, dtype=np.float64), (nb, npar))
+        parts = [self._krawczyk(y[a:a + chunk], rho[a:a + chunk], yy[a:a + chunk],
+                                None if pm is None else pm[a:a + chunk], None if pr is None else pr[a:a + chunk])
+                 for a in range(0, nb, chunk)]
+        return KrawczykBatch(*(np.concatenate([getattr(k, f) for k in parts]) for f in ("lo", "hi", "mid", "rad")))
+
+    def _pattern_nz(self):
+        return self._jacobian_pattern(1)[0]
 
     def _krawczyk(self, y, rho, yy, pmid, prad):
         n = self.nvars
@@ -621,7 +643,7 @@ class CompiledSystem:
         cached = self.__dict__.get("_pattern")
         n = self.nvars
         if cached is None:
-            nz = np.unique(self.j.rows)
+            nz = np.array(sorted(set(self.j.rows.tolist())), dtype=np.intp)   # (np.unique would import numpy.ma)
             cached = self._pattern = (nz, nz // n, nz % n, {})
         nz, nzk, nzj, buckets = cached
         bucket = buckets.get(nb)
@@ -677,6 +699,8 @@ def inverse_gauss_jordan_batch(a):
     w[:, diag, n + diag] = 1.0
     ok = np.ones(m, dtype=bool)
     rows = np.arange(m)
+    tmp = np.empty_like(w)      # one buffer for the rank-one updates (no fresh memory per step)
+    row = np.empty((m, 2 * n))
     with np.errstate(all="ignore"):
         for k in range(n):
             p = k + np.abs(w[:, k:, k]).argmax(axis=1)
@@ -691,8 +715,9 @@ def inverse_gauss_jordan_batch(a):
                 top = w[sb, k].copy()
                 w[sb, k] = w[sb, sp]
                 w[sb, sp] = top
-            row = np.divide(w[:, k], pivot[:, None])
-            np.subtract(w, np.multiply(w[:, :, k, None], row[:, None, :]), out=w)
+            np.divide(w[:, k], pivot[:, None], out=row)
+            np.multiply(w[:, :, k, None], row[:, None, :], out=tmp)
+            np.subtract(w, tmp, out=w)
             w[:, k] = row
     inv = w[:, :, n:].copy()
     ok &= np.isfinite(inv.reshape(m, -1)).all(axis=1)

@@ -10,20 +10,21 @@ from __future__ import annotations
 
 import copy
 from fractions import Fraction
-from typing import Iterable, Sequence
+from typing import TYPE_CHECKING, Iterable, Sequence
 
 from kinecert import __version__
 from kinecert.certificates.canonical import rational_text, seal_digest
 
-from ..arith.box import Box
-from ..arith.polynomial import PolySystem
-from .branch_and_prune import SolveResult
-from .connectivity import CONNECTED, SEPARATED, ConnectivityResult
-from .exact_rank import RankResult
-from .identity import IdentityResult
-from .krawczyk import RootResult
-from .parametric import BranchResult
-from .range_bound import RangeResult
+if TYPE_CHECKING:   # the solvers' result types (annotations only: a certificate builder imports no solver)
+    from ..arith.box import Box
+    from ..arith.polynomial import PolySystem
+    from .branch_and_prune import SolveResult
+    from .connectivity import ConnectivityResult
+    from .exact_rank import RankResult
+    from .identity import IdentityResult
+    from .krawczyk import RootResult
+    from .parametric import BranchResult
+    from .range_bound import RangeResult
 
 FORMAT = "kinecert.certificate/1"
 # The checker re-runs every test at the producer's precision plus this margin: an interval evaluation
@@ -216,6 +217,8 @@ def rank_certificate(result: RankResult, claim: dict | None, verdict: str, prov:
 
 def connectivity_certificate(result: ConnectivityResult, claim: dict | None, verdict: str, prov: dict) -> dict:
     """A ``separation`` (outer paving) or ``merge`` (inner chain) certificate of ``verify.connectivity``."""
+    from .connectivity import CONNECTED, SEPARATED
+
     common = {"prec": check_prec(result.prec), "domain": _box(result.domain), "parameters": _box(result.parameters),
               "seeds": [_point(s) for s in result.seeds]}
     if result.outcome == SEPARATED:
