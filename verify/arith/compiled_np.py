@@ -260,17 +260,6 @@ class _Coefficients:
             self._index[nb] = idx
         return idx
 
-    def index3(self, nb: int) -> np.ndarray:
-        """:meth:`index` for three stacked blocks of weights, the block k's buckets offset by k nb nrows."""
-        key = ("3", nb)
-        idx = self._index.get(key)
-        if idx is None:
-            one = self.index(nb)
-            size = nb * self.nrows
-            idx = np.concatenate([one, one + size, one + 2 * size])
-            self._index[key] = idx
-        return idx
-
     def apply(self, mono_mid, mono_rad):
         """(B3): <m, r> (nb, nrows) of every polynomial from the monomial vectors (nb, nmonomials)."""
         nb = mono_mid.shape[0]
@@ -325,18 +314,15 @@ class _Coefficients:
         _, expo = np.frexp(total)                 # total < 2^expo
         sigma = np.ldexp(1.0, expo + 1)           # a power of 2 >= 2 total
         st = sigma[idx].reshape(p.shape)
-        # the three sums (exact parts, small parts, radii) in one bincount over stacked weights with
-        # the buckets of each block offset: every bucket still adds its terms in their order
-        parts = np.empty((3,) + p.shape)
-        q = np.subtract(np.add(st, p, out=parts[0]), st, out=parts[0])
+        q = np.subtract(np.add(st, p), st)
         r = np.subtract(p, q)
-        np.add(r, low, out=parts[1])
-        np.abs(r, out=r)
-        x = np.add(r, np.abs(low, out=low), out=parts[2])
+        big = np.bincount(idx, weights=q.reshape(-1), minlength=size)          # exact
+        np.add(r, low, out=x)
+        small = np.bincount(idx, weights=x.reshape(-1), minlength=size)
+        np.add(np.abs(r), np.abs(low), out=x)
         np.multiply(x, (self.terms + 2) * U, out=x)
         np.add(x, w, out=x)
-        sums = np.bincount(self.index3(nb), weights=parts.reshape(-1), minlength=3 * size)
-        big, small, rad = sums[:size], sums[size:2 * size], sums[2 * size:]
+        rad = np.bincount(idx, weights=x.reshape(-1), minlength=size)
         mid = np.add(big, small)
         np.add(rad, np.multiply(np.abs(mid), _TWO_U), out=rad)
         rad = up_bound(rad, self.terms + 10, 16 * self.terms + 16)
@@ -504,15 +490,6 @@ class CompiledSystem:
         with np.errstate(all="ignore"):
             return self.f.apply_point(self.monomials_point(np.atleast_2d(np.asarray(x, dtype=np.float64))))
 
-    def residual_unchecked(self, x):
-        """:meth:`residual` for a float64 array x (nb, nnames) already validated, the caller holding
-        ``np.errstate(all="ignore")`` (the same bits, without the per-call checks)."""
-        return self.f.apply_point(self.monomials_point(x))
-
-    def jacobian_unchecked(self, x):
-        """:meth:`jacobian` for a validated float64 array x (nb, nnames), inside ``np.errstate``."""
-        return self.j.apply_point(self.monomials_point(x)).reshape(-1, self.neqs, self.nvars)
-
     def jacobian(self, x):
         """Float Jacobian (nb, neqs, nvars) at points x (nb, nnames) -- a hint."""
         with np.errstate(all="ignore"):
@@ -541,31 +518,9 @@ class CompiledSystem:
             yy = np.broadcast_to(yy, (nb, n, n))
         if is_round_to_nearest():
             with np.errstate(all="ignore"):
-                return self._krawczyk_chunked(y, rho, yy, pmid, prad)
+                return self._krawczyk(y, rho, yy, pmid, prad)
         with round_to_nearest(), np.errstate(all="ignore"):
-            return self._krawczyk_chunked(y, rho, yy, pmid, prad)
-
-    _CHUNK_ELEMENTS = 1 << 16   # terms x boxes per chunk: the temporaries stay in cache (and off mmap)
-
-    def _krawczyk_chunked(self, y, rho, yy, pmid=None, prad=None) -> "KrawczykBatch":
-        """:meth:`_krawczyk` over a large batch in chunks of boxes (each box's image is computed by
-        the same operations whatever the chunk, so the bits do not change): a dense system's term
-        arrays for 64 boxes would otherwise be megabytes of fresh memory per operation."""
-        nb = y.shape[0]
-        per_box = self.f.cols.size + self.j.cols.size + self.nvars * (self.nvars + len(self._pattern_nz()))
-        chunk = max(4, self._CHUNK_ELEMENTS // max(per_box, 1))
-        if nb <= chunk:
             return self._krawczyk(y, rho, yy, pmid, prad)
-        npar = self.nnames - self.nvars
-        pm = None if not npar else np.broadcast_to(np.asarray(pmid, dtype=np.float64), (nb, npar))
-        pr = None if not npar else np.broadcast_to(np.asarray(prad, dtype=np.float64), (nb, npar))
-        parts = [self._krawczyk(y[a:a + chunk], rho[a:a + chunk], yy[a:a + chunk],
-                                None if pm is None else pm[a:a + chunk], None if pr is None else pr[a:a + chunk])
-                 for a in range(0, nb, chunk)]
-        return KrawczykBatch(*(np.concatenate([getattr(k, f) for k in parts]) for f in ("lo", "hi", "mid", "rad")))
-
-    def _pattern_nz(self):
-        return self._jacobian_pattern(1)[0]
 
     def _krawczyk(self, y, rho, yy, pmid, prad):
         n = self.nvars
@@ -597,30 +552,25 @@ class CompiledSystem:
         g = (n + 1) * U
         absy = np.abs(yy)
         vec = _matvec_index(nb, n)
-        # four independent sums of (b, i, k) terms over k in one bincount (stacked weights, each
-        # block's buckets offset; every bucket adds its n terms in order, as four calls would):
-        #   y - Y F(y): the midpoint Y mid F, and the radius |Y| (rad F + g |mid F|) of (B3);
-        #   |mid(I - Y J(X))| rho; and (rad J + g |mid J|) rho, the radius of Y J(X) and the
-        #   rounding of its midpoint, times rho (then |Y| times it)
-        terms4 = np.empty((4, nb, n, n))
-        np.multiply(yy, fm[:, None, :], out=terms4[0])
+        # y - Y F(y): midpoint and the radius |Y| (rad F + g |mid F|) of (B3)
+        am = np.bincount(vec, weights=np.multiply(yy, fm[:, None, :]).reshape(-1), minlength=nb * n)
         w = np.multiply(np.abs(fm), g)
         np.add(w, fr, out=w)
-        np.multiply(absy, w[:, None, :], out=terms4[1])
+        ar = np.bincount(vec, weights=np.multiply(absy, w[:, None, :]).reshape(-1), minlength=nb * n)
+        km = np.subtract(y, am.reshape(nb, n))
         # the midpoint of I - Y J(X): Y mid J over J's structural non-zeros, summed in their order
         nz, nzk, bucket = self._jacobian_pattern(nb)
         terms = np.multiply(yy[:, :, nzk], jm[:, None, nz])
         bmid = np.bincount(bucket, weights=terms.reshape(-1), minlength=nb * n * n).reshape(nb, n, n)
         cabs = np.abs(np.subtract(_eye(n), bmid, out=bmid), out=bmid)
-        np.multiply(cabs, rho[:, None, :], out=terms4[2])
+        t1 = np.bincount(vec, weights=np.multiply(cabs, rho[:, None, :]).reshape(-1), minlength=nb * n)
+        # |Y| ((rad J + g |mid J|) rho): the radius of Y J(X) and the rounding of its midpoint, times rho
         jw = np.multiply(np.abs(jm), g)
         np.add(jw, jr, out=jw)
-        np.multiply(jw.reshape(nb, n, n), rho[:, None, :], out=terms4[3])
-        sums = np.bincount(_matvec_index(4 * nb, n), weights=terms4.reshape(-1), minlength=4 * nb * n)
-        size = nb * n
-        am, ar, t1, jrho = sums[:size], sums[size:2 * size], sums[2 * size:3 * size], sums[3 * size:]
-        km = np.subtract(y, am.reshape(nb, n))
-        t2 = np.bincount(vec, weights=np.multiply(absy, jrho.reshape(nb, 1, n)).reshape(-1), minlength=size)
+        jw = jw.reshape(nb, n, n)
+        np.multiply(jw, rho[:, None, :], out=jw)
+        jrho = np.bincount(vec, weights=jw.reshape(-1), minlength=nb * n).reshape(nb, n)
+        t2 = np.bincount(vec, weights=np.multiply(absy, jrho[:, None, :]).reshape(-1), minlength=nb * n)
         kr = np.add(ar, t1)
         np.add(kr, t2, out=kr)
         kr = kr.reshape(nb, n)
@@ -629,10 +579,8 @@ class CompiledSystem:
         kr = up_bound(kr, 2 * n + 16, 16 * (n + 1) ** 2 + 16 * self.j.terms * n)
         lo = np.nextafter(np.subtract(km, kr), -np.inf)
         hi = np.nextafter(np.add(km, kr), np.inf)
-        finite = np.isfinite(lo)
-        finite &= np.isfinite(hi)
-        if not finite.all():
-            bad = ~finite
+        bad = ~(np.isfinite(lo) & np.isfinite(hi))
+        if bad.any():
             lo[bad] = -np.inf
             hi[bad] = np.inf
         return KrawczykBatch(lo, hi, km, kr)
@@ -699,8 +647,6 @@ def inverse_gauss_jordan_batch(a):
     w[:, diag, n + diag] = 1.0
     ok = np.ones(m, dtype=bool)
     rows = np.arange(m)
-    tmp = np.empty_like(w)      # one buffer for the rank-one updates (no fresh memory per step)
-    row = np.empty((m, 2 * n))
     with np.errstate(all="ignore"):
         for k in range(n):
             p = k + np.abs(w[:, k:, k]).argmax(axis=1)
@@ -715,9 +661,8 @@ def inverse_gauss_jordan_batch(a):
                 top = w[sb, k].copy()
                 w[sb, k] = w[sb, sp]
                 w[sb, sp] = top
-            np.divide(w[:, k], pivot[:, None], out=row)
-            np.multiply(w[:, :, k, None], row[:, None, :], out=tmp)
-            np.subtract(w, tmp, out=w)
+            row = np.divide(w[:, k], pivot[:, None])
+            np.subtract(w, np.multiply(w[:, :, k, None], row[:, None, :]), out=w)
             w[:, k] = row
     inv = w[:, :, n:].copy()
     ok &= np.isfinite(inv.reshape(m, -1)).all(axis=1)
@@ -725,42 +670,24 @@ def inverse_gauss_jordan_batch(a):
 
 
 def _gauss_jordan_one(a):
-    """inverse_gauss_jordan_batch for one matrix: the same elementwise operations per entry.
-
-    The row exchanges are not performed: a list ``perm`` records which physical row stands at each
-    position (what the exchanges would have moved), the pivot search runs in Python over the
-    positions k.. in that order (first of largest |entry|, as argmax), and every row is updated in
-    place by exactly the operations the exchanged row would get (row_i - w_ik * row_pivot, the
-    pivot row divided by its pivot) -- so the inverse has the same bits, with a third of the numpy
-    calls and no allocation per step."""
+    """inverse_gauss_jordan_batch for one matrix: the same elementwise operations per entry."""
     n = a.shape[0]
     w = np.zeros((n, 2 * n))
     w[:, :n] = a
-    w.reshape(-1)[n::2 * n + 1] = 1.0
-    perm = list(range(n))
-    tmp = np.empty((n, 2 * n))
-    row = np.empty(2 * n)
+    diag = np.arange(n)
+    w[diag, n + diag] = 1.0
     with np.errstate(all="ignore"):
         for k in range(n):
-            col = w[:, k]
-            vals = col.tolist()
-            best, p = -1.0, k
-            for pos in range(k, n):
-                v = vals[perm[pos]]
-                if v != v:          # a NaN entry (argmax would pick it: not a finite pivot)
-                    return None
-                if abs(v) > best:
-                    best, p = abs(v), pos
-            r = perm[p]
-            pivot = vals[r]
+            p = k + int(np.abs(w[k:, k]).argmax())
+            pivot = float(w[p, k])
             if pivot == 0.0 or not math.isfinite(pivot):
                 return None
-            perm[k], perm[p] = r, perm[k]
-            np.divide(w[r], pivot, out=row)
-            np.multiply(col[:, None], row, out=tmp)
-            np.subtract(w, tmp, out=w)
-            w[r] = row
-    inv = w[perm, n:]
+            if p != k:
+                w[[k, p]] = w[[p, k]]
+            row = np.divide(w[k], pivot)
+            np.subtract(w, np.multiply(w[:, k, None], row), out=w)
+            w[k] = row
+    inv = w[:, n:].copy()
     return inv if bool(np.isfinite(inv).all()) else None
 
 
