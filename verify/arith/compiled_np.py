@@ -260,6 +260,17 @@ class _Coefficients:
             self._index[nb] = idx
         return idx
 
+    def index3(self, nb: int) -> np.ndarray:
+        """:meth:`index` for three stacked blocks of weights, the block k's buckets offset by k nb nrows."""
+        key = ("3", nb)
+        idx = self._index.get(key)
+        if idx is None:
+            one = self.index(nb)
+            size = nb * self.nrows
+            idx = np.concatenate([one, one + size, one + 2 * size])
+            self._index[key] = idx
+        return idx
+
     def apply(self, mono_mid, mono_rad):
         """(B3): <m, r> (nb, nrows) of every polynomial from the monomial vectors (nb, nmonomials)."""
         nb = mono_mid.shape[0]
@@ -314,15 +325,18 @@ class _Coefficients:
         _, expo = np.frexp(total)                 # total < 2^expo
         sigma = np.ldexp(1.0, expo + 1)           # a power of 2 >= 2 total
         st = sigma[idx].reshape(p.shape)
-        q = np.subtract(np.add(st, p), st)
+        # the three sums (exact parts, small parts, radii) in one bincount over stacked weights with
+        # the buckets of each block offset: every bucket still adds its terms in their order
+        parts = np.empty((3,) + p.shape)
+        q = np.subtract(np.add(st, p, out=parts[0]), st, out=parts[0])
         r = np.subtract(p, q)
-        big = np.bincount(idx, weights=q.reshape(-1), minlength=size)          # exact
-        np.add(r, low, out=x)
-        small = np.bincount(idx, weights=x.reshape(-1), minlength=size)
-        np.add(np.abs(r), np.abs(low), out=x)
+        np.add(r, low, out=parts[1])
+        np.abs(r, out=r)
+        x = np.add(r, np.abs(low, out=low), out=parts[2])
         np.multiply(x, (self.terms + 2) * U, out=x)
         np.add(x, w, out=x)
-        rad = np.bincount(idx, weights=x.reshape(-1), minlength=size)
+        sums = np.bincount(self.index3(nb), weights=parts.reshape(-1), minlength=3 * size)
+        big, small, rad = sums[:size], sums[size:2 * size], sums[2 * size:]
         mid = np.add(big, small)
         np.add(rad, np.multiply(np.abs(mid), _TWO_U), out=rad)
         rad = up_bound(rad, self.terms + 10, 16 * self.terms + 16)
@@ -490,6 +504,15 @@ class CompiledSystem:
         with np.errstate(all="ignore"):
             return self.f.apply_point(self.monomials_point(np.atleast_2d(np.asarray(x, dtype=np.float64))))
 
+    def residual_unchecked(self, x):
+        """:meth:`residual` for a float64 array x (nb, nnames) already validated, the caller holding
+        ``np.errstate(all="ignore")`` (the same bits, without the per-call checks)."""
+        return self.f.apply_point(self.monomials_point(x))
+
+    def jacobian_unchecked(self, x):
+        """:meth:`jacobian` for a validated float64 array x (nb, nnames), inside ``np.errstate``."""
+        return self.j.apply_point(self.monomials_point(x)).reshape(-1, self.neqs, self.nvars)
+
     def jacobian(self, x):
         """Float Jacobian (nb, neqs, nvars) at points x (nb, nnames) -- a hint."""
         with np.errstate(all="ignore"):
@@ -552,25 +575,30 @@ class CompiledSystem:
         g = (n + 1) * U
         absy = np.abs(yy)
         vec = _matvec_index(nb, n)
-        # y - Y F(y): midpoint and the radius |Y| (rad F + g |mid F|) of (B3)
-        am = np.bincount(vec, weights=np.multiply(yy, fm[:, None, :]).reshape(-1), minlength=nb * n)
+        # four independent sums of (b, i, k) terms over k in one bincount (stacked weights, each
+        # block's buckets offset; every bucket adds its n terms in order, as four calls would):
+        #   y - Y F(y): the midpoint Y mid F, and the radius |Y| (rad F + g |mid F|) of (B3);
+        #   |mid(I - Y J(X))| rho; and (rad J + g |mid J|) rho, the radius of Y J(X) and the
+        #   rounding of its midpoint, times rho (then |Y| times it)
+        terms4 = np.empty((4, nb, n, n))
+        np.multiply(yy, fm[:, None, :], out=terms4[0])
         w = np.multiply(np.abs(fm), g)
         np.add(w, fr, out=w)
-        ar = np.bincount(vec, weights=np.multiply(absy, w[:, None, :]).reshape(-1), minlength=nb * n)
-        km = np.subtract(y, am.reshape(nb, n))
+        np.multiply(absy, w[:, None, :], out=terms4[1])
         # the midpoint of I - Y J(X): Y mid J over J's structural non-zeros, summed in their order
         nz, nzk, bucket = self._jacobian_pattern(nb)
         terms = np.multiply(yy[:, :, nzk], jm[:, None, nz])
         bmid = np.bincount(bucket, weights=terms.reshape(-1), minlength=nb * n * n).reshape(nb, n, n)
         cabs = np.abs(np.subtract(_eye(n), bmid, out=bmid), out=bmid)
-        t1 = np.bincount(vec, weights=np.multiply(cabs, rho[:, None, :]).reshape(-1), minlength=nb * n)
-        # |Y| ((rad J + g |mid J|) rho): the radius of Y J(X) and the rounding of its midpoint, times rho
+        np.multiply(cabs, rho[:, None, :], out=terms4[2])
         jw = np.multiply(np.abs(jm), g)
         np.add(jw, jr, out=jw)
-        jw = jw.reshape(nb, n, n)
-        np.multiply(jw, rho[:, None, :], out=jw)
-        jrho = np.bincount(vec, weights=jw.reshape(-1), minlength=nb * n).reshape(nb, n)
-        t2 = np.bincount(vec, weights=np.multiply(absy, jrho[:, None, :]).reshape(-1), minlength=nb * n)
+        np.multiply(jw.reshape(nb, n, n), rho[:, None, :], out=terms4[3])
+        sums = np.bincount(_matvec_index(4 * nb, n), weights=terms4.reshape(-1), minlength=4 * nb * n)
+        size = nb * n
+        am, ar, t1, jrho = sums[:size], sums[size:2 * size], sums[2 * size:3 * size], sums[3 * size:]
+        km = np.subtract(y, am.reshape(nb, n))
+        t2 = np.bincount(vec, weights=np.multiply(absy, jrho.reshape(nb, 1, n)).reshape(-1), minlength=size)
         kr = np.add(ar, t1)
         np.add(kr, t2, out=kr)
         kr = kr.reshape(nb, n)
@@ -579,8 +607,10 @@ class CompiledSystem:
         kr = up_bound(kr, 2 * n + 16, 16 * (n + 1) ** 2 + 16 * self.j.terms * n)
         lo = np.nextafter(np.subtract(km, kr), -np.inf)
         hi = np.nextafter(np.add(km, kr), np.inf)
-        bad = ~(np.isfinite(lo) & np.isfinite(hi))
-        if bad.any():
+        finite = np.isfinite(lo)
+        finite &= np.isfinite(hi)
+        if not finite.all():
+            bad = ~finite
             lo[bad] = -np.inf
             hi[bad] = np.inf
         return KrawczykBatch(lo, hi, km, kr)
@@ -670,24 +700,42 @@ def inverse_gauss_jordan_batch(a):
 
 
 def _gauss_jordan_one(a):
-    """inverse_gauss_jordan_batch for one matrix: the same elementwise operations per entry."""
+    """inverse_gauss_jordan_batch for one matrix: the same elementwise operations per entry.
+
+    The row exchanges are not performed: a list ``perm`` records which physical row stands at each
+    position (what the exchanges would have moved), the pivot search runs in Python over the
+    positions k.. in that order (first of largest |entry|, as argmax), and every row is updated in
+    place by exactly the operations the exchanged row would get (row_i - w_ik * row_pivot, the
+    pivot row divided by its pivot) -- so the inverse has the same bits, with a third of the numpy
+    calls and no allocation per step."""
     n = a.shape[0]
     w = np.zeros((n, 2 * n))
     w[:, :n] = a
-    diag = np.arange(n)
-    w[diag, n + diag] = 1.0
+    w.reshape(-1)[n::2 * n + 1] = 1.0
+    perm = list(range(n))
+    tmp = np.empty((n, 2 * n))
+    row = np.empty(2 * n)
     with np.errstate(all="ignore"):
         for k in range(n):
-            p = k + int(np.abs(w[k:, k]).argmax())
-            pivot = float(w[p, k])
+            col = w[:, k]
+            vals = col.tolist()
+            best, p = -1.0, k
+            for pos in range(k, n):
+                v = vals[perm[pos]]
+                if v != v:          # a NaN entry (argmax would pick it: not a finite pivot)
+                    return None
+                if abs(v) > best:
+                    best, p = abs(v), pos
+            r = perm[p]
+            pivot = vals[r]
             if pivot == 0.0 or not math.isfinite(pivot):
                 return None
-            if p != k:
-                w[[k, p]] = w[[p, k]]
-            row = np.divide(w[k], pivot)
-            np.subtract(w, np.multiply(w[:, k, None], row), out=w)
-            w[k] = row
-    inv = w[:, n:].copy()
+            perm[k], perm[p] = r, perm[k]
+            np.divide(w[r], pivot, out=row)
+            np.multiply(col[:, None], row, out=tmp)
+            np.subtract(w, tmp, out=w)
+            w[r] = row
+    inv = w[perm, n:]
     return inv if bool(np.isfinite(inv).all()) else None
 
 
