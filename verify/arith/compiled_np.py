@@ -276,8 +276,8 @@ class _Coefficients:
         nb = mono_mid.shape[0]
         idx = self.index(nb)
         size = nb * self.nrows
-        bm = mono_mid[:, self.cols]
-        br = mono_rad[:, self.cols]
+        bm = np.take(mono_mid, self.cols, axis=1)   # C order (x[:, idx] is not)
+        br = np.take(mono_rad, self.cols, axis=1)
         mid = np.bincount(idx, weights=np.multiply(bm, self.mid).reshape(-1), minlength=size)
         absb = np.abs(bm)
         w = np.multiply(absb, self.g)
@@ -303,7 +303,7 @@ class _Coefficients:
         nb = hi.shape[0]
         idx = self.index(nb)
         size = nb * self.nrows
-        bh, bl, be = hi[:, self.cols], lo[:, self.cols], err[:, self.cols]
+        bh, bl, be = (np.take(v, self.cols, axis=1) for v in (hi, lo, err))
         p, e = two_product(bh, self.mid, self.mid_split)
         x = np.multiply(bl, self.mid)
         low = np.add(e, x)
@@ -345,7 +345,7 @@ class _Coefficients:
     def apply_point(self, mono):
         """The float values (nb, nrows) at points (a hint: no error bound), same term order."""
         nb = mono.shape[0]
-        out = np.bincount(self.index(nb), weights=np.multiply(mono[:, self.cols], self.mid).reshape(-1),
+        out = np.bincount(self.index(nb), weights=np.multiply(np.take(mono, self.cols, axis=1), self.mid).reshape(-1),
                           minlength=nb * self.nrows)
         return out.reshape(nb, self.nrows)
 
@@ -439,7 +439,8 @@ class CompiledSystem:
         mm[:, 1:k] = mid
         mr[:, 1:k] = rad
         for start, stop, ia, ib in (self._levels if levels is None else self._levels[:levels]):
-            mm[:, start:stop], mr[:, start:stop] = midrad_mul(mm[:, ia], mr[:, ia], mm[:, ib], mr[:, ib])
+            mm[:, start:stop], mr[:, start:stop] = midrad_mul(np.take(mm, ia, axis=1), np.take(mr, ia, axis=1),
+                                                                np.take(mm, ib, axis=1), np.take(mr, ib, axis=1))
         return mm, mr
 
     def monomials_point(self, x):
@@ -449,7 +450,7 @@ class CompiledSystem:
         mm[:, 0] = 1.0
         mm[:, 1:self.nnames + 1] = x
         for start, stop, ia, ib in self._levels:
-            np.multiply(mm[:, ia], mm[:, ib], out=mm[:, start:stop])
+            np.multiply(np.take(mm, ia, axis=1), np.take(mm, ib, axis=1), out=mm[:, start:stop])
         return mm
 
     def monomials_exact_point(self, x):
@@ -463,14 +464,14 @@ class CompiledSystem:
         hi[:, 0] = 1.0
         hi[:, 1:self.nnames + 1] = x
         for lv, (start, stop, ia, ib) in enumerate(self._levels):
-            ah, bh = hi[:, ia], hi[:, ib]
+            ah, bh = np.take(hi, ia, axis=1), np.take(hi, ib, axis=1)
             p, e = two_product(ah, bh)
             if lv == 0:   # products of two floats: exact (up to underflow, in nu)
                 hi[:, start:stop] = p
                 lo[:, start:stop] = e
                 err[:, start:stop] = 4 * _NU
                 continue
-            al, bl, ea, eb = lo[:, ia], lo[:, ib], err[:, ia], err[:, ib]
+            al, bl, ea, eb = (np.take(v, i, axis=1) for v, i in ((lo, ia), (lo, ib), (err, ia), (err, ib)))
             x1 = np.multiply(ah, bl)
             x2 = np.multiply(al, bh)
             t = np.add(np.add(e, x1), x2)
@@ -541,9 +542,31 @@ class CompiledSystem:
             yy = np.broadcast_to(yy, (nb, n, n))
         if is_round_to_nearest():
             with np.errstate(all="ignore"):
-                return self._krawczyk(y, rho, yy, pmid, prad)
+                return self._krawczyk_chunked(y, rho, yy, pmid, prad)
         with round_to_nearest(), np.errstate(all="ignore"):
+            return self._krawczyk_chunked(y, rho, yy, pmid, prad)
+
+    _CHUNK_ELEMENTS = 1 << 18   # terms x boxes per chunk: the temporaries stay in cache (and off mmap)
+
+    def _krawczyk_chunked(self, y, rho, yy, pmid=None, prad=None) -> "KrawczykBatch":
+        """:meth:`_krawczyk` over a large batch in chunks of boxes (each box's image is computed by
+        the same operations whatever the chunk, so the bits do not change): a dense system's term
+        arrays for 64 boxes would otherwise be megabytes of fresh memory per operation."""
+        nb = y.shape[0]
+        per_box = self.f.cols.size + self.j.cols.size + self.nvars * (self.nvars + len(self._pattern_nz()))
+        chunk = max(4, self._CHUNK_ELEMENTS // max(per_box, 1))
+        if nb <= chunk:
             return self._krawczyk(y, rho, yy, pmid, prad)
+        npar = self.nnames - self.nvars
+        pm = None if not npar else np.broadcast_to(np.asarray(pmid, dtype=np.float64), (nb, npar))
+        pr = None if not npar else np.broadcast_to(np.asarray(prad, dtype=np.float64), (nb, npar))
+        parts = [self._krawczyk(y[a:a + chunk], rho[a:a + chunk], yy[a:a + chunk],
+                                None if pm is None else pm[a:a + chunk], None if pr is None else pr[a:a + chunk])
+                 for a in range(0, nb, chunk)]
+        return KrawczykBatch(*(np.concatenate([getattr(k, f) for k in parts]) for f in ("lo", "hi", "mid", "rad")))
+
+    def _pattern_nz(self):
+        return self._jacobian_pattern(1)[0]
 
     def _krawczyk(self, y, rho, yy, pmid, prad):
         n = self.nvars
@@ -587,7 +610,7 @@ class CompiledSystem:
         np.multiply(absy, w[:, None, :], out=terms4[1])
         # the midpoint of I - Y J(X): Y mid J over J's structural non-zeros, summed in their order
         nz, nzk, bucket = self._jacobian_pattern(nb)
-        terms = np.multiply(yy[:, :, nzk], jm[:, None, nz])
+        terms = np.multiply(np.take(yy, nzk, axis=2), np.take(jm, nz, axis=1)[:, None, :])
         bmid = np.bincount(bucket, weights=terms.reshape(-1), minlength=nb * n * n).reshape(nb, n, n)
         cabs = np.abs(np.subtract(_eye(n), bmid, out=bmid), out=bmid)
         np.multiply(cabs, rho[:, None, :], out=terms4[2])
@@ -677,6 +700,8 @@ def inverse_gauss_jordan_batch(a):
     w[:, diag, n + diag] = 1.0
     ok = np.ones(m, dtype=bool)
     rows = np.arange(m)
+    tmp = np.empty_like(w)      # one buffer for the rank-one updates (no fresh memory per step)
+    row = np.empty((m, 2 * n))
     with np.errstate(all="ignore"):
         for k in range(n):
             p = k + np.abs(w[:, k:, k]).argmax(axis=1)
@@ -691,8 +716,9 @@ def inverse_gauss_jordan_batch(a):
                 top = w[sb, k].copy()
                 w[sb, k] = w[sb, sp]
                 w[sb, sp] = top
-            row = np.divide(w[:, k], pivot[:, None])
-            np.subtract(w, np.multiply(w[:, :, k, None], row[:, None, :]), out=w)
+            np.divide(w[:, k], pivot[:, None], out=row)
+            np.multiply(w[:, :, k, None], row[:, None, :], out=tmp)
+            np.subtract(w, tmp, out=w)
             w[:, k] = row
     inv = w[:, :, n:].copy()
     ok &= np.isfinite(inv.reshape(m, -1)).all(axis=1)

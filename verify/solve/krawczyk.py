@@ -482,15 +482,18 @@ def _chord_newton(cs, x, pm, y_inv, iterations: int = 8):
 
 
 def _absmax(values: list) -> float:
-    """max |v| of a list of floats, NaN when one is NaN (as numpy's max): exact, no rounding."""
-    m = max(map(abs, values))
-    return m if m == m and all(v == v for v in values) else math.nan
+    """max |v| of a list of floats, NaN when one is NaN (as numpy's max): exact, no rounding
+    (the sum of the |v| >= 0 is NaN exactly when one of them is: inf + inf is inf)."""
+    a = list(map(abs, values))
+    total = sum(a)
+    return max(a) if total == total else math.nan
 
 
-def _chord_one(cs, x, pm, y_inv, iterations):
+def _chord_one(cs, x, pm, y_inv, iterations, first_residual=None):
     """:func:`_chord_batch` for one root: the same arithmetic (the same residuals, matvecs and
     subtractions; maxima and comparisons of floats are exact, so taking them in Python changes no
-    decision), scalar bookkeeping. The caller holds ``np.errstate(all="ignore")``."""
+    decision), scalar bookkeeping. The caller holds ``np.errstate(all="ignore")``;
+    ``first_residual``: F(x) when the caller has it already (the same bits)."""
     from ..arith.compiled_np import matvec
 
     n = cs.nvars
@@ -500,9 +503,13 @@ def _chord_one(cs, x, pm, y_inv, iterations):
     contraction = 0.0
     step = np.zeros(n)
     residual = cs.residual_unchecked
-    for _ in range(iterations):
-        xp[0, :n] = x
-        step = matvec(y_inv, residual(xp)[0])
+    for it in range(iterations):
+        if it == 0 and first_residual is not None:
+            fx = first_residual
+        else:
+            xp[0, :n] = x
+            fx = residual(xp)[0]
+        step = matvec(y_inv, fx)
         size = _absmax(step.tolist())
         scale = 1.0 + _absmax(x.tolist())
         if not math.isfinite(size):
@@ -692,44 +699,134 @@ def _certify_float_batch(system: PolySystem, starts, parameters: Box | None, inf
             pending = first[~(of & (cf <= _CONTRACTION))]
         else:
             pending = first
-    roots = []
-    for b in range(m):
-        r = _Root()
-        r.done, r.result = False, None
-        if not (alive[b] and ok[b] and np.isfinite(x[b]).all()):
-            r.done = True
-            roots.append(r)
-            continue
-        r.y, r.inv = x[b].copy(), inv[b].copy()
-        corr = np.abs(steps[b])
-        r.floor = 2.0 ** -(FLOAT_PREC - 12) * (np.abs(r.y) + 1)
-        r.rad = np.maximum(4 * corr, r.floor)
-        r.cap = np.maximum(2.0 ** -10 * (np.abs(r.y) + 1), 2.0 ** 20 * r.rad)
-        r.tries, r.tightenings, r.tight = 0, 0, None
-        roots.append(r)
-    # inflation, then tightening, for all roots still open, one batched Krawczyk image per round
-    while True:
-        active = [r for r in roots if not r.done]
-        if not active:
-            break
-        for r in active:
-            if r.tight is None:     # inflating: the next box around y
-                if r.tries >= inflations or np.any(r.rad > r.cap):
-                    r.done = True
-                    continue
-                r.tries += 1
-                r.lo, r.hi, r.rho = _float_box(r.y, r.rad)
-        active = [r for r in active if not r.done]
-        if not active:
-            break
-        images = cs.krawczyk(np.array([r.y for r in active]), np.array([r.rho for r in active]),
-                             np.array([r.inv for r in active]), pm, pr)
-        for b, r in enumerate(active):
-            klo, khi, krad = images.lo[b], images.hi[b], images.rad[b]
-            finite = bool(np.all(np.isfinite(klo)) and np.all(np.isfinite(khi)))
-            inside = finite and bool(np.all(klo > r.lo) and np.all(khi < r.hi))
-            _advance(r, system, parameters, klo, khi, krad, finite, inside)
-    return [r.result for r in roots]
+    good = alive & ok & np.isfinite(x).all(axis=1)
+    return _inflate_and_tighten_batch(system, cs, x, inv, steps, good, pm, pr, parameters, inflations)
+
+
+_INFLATING, _TIGHTENING, _DONE = 0, 1, 2
+
+
+def _inflate_and_tighten_batch(system, cs, x, inv, steps, good, pm, pr, parameters, inflations) -> list:
+    """The inflation and tightening rounds of :func:`_certify_float_batch`, vectorised over the
+    roots: every root takes exactly the steps of :func:`_advance` / :func:`_next_tightening` /
+    :func:`_conclude` (the same elementwise operations on its row, the same decisions: row maxima,
+    comparisons and equalities of floats are exact), with one batched Krawczyk image per round
+    and no Python loop over the roots except where Arb confirms a thin margin."""
+    m, n = x.shape
+    results: list = [None] * m
+    phase = np.where(good, _INFLATING, _DONE)
+    if not good.any():
+        return results
+    y = np.where(good[:, None], x, 0.0)
+    with np.errstate(all="ignore"):
+        floor = 2.0 ** -(FLOAT_PREC - 12) * (np.abs(y) + 1)
+        rad = np.maximum(4 * np.abs(steps), floor)
+        cap = np.maximum(2.0 ** -10 * (np.abs(y) + 1), 2.0 ** 20 * rad)
+        tries = np.zeros(m, dtype=np.intp)
+        tightenings = np.zeros(m, dtype=np.intp)
+        lo, hi, rho = np.zeros((m, n)), np.zeros((m, n)), np.zeros((m, n))
+        plo, phi, prho = np.zeros((m, n)), np.zeros((m, n)), np.zeros((m, n))
+        tlo, thi, trad = np.zeros((m, n)), np.zeros((m, n)), np.zeros((m, n))
+        near_rounding = 2.0 ** -(FLOAT_PREC - 16)
+
+        def conclude(rows):
+            """_conclude for the rows: record the last box that passed, Arb on a thin margin."""
+            if not rows.size:
+                return
+            phase[rows] = _DONE
+            klo, khi, krad = tlo[rows], thi[rows], trad[rows]
+            margin = np.minimum(klo - lo[rows], hi[rows] - khi)
+            need = np.maximum(_MARGIN_OF_RADIUS * krad, _MARGIN_ABS * (np.abs(y[rows]) + 1))
+            thick = (margin >= need).all(axis=1)
+            elo, ehi, eok = _float_widen_within_rows(klo, khi, lo[rows], hi[rows])
+            for k, b in enumerate(rows.tolist()):
+                box = point = None
+                if not thick[k]:
+                    box, point = _exact_box(lo[b], hi[b]), _exact_point(y[b])
+                    if krawczyk_test(system, box, point, inv[b], parameters, FLOAT_PREC).status \
+                            is not Status.CERTIFIED:
+                        continue   # the Arb ladder decides
+                if eok[k]:
+                    results[b] = _FloatRootResult._make(y[b].copy(), lo[b].copy(), hi[b].copy(), elo[k], ehi[k],
+                                                        inv[b].copy(), parameters, box, point)
+
+        def next_tightening(rows):
+            """_next_tightening for the rows: the next candidate box widen_within(K, X), or conclude."""
+            if not rows.size:
+                return
+            klo, khi = tlo[rows], thi[rows]
+            widths = khi - klo
+            small = (widths <= near_rounding * (np.abs((klo + khi) / 2) + 1)).all(axis=1)
+            stop = (tightenings[rows] >= 3) | small
+            clo, chi, cok = _float_widen_within_rows(klo, khi, lo[rows], hi[rows])
+            yr = y[rows]
+            same = (clo == lo[rows]).all(axis=1) & (chi == hi[rows]).all(axis=1)
+            holds = (clo <= yr).all(axis=1) & (yr <= chi).all(axis=1)
+            stop |= ~cok | same | ~holds
+            conclude(rows[stop])
+            go = ~stop
+            rg = rows[go]
+            if not rg.size:
+                return
+            tightenings[rg] += 1
+            plo[rg], phi[rg], prho[rg] = lo[rg], hi[rg], rho[rg]
+            lo[rg], hi[rg] = clo[go], chi[go]
+            rho[rg] = np.nextafter(np.maximum(np.subtract(y[rg], lo[rg]), np.subtract(hi[rg], y[rg])), np.inf)
+
+        while True:
+            infl = np.flatnonzero(phase == _INFLATING)
+            if infl.size:   # inflating: the next box around y (or give up)
+                over = (tries[infl] >= inflations) | (rad[infl] > cap[infl]).any(axis=1)
+                phase[infl[over]] = _DONE
+                infl = infl[~over]
+                tries[infl] += 1
+                lo[infl], hi[infl], rho[infl] = _float_box(y[infl], rad[infl])
+            active = np.flatnonzero(phase != _DONE)
+            if not active.size:
+                break
+            images = cs._krawczyk_chunked(y[active], rho[active], inv[active], pm, pr)
+            inside = (images.lo > lo[active]).all(axis=1) & (images.hi < hi[active]).all(axis=1)
+            finite = images.finite()
+            inflating = phase[active] == _INFLATING
+            # inflating and inside: the first box that passed; then tightening
+            a = inflating & inside
+            ra = active[a]
+            tlo[ra], thi[ra], trad[ra] = images.lo[a], images.hi[a], images.rad[a]
+            # inflating and not inside: a larger radius
+            b = inflating & ~inside & ~finite
+            rad[active[b]] = rad[active[b]] * 16
+            c = inflating & ~inside & finite
+            rc = active[c]
+            if rc.size:
+                dist = np.maximum(np.abs(images.lo[c] - y[rc]), np.abs(images.hi[c] - y[rc]))
+                rad[rc] = np.maximum(rad[rc] * 2, dist * 1.5 + floor[rc])
+            # tightening: the candidate box failed (back to the previous one) or passed
+            d = ~inflating & ~inside
+            rd = active[d]
+            lo[rd], hi[rd], rho[rd] = plo[rd], phi[rd], prho[rd]
+            e = ~inflating & inside
+            re = active[e]
+            gained = (images.hi[e] - images.lo[e]).max(axis=1) * 2 < (thi[re] - tlo[re]).max(axis=1) \
+                if re.size else np.zeros(0, dtype=bool)
+            tlo[re], thi[re], trad[re] = images.lo[e], images.hi[e], images.rad[e]
+            stop = ~gained | (tightenings[re] >= 3)
+            phase[ra] = _TIGHTENING
+            next_tightening(ra)
+            conclude(rd)
+            conclude(re[stop])
+            next_tightening(re[~stop])
+    return results
+
+
+def _float_widen_within_rows(klo, khi, olo, ohi, prec: int = FLOAT_PREC):
+    """:func:`_float_widen_within` for a stack of rows: (lo, hi, ok), ok False where that row comes
+    out empty or not finite (where the one-row function returns None)."""
+    ulps = 2.0 ** -max(prec - 4, 1)
+    pad = np.nextafter(np.subtract(khi, klo) / 16 + ulps * (np.maximum(np.abs(klo), np.abs(khi)) + 1), np.inf)
+    lo = np.maximum(np.nextafter(np.subtract(klo, pad), -np.inf), olo)
+    hi = np.minimum(np.nextafter(np.add(khi, pad), np.inf), ohi)
+    ok = ~(lo > hi).any(axis=1) & np.isfinite(lo).all(axis=1) & np.isfinite(hi).all(axis=1)
+    return lo, hi, ok
 
 
 def _next_tightening(r, system, parameters) -> None:
@@ -777,21 +874,27 @@ def _certify_float_one(system: PolySystem, start, parameters: Box | None, inflat
     from ..arith.compiled_np import _gauss_jordan_one, compiled
 
     cs = compiled(system)
+    if not cs.finite:
+        return None
     pm, pr = _parameter_floats(system, parameters)
-    if not (cs.finite and np.all(np.isfinite(pm)) and np.all(np.isfinite(pr))):
+    if system.nparams and not all(map(math.isfinite, pm.tolist() + pr.tolist())):
         return None
     n = system.nvars
-    x = np.array([float(v) for v in start], dtype=np.float64)
-    if not all(map(math.isfinite, x.tolist())):
+    start = [float(v) for v in start]
+    if not all(map(math.isfinite, start)):
         return None
+    x = np.array(start, dtype=np.float64)
     xp = np.empty((1, cs.nnames))
     xp[0, n:] = pm
     with np.errstate(all="ignore"):
-        # Newton with a fixed inverse (a second one, at the root, when the steps contract slowly)
+        # Newton with a fixed inverse (a second one, at the root, when the steps contract slowly);
+        # F and F' at the point from one monomial vector (the same bits as two evaluations)
         renew, ok, inv, step = False, False, None, None
         for _ in range(3):
             xp[0, :n] = x
-            jac = cs.jacobian_unchecked(xp)[0]
+            mono = cs.monomials_point(xp)
+            jac = cs.j.apply_point(mono).reshape(n, n)
+            fx = cs.f.apply_point(mono)[0]
             if n >= _GAUSS_JORDAN_FROM:
                 inv = _gauss_jordan_one(jac) if all(map(math.isfinite, jac.reshape(-1).tolist())) else None
             else:
@@ -799,9 +902,9 @@ def _certify_float_one(system: PolySystem, start, parameters: Box | None, inflat
             if inv is None:
                 return None
             if renew:   # the renewed inverse: two more steps from the converged point
-                x, step, ok, _ = _chord_one(cs, x, pm, inv, 2)
+                x, step, ok, _ = _chord_one(cs, x, pm, inv, 2, fx)
                 break
-            x, step, ok, contraction = _chord_one(cs, x, pm, inv, 8)
+            x, step, ok, contraction = _chord_one(cs, x, pm, inv, 8, fx)
             renew = ok
             if ok and contraction <= _CONTRACTION:
                 break
@@ -823,8 +926,9 @@ def _certify_float_one(system: PolySystem, start, parameters: Box | None, inflat
                 r.lo, r.hi, r.rho = _float_box(r.y, r.rad)
             image = cs._krawczyk(y1, r.rho[None], inv1, pm, pr)
             klo, khi, krad = image.lo[0], image.hi[0], image.rad[0]
-            finite = bool(np.isfinite(klo).all() and np.isfinite(khi).all())
-            inside = finite and bool((klo > r.lo).all() and (khi < r.hi).all())
+            # a non-finite image has infinite bounds (KrawczykBatch), so it is never inside
+            inside = bool((klo > r.lo).all() and (khi < r.hi).all())
+            finite = inside or bool(np.isfinite(klo).all() and np.isfinite(khi).all())
             _advance(r, system, parameters, klo, khi, krad, finite, inside)
     return r.result
 
