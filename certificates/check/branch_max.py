@@ -7,9 +7,29 @@ from fractions import Fraction
 
 from kinecert.certificates import canonical
 
-from .primitives import _System, _add, _box_inside, _derivative, _excludes_zero, _magnitude
+from .primitives import _System, _add, _box_inside, _derivative, _excludes_zero, _lower, _magnitude, _upper
 from .reading import _Invalid, _int, _list, _object, _show
 from .sentences import _approx, _bound_text, _line_text
+
+
+def _quadratic_max(a, b_left, b_right, c, left, right) -> Fraction:
+    """max over τ in [left, right] (left <= 0 <= right) of a + b τ + c τ² with b = b_left for τ <= 0 and
+    b_right for τ >= 0, exactly: the ends, τ = 0 and the vertex -b/(2c) when c < 0 and it lies inside."""
+    best = Fraction(0)
+    for b, lo, hi in ((b_left, left, Fraction(0)), (b_right, Fraction(0), right)):
+        for tau in (lo, hi):
+            best = max(best, b * tau + c * tau * tau)
+        if c < 0 and lo < -b / (2 * c) < hi:
+            best = max(best, -b * b / (4 * c))
+    return a + best
+
+
+def _taylor_range(qc, qpc, qpp, left, right) -> tuple:
+    """[lo, hi] holding q(c + τ) for τ in [left, right] when q(c) ∈ A, q'(c) ∈ B and q'' ∈ C on the range
+    (exact ends; Taylor with Lagrange's remainder, q(c + τ) = q(c) + q'(c) τ + q''(ξ) τ²/2): q <= A_hi +
+    max_τ (B τ + C_hi τ²/2) with B's upper end for τ >= 0 and its lower end for τ <= 0, and -q likewise."""
+    (a0, a1), (b0, b1), (c0, c1) = qc, qpc, qpp
+    return -_quadratic_max(-a0, -b1, -b0, -c0 / 2, left, right), _quadratic_max(a1, b0, b1, c1 / 2, left, right)
 
 
 class BranchMaxKind:
@@ -235,8 +255,8 @@ class BranchMaxKind:
 
     def _centred(self, ar, path, centre, box, t, precond, vals, q, den, forms, at):
         """In the arithmetic ``ar``, with x(c) from the centre's Krawczyk box at t = c: order 1, the
-        mean-value form q(c) + q'(T)(T - c); order 2, the Taylor form q(c) + q'(c)(T - c) + q''(T)(T - c)²/2
-        (Lagrange's remainder; (T - c)² in [0, max end distance²]), q'' = (N'' - 2 q' W' - q W'') / W with
+        mean-value form q(c) + q'(T)(T - c); order 2, the Taylor form q(c) + q'(c)(T - c) + q''(ξ)(T - c)²/2
+        (Lagrange's remainder, ξ in T; its exact range over T, _taylor_range), q'' = (N'' - 2 q' W' - q W'') / W with
         x'' = -J^-1 G in -Y G + M[-r2, r2], r2 = |Y G| / (1 - |M|), G = F''(w, w), N'' = N''(w, w) + N_x x''
         (w = (x', 1); second derivatives in (x, t))."""
         tc, cbox, order = centre
@@ -275,8 +295,10 @@ class BranchMaxKind:
         n2 = n2 + sum((d[j] * acc[j] for j in range(n)), ar.zero)
         w2 = w2 + sum((d[n + 1 + j] * acc[j] for j in range(n)), ar.zero)
         qpp = (n2 - (qp + qp) * dw - q * w2) / den
-        reach = max((t[0] - tc) ** 2, (t[1] - tc) ** 2)
-        return qc + qpc * offset + qpp * ar.span(Fraction(0), reach) * ar.num(Fraction(1, 2))
+        ends = [(_lower(x), _upper(x)) for x in (qc, qpc, qpp)]
+        if None in [e for pair in ends for e in pair]:
+            return None
+        return ar.span(*_taylor_range(*ends, t[0] - tc, t[1] - tc))
 
     def _pairs(self, ar, h, w):
         """sum over j <= k of h_jk w_j w_k, doubled for j < k (h: the upper triangle, row by row)."""

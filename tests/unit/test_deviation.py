@@ -306,3 +306,59 @@ def test_predicted_width_keeps_the_mean_value_bound_below_the_target():
     assert _predict(trend, 0.5, 1.0) == trend.h / 2           # above the target: halve
     wide = _Trend(q=0.0, slope=-1.0, kappa=0.0, x=x, dx=x, h=1e-3)
     assert 2e-3 <= _predict(wide, 1.0, 1.0) <= 3e-3          # growth is capped at 3x
+
+
+# the Taylor form of order 2 ----------------------------------------------------------------------
+def test_taylor_leaves_are_certified_and_their_forgeries_rejected(chebyshev):
+    """Leaves bounded by the Taylor form of order 2 (centre.order 2) pass the checker; marking them order 1
+    (the mean-value form, looser), an unknown order, a centre box that no longer holds x(c), or an upper
+    bound below the leaves' own, resealed, are rejected."""
+    linkage, br, P = chebyshev
+    result = max_deviation(linkage.model.system, TAU, br, P, (0, 1, fmpq(-7, 2)))
+    assert result.converged and any(leaf.order == 2 for leaf in result.leaves)
+    doc = _certificate(result)
+    assert check_document(doc).valid
+    taylor = [j for j, leaf in enumerate(doc["data"]["pieces"]) if leaf["centre"] and leaf["centre"].get("order") == 2]
+    assert taylor
+
+    def as_mean_value(d):
+        for j in taylor:
+            del d["pieces"][j]["centre"]["order"]
+    assert any("not shown <=" in r for r in _invalid(doc, as_mean_value))
+    assert _invalid(doc, lambda d: d["pieces"][taylor[0]]["centre"].__setitem__("order", 3))
+    top = max(taylor, key=lambda j: result.leaves[j].upper)   # the leaf that attains the bound
+
+    def shrink_centre(d):   # the centre box moved off x(c): its Krawczyk test fails
+        box = d["pieces"][top]["centre"]["box"]
+        lo, hi = (fmpq(*map(int, v.split("/"))) if "/" in v else fmpq(int(v)) for v in box[0])
+        box[0] = [str(hi), str(2 * hi - lo)]
+    assert _invalid(doc, shrink_centre)
+    below = result.hi * (1 - fmpq(1, 10 ** 6))                 # under the certified lower end lo
+    assert any("not shown <=" in r for r in _invalid(doc, lambda d: d.__setitem__("bound", ["0", str(below)])))
+
+
+def test_the_taylor_range_is_the_exact_range_of_the_quadratic_family():
+    """_taylor_range (checker) and _taylor_upper (producer) bound a + b τ + c τ²/2 over the given intervals
+    and τ range, and the bound is attained (it is exact, not an interval evaluation)."""
+    from fractions import Fraction
+
+    from kinecert.certificates.check.branch_max import _taylor_range
+    from kinecert.verify.linkages.deviation import _taylor_upper
+
+    rng = np.random.default_rng(7)
+    for _ in range(60):
+        a0, b0, c0 = (Fraction(int(v), 64) for v in rng.integers(-64, 64, 3))
+        a1, b1, c1 = (x + Fraction(int(v), 64) for x, v in zip((a0, b0, c0), rng.integers(0, 16, 3)))
+        left, right = Fraction(-int(rng.integers(0, 64)), 32), Fraction(int(rng.integers(0, 64)), 32)
+        lo, hi = _taylor_range((a0, a1), (b0, b1), (c0, c1), left, right)
+        taus = [left + (right - left) * Fraction(k, 16) for k in range(17)] + [Fraction(0)]
+        if c1 < 0:
+            taus += [v for v in (-b0 / c1, -b1 / c1) if left <= v <= right]
+        if c0 > 0:
+            taus += [v for v in (-b0 / c0, -b1 / c0) if left <= v <= right]
+        values = [a + b * tau + c * tau * tau / 2 for tau in taus for a in (a0, a1) for b in (b0, b1) for c in (c0, c1)]
+        assert lo <= min(values) and max(values) <= hi
+        assert min(values) == lo and max(values) == hi           # attained at an end, 0 or a vertex
+        q = lambda v: fmpq(v.numerator, v.denominator)  # noqa: E731
+        up = _taylor_upper((q(a0), q(a1)), (q(b0), q(b1)), (q(c0), q(c1)), q(left), q(right))
+        assert up == q(max(abs(lo), abs(hi)))

@@ -16,20 +16,30 @@ stay inside X_k. On a leaf, |q| is bounded by the smaller of
   t = c (its root is x(c): Zc ⊂ Z), and x'(S) = -J^-1 F_t enclosed without solving a linear system:
   with M = I - Y J(Z, S), rho = |M|_inf < 1 and beta = |Y F_t(Z, S)|_inf, every x'(t) satisfies
   x' = -Y F_t + M x', so |x'|_inf <= r = beta / (1 - rho) and x' ∈ -Y F_t + M [-r, r]^n; then
-  q' = (N_x x' + N_t - q (W_x x' + W_t)) / W, every factor enclosed over (Z, S).
+  q' = (N_x x' + N_t - q (W_x x' + W_t)) / W, every factor enclosed over (Z, S);
+- the Taylor form of order 2 (Taylor's formula with Lagrange's remainder): q(c + τ) = q(c) + q'(c) τ +
+  q''(ξ) τ²/2, ξ in S, with q'(c) from x'(c) enclosed as above over (Zc, c) and q'' over (Z, S): with
+  w = (x', 1), differentiating J x' + F_t = 0 gives J x'' = -G, G = F''(w, w) (Hessians in (x, t)), so
+  x'' ∈ -Y G + M [-r2, r2]^n with r2 = |Y G|_inf / (1 - rho), and from N = q W,
+  q'' = (N''(w, w) + N_x x'' - 2 q' W' - q (W''(w, w) + W_x x'')) / W. The bound is the exact range of the
+  quadratic family over τ ∈ S - c (_taylor_upper: ends, 0, vertex), so its error is O(h²) with the
+  enclosure of q'' as constant (the mean-value form's is the wrapping of q'(S), for Hoekens about 20
+  against |q''| ≈ 0.16: about 6x more leaves).
 The maximum of d over the branch range is at most the largest leaf bound (the leaves cover it).
 
 Leaves (the work; hints only, every leaf is certified as above and re-checked by the checker). The branch
 pieces are the first leaves (natural form). The leaf of largest bound is re-covered by a *march* (_march):
-leaves left to right, each as wide as the last leaf's data predict its mean-value bound stays below the
+leaves left to right, each as wide as the last leaf's data predict its bound stays below the
 target lo + max(atol, rtol·lo) — with |q'| the slope s and the overestimation rad q'(S) ≈ κh of the last
-leaf, the width solving κh²/2 + max(s, 0)·h = target − |q| (_predict), times 4/5 — retried at most
+leaf, the width solving κh²/2 + max(s, 0)·h = target − |q| (_predict), times 4/5; for the Taylor form
+κ = max(q''(S))/4 grows about linearly with the width, and the rule is cubic — retried at most
 MARCH_TRIES times at the width its own data predict, then kept (and re-marched later). A leaf's box is
 predicted from the float root and tangent at its centre (x(c) ± (3/5|x'(c)|h + h/20·max|x'(c)|)) and
 certified by one Krawczyk test, its centre box (x(c) ± 2^-46) by one more, with the float inverse Jacobian
 at x(c) for both (_fast_leaf); contraction from the parent's box (_leaf) is the fallback. Near a maximum
 the widths grow geometrically away from it (the mean-value form's κ — about 20 for Hoekens, against
-|q''| ≈ 0.16 — fixes the ratio), so the leaves are about 1.05 tries each, against about 2 for bisection.
+|q''| ≈ 0.16 — fixes the ratio). Measured (Hoekens' stroke, 1e-9 relative): 103 leaves for 127 tries with
+the Taylor form, against 680 leaves for 945 tries with the mean-value form alone.
 
 Lower bound. A witness t* (an exact rational; the sampled argmax polished by golden-section search in
 floats, plus every leaf centre found later) with a Krawczyk box at t = t* inside the piece box: its
@@ -37,7 +47,8 @@ root is x(t*), and the lower end of |q| over that box, / sqrt(a² + b²), is <= 
 
 Both bounds are valid at every stage; the certificate (kind ``branch-max``) replays the leaves and
 witnesses in certificates/check/branch_max.py, formula by formula (its exact-hull intervals lie inside these
-balls). Limits: the mean-value form makes the gap O(h²) for leaves of width h, so a 1e-9 relative
+balls; the Taylor range's exact rationals are computed from the enclosures' ends). Limits: both centred
+forms make the gap O(h²) for leaves of width h, so a 1e-9 relative
 gap needs few leaves; an exactly straight tracer (max d = 0) reaches hi <= atol only when the
 enclosures' O(h²) floor does — that is not guaranteed, and budget exhaustion returns converged=False.
 """
@@ -381,6 +392,29 @@ def _curvature(model: _Model, vals, ym, m, rho, v, q, dw, qp, den):
     return (n2 - 2 * qp * dw - q * w2) / den
 
 
+def _quadratic_max(a: fmpq, b_left: fmpq, b_right: fmpq, c: fmpq, left: fmpq, right: fmpq) -> fmpq:
+    """max over τ in [left, right] (left <= 0 <= right) of a + b τ + c τ², b = b_left for τ <= 0 and b_right
+    for τ >= 0: the ends, 0 and the vertex -b/(2c) when c < 0 and it lies inside (value a - b²/(4c))."""
+    best = fmpq(0)
+    for b, lo, hi in ((b_left, left, fmpq(0)), (b_right, fmpq(0), right)):
+        for tau in (lo, hi):
+            best = max(best, b * tau + c * tau * tau)
+        if c < 0 and lo < -b / (2 * c) < hi:
+            best = max(best, -b * b / (4 * c))
+    return a + best
+
+
+def _taylor_upper(qc, qpc, qpp, left: fmpq, right: fmpq) -> fmpq:
+    """max |q| over t = c + τ, τ in [left, right], for q(t) in A + B τ + (C/2) τ² (exact ends (lo, hi) of
+    A = q(c), B = q'(c), C = q''(S); Taylor with Lagrange's remainder): q <= A_hi + max(B τ) + C_hi τ²/2,
+    the upper end of B for τ >= 0 and the lower for τ <= 0, maximised in τ exactly (_quadratic_max), and
+    -q likewise. The same computation as certificates/check/branch_max.py (_taylor_range)."""
+    (a0, a1), (b0, b1), (c0, c1) = qc, qpc, qpp
+    upper = _quadratic_max(a1, b0, b1, c1 / 2, left, right)
+    lower = -_quadratic_max(-a0, -b1, -b0, -c0 / 2, left, right)
+    return max(upper, -lower)
+
+
 def _bound(model: _Model, box: Box, t_lo: fmpq, t_hi: fmpq, Y, centre: Configuration | None, parts=None):
     """(natural upper, centred upper, order) of |q| over the leaf, at the caller's precision (None: no bound):
     the centred bound is the smaller of the mean-value form q(c) + q'(S)(S - c) (order 1) and the Taylor
@@ -416,9 +450,8 @@ def _bound(model: _Model, box: Box, t_lo: fmpq, t_hi: fmpq, Y, centre: Configura
     if at_centre is not None:
         qpc = _slope(model, model.derivs(cvals), at_centre[3], qc, wc)[2]
         qpp = _curvature(model, vals, ym, m, rho, v, q, dw, qp, den)
-        if qpp is not None:
-            reach = max((t_lo - tc) ** 2, (t_hi - tc) ** 2)
-            second = _upper_abs(qc + qpc * (T - arb(tc)) + qpp * _interval(fmpq(0), reach) / 2)
+        if qpp is not None and qc.is_finite() and qpc.is_finite() and qpp.is_finite():
+            second = _taylor_upper(arb_endpoints(qc), arb_endpoints(qpc), arb_endpoints(qpp), t_lo - tc, t_hi - tc)
     if parts is not None:
         parts += [qc, qp, qpc, qpp]
     if second is not None and (first is None or second < first):
