@@ -52,7 +52,7 @@ from typing import Sequence
 import numpy as np
 from flint import fmpq
 
-from ..arith.arbfun import float_to_fmpq
+from ..arith.arbfun import float_to_fmpq, to_fmpq
 from ..arith.box import Box, dyadic_between
 from ..arith.centred_np import float_midpoints
 from ..arith.fpmode import in_round_to_nearest
@@ -65,7 +65,6 @@ from .hints import (
     float_systems,
     floats_to_fmpq_matrix,
     midpoint_inverse,
-    newton_float,
     row_sums_float,
 )
 from .krawczyk import Status, certify_root, krawczyk_test, widen_within
@@ -74,6 +73,7 @@ from .krawczyk_batch import krawczyk_screen
 from .projection_np import ProjectionContractor
 
 FEW_BOXES = ((2, 4), (8, 3))  # (level size at most, components cut per box)
+SMEAR_SHARE = 0.0  # a component is cut (beyond the first) only if its smear is this share of the largest
 ROUNDS = 1  # screening rounds per batch (a box contracted by Krawczyk in the last one is queued)
 
 
@@ -181,6 +181,8 @@ class _Solver:
         self.plo_t, self.phi_t = tuple(self.plo.tolist()), tuple(self.phi.tolist())
         self.pmid = [float(v) for v in parameters.midpoint()] if parameters is not None and parameters.dim else []
         self.n = n
+        dlo, dhi = domain.to_floats()
+        self.domain_widths = np.array(dhi) - np.array(dlo)   # float widths of the domain (a hint)
         self.nodes: dict[int, tuple] = {}
         self.boxes: dict[int, Box] = {}
         self.floats: dict[int, tuple[tuple, tuple]] = {}   # outward float endpoints of the boxes still open
@@ -192,6 +194,7 @@ class _Solver:
         self.inflations = 0    # Krawczyk tests of inflated root boxes
         self.krawczyk_screens = 0  # float Krawczyk images computed
         self.arb_tests = 0
+        self.ktests: dict[tuple, object] = {}   # Arb Krawczyk verdicts by (box, point, preconditioner)
         self.levels = 0
         self.level_size = 1
         self.reason: str | None = None
@@ -498,9 +501,17 @@ class _Solver:
         """
         widths = box.widths()
         use_smear = self.bisection == "smear" and np.all(np.isfinite(smear)) and smear.max() > 0
-        order = np.argsort(-smear, kind="stable") if use_smear else \
-            sorted(range(box.dim), key=lambda i: (-widths[i], i))
-        dims = [int(d) for d in order if widths[int(d)] > 0][: self._cuts()]
+        if use_smear:
+            # beyond the first, only components whose smear is a sizeable part of the largest: a cut of
+            # a component that hardly moves F (e.g. an auxiliary unknown already contracted to a sliver)
+            # multiplies the boxes and decides nothing
+            values = smear.tolist()
+            top = max(values)
+            order = [d for d in sorted(range(box.dim), key=lambda i: (-values[i], i))
+                     if values[d] >= SMEAR_SHARE * top]
+        else:
+            order = sorted(range(box.dim), key=lambda i: (-widths[i], i))
+        dims = [d for d in order if widths[d] > 0][: self._cuts()]
         return dims or [box.widest()]
 
     def _cuts(self) -> int:
@@ -526,9 +537,14 @@ class _Solver:
             frontier = nxt
         return tuple(node for node, _ in frontier)
 
-    def _ktest(self, *args):
-        self.arb_tests += 1
-        return krawczyk_test(*args)
+    def _ktest(self, system, box: Box, point, precond, parameters, prec):
+        """The Arb Krawczyk test, once per (box, point, preconditioner): the same data, the same verdict."""
+        key = (box.lo, box.hi, tuple(point), tuple(map(tuple, precond)))
+        hit = self.ktests.get(key)
+        if hit is None:
+            self.arb_tests += 1
+            hit = self.ktests[key] = krawczyk_test(system, box, point, precond, parameters, prec)
+        return hit
 
     def _root_containing(self, box: Box) -> int | None:
         for j, root in enumerate(self.roots):
@@ -575,31 +591,34 @@ class _Solver:
         return None
 
     def _cover_near_root(self, ident: int, box: Box, y):
-        """A root near the box (Newton hint): certify it in a Krawczyk box centred on it that covers the box.
+        """A root near the box: certify it in a Krawczyk box centred on it that covers the box.
 
         Roots on the faces of tiles (where bisection puts them, e.g. at exact dyadic poses) can never
-        pass K(B) ⊂ int(B) for the tile itself; a centred cover can.
+        pass K(B) ⊂ int(B) for the tile itself; a centred cover can. A known root within a box width
+        of the box's centre ``y`` is tried first with its own point and preconditioner (no Newton, no
+        new certification); otherwise the root is certified from ``y`` (certify_root polishes it by
+        Newton) and must lie within a box width of ``y``. Hints only: the cover passes its own
+        Krawczyk test or is not used.
         """
         system = self.system
-        x, ok = newton_float(system, [float(v) for v in y], self.pmid)
-        if not ok:
-            return None
         scale = float(box.width())
-        if not all(abs(float(x[i]) - float(y[i])) <= scale for i in range(self.n)):
-            return None
-        xq = [float_to_fmpq(float(v)) for v in x]
-        # a known root whose Krawczyk box holds the Newton point (the root there is unique): reuse its
-        # data for the cover test instead of certifying the same root again (a hint only: the cover
-        # passes its own Krawczyk test or is not used)
-        known = next((r for r in self.roots if r.alias_of is None and r.enclosure.contains_point(xq)), None) \
-            or next((r for r in self.roots if r.alias_of is None and r.box.contains_point(xq)), None)
+        yf = [float(v) for v in y]
+        known = self._known_near(yf, scale)
         if known is not None:
             point, precond, enclosure, fallback = known.point, known.preconditioner, known.enclosure, None
         else:
-            root = certify_root(system, list(x), self.parameters, self.prec, self.prec)
-            if not root.certified:
+            root = certify_root(system, yf, self.parameters, self.prec, self.prec)
+            if not root.certified or not all(abs(float(v) - c) <= scale for v, c in zip(root.point, yf)):
                 return None
-            point, precond, enclosure, fallback = root.point, root.preconditioner, root.enclosure, root.box
+            xq = [to_fmpq(v) for v in root.point]
+            # certified again, a known root whose Krawczyk box holds this point (the root there is
+            # unique): its data for the cover test, no second root
+            known = next((r for r in self.roots if r.alias_of is None and r.enclosure.contains_point(xq)), None) \
+                or next((r for r in self.roots if r.alias_of is None and r.box.contains_point(xq)), None)
+            if known is not None:
+                point, precond, enclosure, fallback = known.point, known.preconditioner, known.enclosure, None
+            else:
+                point, precond, enclosure, fallback = root.point, root.preconditioner, root.enclosure, root.box
         cover = _centred_cover(box, point)
         test = self._ktest(system, cover, point, precond, self.parameters, self.prec) \
             if cover.contains_point(point) else None
@@ -614,6 +633,17 @@ class _Solver:
             self.nodes[ident] = ("root", j)
             return ()
         return None
+
+    def _known_near(self, yf: list[float], scale: float) -> CertifiedRoot | None:
+        """The known root (not an alias) nearest to ``yf`` in the max norm, if within ``scale`` (a hint)."""
+        best, best_d = None, scale
+        for r in self.roots:
+            if r.alias_of is not None:
+                continue
+            d = max(abs(float(v) - c) for v, c in zip(r.point, yf))
+            if d <= best_d:
+                best, best_d = r, d
+        return best
 
     def _self_certified(self, enclosure: Box, fallback: Box | None, box: Box, point, precond) -> Box:
         """An enclosure of the root of ``box`` that passes the Krawczyk test itself with this data.
@@ -684,9 +714,13 @@ class _Solver:
                 self.system, enclosure, point, precond, self.parameters, self.prec).status is Status.CERTIFIED):
             return box
         c = np.array([float(v) for v in point])
-        dlo, dhi = (np.array(v) for v in self.domain.to_floats())
-        scales = np.array([math.ldexp(1.0, -k) for k in range(1, 41)])  # 2^-k, exact
-        half = (dhi - dlo)[None, :] * scales[:, None]
+        bw = max(float(w) for w in box.widths())
+        # 2^-k (exact), k = 1, 2, ...: only the candidates wider than the box (the others cannot hold it)
+        scales = np.array([math.ldexp(1.0, -k) for k in range(1, 41)
+                           if 2 * math.ldexp(float(self.domain_widths.max()), -k) > bw])
+        if not len(scales):
+            return box
+        half = self.domain_widths[None, :] * scales[:, None]
         with np.errstate(all="ignore"):
             lo = np.empty((len(scales), n + len(self.plo)))
             hi = np.empty_like(lo)
@@ -694,7 +728,6 @@ class _Solver:
             lo[:, n:], hi[:, n:] = self.plo, self.phi
             jlo, jhi = self.j_eval.evaluate(lo, hi)
             promising = _krawczyk_promising(jlo.reshape(-1, n, n), jhi.reshape(-1, n, n))
-        bw = max(float(w) for w in box.widths())
         tries = 0
         for k in np.flatnonzero(promising):
             if 2 * float(half[k].max()) <= bw:
