@@ -16,7 +16,9 @@ Also the two bundled robot examples as ``kinecert check`` decides them (examples
 6 unknowns with the radical unknowns of sqrt(50) and sqrt(26), and 3rpr-six-poses.toml): the model's
 system (pose / L, L the normalising scale) and domain, against codac on the same unknowns and box,
 given the equations as a user writes them (squares of the leg vectors) and given kinecert's expanded
-polynomials (what kinecert evaluates).
+polynomials (what kinecert evaluates). The benchmark 3-RPR likewise: kinecert parses the equations of
+systems.py into expanded polynomials, codac gets them as written ("factored") and, for the
+like-for-like ratio, expanded.
 
 Work is reported beside the times: kinecert's boxes processed (each box screened once per level,
 a contracted box once more), its levels, projection box-passes, float Krawczyk images and Arb
@@ -81,10 +83,20 @@ def run(reps: int, quick: bool) -> dict:
             got = [lo for lo, _ in codac_fk.evaluate(function, p)]
             want = list(bs.f(np.array(p)))
             assert all(abs(a - b) <= 1e-9 * (1 + abs(b)) for a, b in zip(got, want)), "codac f differs"
-        settings = [(eps, True) for eps in CODAC_EPS] + [(kc_width, True), (1e-6, False)]
-        for eps, centred in settings:
-            key = f"codac eps={eps:.3g}{'' if centred else ' (no centred form)'}"
-            tools[key] = (lambda e=eps, c=centred: codac_fk.pave(function, systems.RPR_DOMAIN, e, c))
+        # kinecert evaluates the expanded polynomials of systems.py; codac gets the equations as written
+        # (squares of the leg vectors: "factored") and, for the like-for-like ratio, the same expanded ones
+        expanded = codac_fk.polynomial_function([t.as_pair() for t in system.term_lists], system.nvars)
+        for p in ([0.5, 0.25, -0.5, 2.0], [3.0, -1.0, 0.75, 0.125]):
+            got = [lo for lo, _ in codac_fk.evaluate(expanded, p)]
+            want = list(bs.f(np.array(p)))
+            assert all(abs(a - b) <= 1e-9 * (1 + abs(b)) for a, b in zip(got, want)), "codac expanded f differs"
+        settings = [(eps, True, "factored") for eps in CODAC_EPS] + [(kc_width, True, "factored"),
+                                                                     (1e-6, False, "factored"),
+                                                                     (1e-3, True, "expanded")]
+        for eps, centred, form in settings:
+            key = f"codac {form} eps={eps:.3g}{'' if centred else ' (no centred form)'}"
+            f = function if form == "factored" else expanded
+            tools[key] = (lambda e=eps, c=centred, f=f: codac_fk.pave(f, systems.RPR_DOMAIN, e, c))
     times, last = harness.interleaved(tools, reps, warmup=0)
 
     result = last["kinecert"]
@@ -102,7 +114,7 @@ def run(reps: int, quick: bool) -> dict:
     payload["cases"].append({"tool": "kinecert", "setting": "solve_all, prec 53", **kc})
     ok = result.complete and result.count == EXPECTED_COUNT
     if available:
-        for (eps, centred), key in zip(settings, [k for k in tools if k != "kinecert"]):
+        for (eps, centred, form), key in zip(settings, [k for k in tools if k != "kinecert"]):
             pr = last[key]
             meets = all(any(codac_fk.box_meets(b, r.enclosure.lo, r.enclosure.hi) for b in pr.boxes)
                         for r in roots)
@@ -110,6 +122,7 @@ def run(reps: int, quick: bool) -> dict:
             payload["cases"].append({
                 "tool": "codac", "system": "3-RPR (benchmarks/systems.py)", "setting": key,
                 **harness.summary_ms(times[key]), "eps": eps, "contractor_calls": pr.contractor_calls,
+                "equations": form,
                 "centred_form": centred, "boxes": len(pr.boxes), "connected_subsets": len(pr.subsets),
                 "max_box_width": pr.max_box_width, "subset_hulls": pr.subsets,
                 "meets_every_kinecert_enclosure": meets,
@@ -234,6 +247,12 @@ def table(payload: dict) -> str:
                          f"{'met' if ratio <= 1 else 'done (<= 3x)' if ratio <= 3 else 'NOT met'}. "
                          "Every kinecert root enclosure meets a codac box: "
                          f"{'yes' if all(c['meets_every_kinecert_enclosure'] for c in codac_rows) else 'NO'}.")
+            same = [c for c in codac_rows if c.get("equations") == "expanded"]
+            if same:
+                like = min(same, key=lambda c: c["median_ms"])
+                lines.append(f"  On the same expanded polynomials kinecert evaluates: codac {like['median_ms']:.4g} ms "
+                             f"({like['setting']}, {like['contractor_calls']} contractor calls): ratio "
+                             f"{kc['median_ms'] / like['median_ms']:.3g}.")
     diag = payload.get("diagnostic_kinecert_under_codac_rounding")
     if diag:
         lines.append(f"- Caution: `import codac` switches the process to {diag['rounding_mode']} rounding; "

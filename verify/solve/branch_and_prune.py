@@ -52,7 +52,7 @@ from typing import Sequence
 import numpy as np
 from flint import fmpq
 
-from ..arith.arbfun import float_to_fmpq, to_fmpq
+from ..arith.arbfun import to_fmpq
 from ..arith.box import Box, dyadic_between
 from ..arith.centred_np import float_midpoints
 from ..arith.fpmode import in_round_to_nearest
@@ -69,7 +69,7 @@ from .hints import (
 )
 from .krawczyk import Status, certify_root, krawczyk_test, widen_within
 from .progress import tick
-from .krawczyk_batch import krawczyk_screen
+from .krawczyk_batch import krawczyk_images, krawczyk_screen
 from .projection_np import ProjectionContractor
 
 FEW_BOXES = ((2, 4), (8, 3))  # (level size at most, components cut per box)
@@ -703,9 +703,11 @@ class _Solver:
     def _inflate(self, box: Box, enclosure: Box, point, precond) -> Box:
         """A larger Krawczyk box of the same root: the widest of the boxes centred on ``point`` with
         half-widths 2^-k of the domain's widths (k = 1, 2, ...) that contains ``box`` and passes the
-        Krawczyk test with the root's point and preconditioner (the float heuristic picks the first
-        candidates, Arb decides); ``box`` itself when none does. Every box inside it is then a root
-        leaf at once, so the search stops bisecting near the root much earlier.
+        Krawczyk test with the root's point and preconditioner; ``box`` itself when none does. The
+        float Krawczyk images of all candidates at once (verify/solve/krawczyk_batch.py, with this
+        point and preconditioner) pick the candidates, widest first; Arb decides (at most two
+        tests). Every box inside the result is then a root leaf at once, so the search stops
+        bisecting near the root much earlier.
         """
         n = self.n
         # the enclosure must then hold the root by its own Krawczyk test (it need not contain the
@@ -720,20 +722,21 @@ class _Solver:
                            if 2 * math.ldexp(float(self.domain_widths.max()), -k) > bw])
         if not len(scales):
             return box
+        m = len(scales)
         half = self.domain_widths[None, :] * scales[:, None]
         with np.errstate(all="ignore"):
-            lo = np.empty((len(scales), n + len(self.plo)))
+            lo = np.empty((m, n + len(self.plo)))
             hi = np.empty_like(lo)
             lo[:, :n], hi[:, :n] = c - half, c + half
             lo[:, n:], hi[:, n:] = self.plo, self.phi
-            jlo, jhi = self.j_eval.evaluate(lo, hi)
-            promising = _krawczyk_promising(jlo.reshape(-1, n, n), jhi.reshape(-1, n, n))
+            y = np.broadcast_to(c, (m, n))
+            Y = np.broadcast_to(np.array([[float(v) for v in row] for row in precond]), (m, n, n))
+            klo, khi, _ = krawczyk_images(self.projector, self.j_eval, lo, hi, y, Y, n)
+            inside = (np.isfinite(klo).all(axis=1) & np.isfinite(khi).all(axis=1)
+                      & (klo > lo[:, :n]).all(axis=1) & (khi < hi[:, :n]).all(axis=1))
         tries = 0
-        for k in np.flatnonzero(promising):
-            if 2 * float(half[k].max()) <= bw:
-                break
-            candidate = Box._trusted(tuple(float_to_fmpq(float(v)) for v in lo[k, :n]),
-                                     tuple(float_to_fmpq(float(v)) for v in hi[k, :n]))
+        for k in np.flatnonzero(inside).tolist():
+            candidate = Box._trusted(_exact_point(lo[k, :n]), _exact_point(hi[k, :n]))
             if not (candidate.contains(box) and candidate.contains_point(point)):
                 continue
             self.inflations += 1
@@ -741,7 +744,7 @@ class _Solver:
                     is Status.CERTIFIED:
                 return candidate
             tries += 1
-            if tries == 3:
+            if tries == 2:
                 break
         return box
 
