@@ -169,3 +169,118 @@ def test_boxes_around_singular_roots_are_never_certified_by_the_float_engine(pla
 def test_campaign_float_certified_roots_pass_the_checker(planted, data):
     """The checker campaign of the float path (``make test-slow``): 300 random systems up to n = 6."""
     test_float_certified_roots_pass_the_checker_and_arb.hypothesis.inner_test(planted, data)
+
+
+# the array-speed path (issue 11): chunked images, the exchange-free Gauss-Jordan, batch = alone -----
+def _arb_samples_inside(system, y, rho, Y, lo_f, hi_f, ts) -> bool:
+    """Arb's 256-bit values of the Krawczyk operator y - Y F(y) + (I - Y F'(xi)) (x - y) at sampled
+    x and xi of the box <y, rho> (x_j = y_j + t_j rho_j, exact) lie in [lo_f, hi_f]. (Arb's image
+    over the whole box is no reference for containment: its ball radii are rounded up to 30 bits,
+    so a float image of the same expressions can be tighter than it.)"""
+    n = len(y)
+    with workprec(256):
+        yb = [arb(fmpq(*F(float(v)).as_integer_ratio())) for v in y]
+        fy = system.evaluate_arb(yb)
+        for tx, txi in ts:
+            x = [arb(fmpq(*(F(float(y[j])) + tx[j] * F(float(rho[j]))).as_integer_ratio())) for j in range(n)]
+            xi = [arb(fmpq(*(F(float(y[j])) + txi[j] * F(float(rho[j]))).as_integer_ratio())) for j in range(n)]
+            jac = system.jacobian_arb(xi)
+            for i in range(n):
+                v = yb[i] - sum((arb(float(Y[i, k])) * fy[k] for k in range(n)), arb(0))
+                for j in range(n):
+                    c = (1 if i == j else 0) - sum((arb(float(Y[i, k])) * jac[k, j] for k in range(n)), arb(0))
+                    v += c * (x[j] - yb[j])
+                a, b = ball_ends(v)
+                if not (F(float(lo_f[i])) <= a and b <= F(float(hi_f[i]))):
+                    return False
+    return True
+
+
+@FEW
+@given(st.integers(1, 4).flatmap(kst.square_systems_with_planted_roots), st.data())
+def test_chunked_images_are_the_whole_batch_bit_for_bit_and_contain_arb_256(planted, data):
+    """Krawczyk images of a batch computed in chunks of 4 boxes equal the whole batch's bits, and each
+    contains Arb's 256-bit image of the same operator (near the root, far, near-singular preconditioner)."""
+    system, (root,), _ = planted
+    cs = C.compiled(system)
+    n = system.nvars
+    nb = data.draw(st.integers(5, 9))
+    scale = data.draw(st.sampled_from([1e-9, 1e-4, 1e-1]))
+    y = np.array([[float(_fr(v)) + scale * data.draw(floats) for v in root] for _ in range(nb)])
+    rho = np.array([[data.draw(st.sampled_from([1e-12, 1e-7, 1e-3, 0.25])) for _ in range(n)] for _ in range(nb)])
+    inv, ok = C.inverse_gauss_jordan_batch(cs.jacobian(y))
+    Y = np.where(ok[:, None, None], inv, 1.0)
+    if data.draw(st.booleans()):   # a nearly singular preconditioner in one box
+        Y[0] = np.outer(Y[0, :, 0], Y[0, 0, :]) + 1e-12 * np.eye(n)
+    whole = cs._krawczyk(y, rho, Y, None, None)
+    saved = C.CompiledSystem._CHUNK_ELEMENTS
+    C.CompiledSystem._CHUNK_ELEMENTS = 1     # chunks of 4 boxes
+    try:
+        chunked = cs.krawczyk(y, rho, Y)
+    finally:
+        C.CompiledSystem._CHUNK_ELEMENTS = saved
+    for field in ("lo", "hi", "mid", "rad"):
+        assert getattr(whole, field).tobytes() == getattr(chunked, field).tobytes()
+    corners = [F(-1), F(1), F(0), F(1, 2)]
+    for b in range(nb):
+        if whole.finite()[b]:
+            ts = [([data.draw(st.sampled_from(corners)) for _ in range(n)],
+                   [data.draw(st.sampled_from(corners)) for _ in range(n)]) for _ in range(2)]
+            assert _arb_samples_inside(system, y[b], rho[b], Y[b], whole.lo[b], whole.hi[b], ts)
+
+
+def _reference_gauss_jordan(a):
+    """Gauss-Jordan with physical row exchanges (first row of largest |entry|): the reference bits."""
+    n = a.shape[0]
+    w = np.zeros((n, 2 * n))
+    w[:, :n] = a
+    w[np.arange(n), n + np.arange(n)] = 1.0
+    with np.errstate(all="ignore"):
+        for k in range(n):
+            p = k + int(np.abs(w[k:, k]).argmax())
+            pivot = float(w[p, k])
+            if pivot == 0.0 or not np.isfinite(pivot):
+                return None
+            if p != k:
+                w[[k, p]] = w[[p, k]]
+            row = w[k] / pivot
+            w = w - w[:, k, None] * row
+            w[k] = row
+    inv = w[:, n:]
+    return inv if np.isfinite(inv).all() else None
+
+
+@given(st.integers(1, 12), st.integers(0, 2 ** 32 - 1), st.sampled_from(["normal", "ties", "singular", "scaled"]))
+def test_gauss_jordan_without_exchanges_has_the_bits_of_the_exchanging_one(n, seed, kind):
+    rng = np.random.default_rng(seed)
+    if kind == "ties":        # small integers: many equal |pivots|, the tie-break decides
+        a = rng.integers(-2, 3, size=(n, n)).astype(float)
+    else:
+        a = rng.standard_normal((n, n))
+    if kind == "singular" and n > 1:
+        a[:, -1] = a[:, 0]
+    if kind == "scaled":
+        a *= 10.0 ** rng.integers(-150, 150, size=(n, 1))
+    ref = _reference_gauss_jordan(a)
+    one = C.inverse_gauss_jordan(a)
+    assert (ref is None) == (one is None)
+    if ref is not None:
+        assert ref.tobytes() == one.tobytes()
+    inv, ok = C.inverse_gauss_jordan_batch(np.stack([a, np.eye(n), a]))
+    assert bool(ok[0]) == (one is not None) and ok[1]
+    if one is not None:
+        assert inv[0].tobytes() == one.tobytes() == inv[2].tobytes()
+
+
+@FEW
+@given(st.integers(1, 4).flatmap(kst.square_systems_with_planted_roots), st.data())
+def test_certify_roots_is_certify_root_bit_for_bit_on_random_candidates(planted, data):
+    """The vectorised batch takes each candidate's steps exactly (far, near and converged starts)."""
+    system, (root,), _ = planted
+    starts = [[float(_fr(v)) + data.draw(st.sampled_from([0.0, 1e-9, 1e-5, 1e-2, 0.3])) * data.draw(floats)
+               for v in root] for _ in range(data.draw(st.integers(2, 5)))]
+    batch = K.certify_roots(system, starts)
+    for s, r in zip(starts, batch):
+        one = K.certify_root(system, s)
+        assert (r.status, r.box, r.enclosure, r.point, r.preconditioner, r.prec) == \
+               (one.status, one.box, one.enclosure, one.point, one.preconditioner, one.prec)

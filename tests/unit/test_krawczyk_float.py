@@ -206,3 +206,72 @@ def test_batched_and_single_root_paths_agree_from_n_8_on():
     assert ok.all()
     for k in range(5):
         assert inv[k].tobytes() == inverse_gauss_jordan(stack[k]).tobytes()
+
+
+HARD = [   # scaled, nearly coupled systems and starts whose roots need several Krawczyk images
+    (["1000*(x0 - x1)^2 + 2*x0 - 1/1000000*x1 - 4/3", "1000*(x1 - x0)^2 + 2*x1 - 1/1000000*x0 + 1/6"],
+     [[-0.9587, -0.2424], [-1.2571, -1.058], [1.0, 1.0]]),
+    (["(x0 - x1)^2 + 3*x0 - 1/100*x1 + 2", "(x1 - x2)^2 + x1 - 1/100*x2 - 2/3", "(x2 - x0)^2 + x2 - 1/100*x0 - 5/7"],
+     [[-0.9834, 1.8573, -0.0796], [-0.9, 1.8, -0.1]]),
+    (["1000000*(x0 - x1)^2 + 3*x0 - 1/100000000*x1 + 2/3", "1000000*(x1 - x0)^2 + 2*x1 - 1/100000000*x0"],
+     [[-0.3949, -0.4216], [-0.4, -0.4]]),
+]
+
+
+def test_the_vectorised_batch_takes_every_candidates_own_steps(monkeypatch):
+    """certify_roots = certify_root per candidate, bit for bit, also where a root needs several
+    Krawczyk images (inflation, tightening) and where Arb confirms a thin margin in the batch."""
+    from kinecert.verify.arith import compiled_np as C
+
+    images = []
+    original = C.CompiledSystem._krawczyk
+
+    def counting(self, y, *args):
+        images.append(y.shape[0])
+        return original(self, y, *args)
+
+    monkeypatch.setattr(C.CompiledSystem, "_krawczyk", counting)
+    several = 0
+    for equations, starts in HARD:
+        system = PolySystem.from_strings(equations, [f"x{i}" for i in range(len(equations))])
+        singles = []
+        for s in starts:
+            images.clear()
+            singles.append(K.certify_root(system, s))
+            several += len(images) > 1
+        for r, one in zip(K.certify_roots(system, starts), singles):
+            assert (r.status, r.box, r.enclosure, r.point, r.preconditioner, r.prec) == \
+                   (one.status, one.box, one.enclosure, one.point, one.preconditioner, one.prec)
+    assert several, "some root took more than one Krawczyk image"
+    system, _ = SYSTEMS["circle-hyperbola"]
+    hints = [[1.9, 0.5], [0.5, 1.9], [-1.9, -0.5]]
+    monkeypatch.setattr(K, "_MARGIN_OF_RADIUS", 1e300)   # every margin thin: Arb confirms each
+    batch = K.certify_roots(system, hints)
+    assert all(r.certified for r in batch)
+    assert [(r.box, r.enclosure) for r in batch] == [(o.box, o.enclosure) for o in map(
+        lambda h: K.certify_root(system, h), hints)]
+
+
+def test_a_float_path_result_builds_its_rationals_on_first_access_and_behaves_as_a_root_result():
+    import dataclasses
+    import pickle
+
+    system, hint = SYSTEMS["3-rpr"]
+    r = K.certify_root(system, hint)
+    assert isinstance(r, K.RootResult) and r.certified
+    y, lo, hi, elo, ehi, inv = r.__dict__["_floats"]
+    assert "_box" not in r.__dict__                       # nothing built yet
+    assert r.box == Box(tuple(fmpq(*float(v).as_integer_ratio()) for v in lo),
+                        tuple(fmpq(*float(v).as_integer_ratio()) for v in hi))
+    assert r.enclosure.lo == tuple(fmpq(*float(v).as_integer_ratio()) for v in elo)
+    assert r.point == tuple(fmpq(*float(v).as_integer_ratio()) for v in y)
+    assert r.preconditioner == tuple(map(tuple, inv.tolist()))
+    again = K.certify_root(system, hint)
+    assert again == r and hash(again) == hash(r)
+    assert pickle.loads(pickle.dumps(again)) == r and copy.deepcopy(again) == r
+    changed = dataclasses.replace(r, reason="note")
+    assert changed.reason == "note" and changed.box == r.box and changed.enclosure == r.enclosure
+    eager = K.RootResult(r.status, r.box, r.enclosure, r.point, r.preconditioner, r.prec, r.parameters)
+    doc = proofs.krawczyk_certificate(system, eager, None, "PROVED", proofs.provenance())
+    lazy = proofs.krawczyk_certificate(system, again, None, "PROVED", proofs.provenance())
+    assert canonical_bytes(seal(doc)) == canonical_bytes(seal(lazy))
