@@ -164,6 +164,21 @@ def test_the_predicted_step_rarely_fails():
         assert len(branch.pieces) <= branch.tries <= 1.25 * len(branch.pieces) + 2
 
 
+def test_the_step_follows_a_shrinking_limit_towards_a_fold():
+    """Towards a fold (a dead centre at t = 1) the passable step shrinks: after two failures at shrinking
+    steps the ceiling follows the rate they show (module docstring), so fewer tries fail than with a ceiling
+    that only grows after a failure (1.96 and 1.57 tries per piece on these two folds without it)."""
+    from kinecert.verify.solve.parametric import _per_piece_rate
+
+    for eqs, start, most in ((["x^2 + t - 1", "y - x*t"], [1.0, 0.0], 1.6), (["x^2 + y^2 - 1", "y - t"], [1.0, 0.0], 1.4)):
+        branch = follow_branch(PolySystem.from_strings(eqs, ["x", "y"], ["t"]), "t", [fmpq(0), fmpq(1)], start)
+        assert not branch.complete and branch.singularity is not None and branch.reached > fmpq(999, 1000)
+        assert branch.tries <= most * len(branch.pieces)
+    assert _per_piece_rate(fmpq(1, 2), 1) == fmpq(1, 2) and _per_piece_rate(fmpq(9, 10), 1) == fmpq(57, 64)
+    r = _per_piece_rate(fmpq(3, 4), 4)
+    assert r ** 4 <= fmpq(3, 4) < (r + fmpq(1, 64)) ** 4
+
+
 def test_the_step_factor_is_an_exact_multiple_of_a_32nd():
     from kinecert.verify.solve.parametric import THETA_TARGET, _step_factor
 

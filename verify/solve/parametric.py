@@ -19,10 +19,17 @@ pin, the last piece's image at ta, nor the image shape), is ≈ θ0 + c·h, and 
 θ < 1. The next step aims at θ = THETA_TARGET (θ0 from the secant through the last two pieces, else
 THETA_FLOOR), within [h/4, 2h], an exact multiple of h/32; after a failed try the steps stay below
 CEILING of it, raised by k·CEILING_GROWTH at the k-th passed piece since (the limit that θ does not see:
-coordinates steered by the pin or the shape). Every factor is an exact rational computed from floats in a
-fixed order, so that the steps, hence the certificate's bytes, are reproducible. The float roots start
-from the last piece's secant. Measured on the linkage catalog: 1.15–1.21 tries per piece, and fewer
-pieces (a fixed ×3/2 on success, ÷2 on failure settles at 37% failed tries: 1.6 tries per piece).
+coordinates steered by the pin or the shape). When a failure follows another within SHRINK_WITHIN pieces at
+a smaller step, the passable step is shrinking (towards a harder stretch or a dead centre): the ceiling is
+then at most SHRINK_MARGIN times that ratio of the failed step, and from the second such failure in a row
+it also shrinks per piece at the rate the two failures show (_per_piece_rate), for as many pieces as that
+rate was measured over; a piece without θ grows the step by 5/4 after a failure (3/2 before any). Every
+factor is an exact rational computed from floats in a fixed order, so that the steps, hence the
+certificate's bytes, are reproducible. The float roots start from the last piece's secant. Measured on the
+linkage catalog: 1213 pieces for 1437 tries (1.18; per file 1.0–1.21, 1.25 for the 12 pieces of
+Scott-Russell and 1.24 approaching Peaucellier's dead centre), against 1241 for 1523 (1.23; 1.32 at the
+dead centre) without the shrink rules; a fixed ×3/2 on success, ÷2 on failure settles at 37% failed tries
+(1.6 tries per piece).
 """
 
 from __future__ import annotations
@@ -228,8 +235,11 @@ def follow_branch(system: PolySystem, parameter: str, t_range: Sequence, start: 
     slope = None   # the last piece's secant dx/dt of the float roots (a hint for the next Newton starts)
     shape = None   # the last piece's Krawczyk image widths per unit of t (a hint for the next box)
     last = None    # (h, θ) of the last passed piece (the secant of θ(h); _step_factor)
-    ceiling = None  # 3/4 of the last failed step, raised by k/32 at the k-th passed piece since
+    ceiling = None  # CEILING of the last failed step, raised by k·CEILING_GROWTH at the k-th passed piece since
     since = 0
+    last_failed = None  # the last failed step
+    shrinks = 0         # consecutive failures each at a smaller step than the last, soon after it
+    rate, span_of_rate = fmpq(1), 0   # the ceiling's factor per passed piece while the passable step shrinks
     pin = first.enclosure  # encloses the branch's root at ta: the next piece's box must contain it
     while ta < t1:
         tick("branch", ta - t0, span)
@@ -242,7 +252,18 @@ def follow_branch(system: PolySystem, parameter: str, t_range: Sequence, start: 
         result.tries += 1
         piece, xb, theta, image = _try_piece(system, fs, ta, tb, xa, pin, prec, slope, shape)
         if piece is None:
-            ceiling, since = (tb - ta) * CEILING, 0
+            failed = tb - ta
+            # a failure soon after one at a larger step: the passable step is shrinking (towards a harder
+            # stretch, a dead centre): the ceiling then shrinks at the rate per piece seen between the two
+            rate, span_of_rate, factor = fmpq(1), 0, CEILING
+            if last_failed is not None and since <= SHRINK_WITHIN and failed < last_failed:
+                shrinks += 1
+                factor = min(CEILING, failed / last_failed * SHRINK_MARGIN)
+                if shrinks >= 2:   # a steady shrink: the ceiling follows it per piece
+                    rate, span_of_rate = _per_piece_rate(failed / last_failed, since + 1), since + 1
+            else:
+                shrinks = 0
+            ceiling, since, last_failed = failed * factor, 0, failed
             # halving near the minimum, so that the chain stops close to a singular configuration
             near = step <= 64 * min_step
             step = step / 2 if near else step * min(_step_factor(theta, float(tb - ta), last), fmpq(1, 2))
@@ -269,12 +290,14 @@ def follow_branch(system: PolySystem, parameter: str, t_range: Sequence, start: 
         if not (np.all(np.isfinite(slope)) and np.all(np.isfinite(shape))):
             slope, shape = None, None
         xa = x_end
-        factor = fmpq(3, 2) if theta is None else _step_factor(theta, float(tb - ta), last)
+        factor = (fmpq(3, 2) if ceiling is None else fmpq(5, 4)) if theta is None else \
+            _step_factor(theta, float(tb - ta), last)
         last = None if theta is None else (float(tb - ta), theta)
         step = (tb - ta) * factor
         if ceiling is not None:
             since += 1
-            ceiling = ceiling * (1 + since * CEILING_GROWTH)
+            # (the shrink rate holds for as many pieces as it was measured over, then the ceiling grows)
+            ceiling = ceiling * (rate if since <= span_of_rate else 1) * (1 + since * CEILING_GROWTH)
             step = min(step, max(ceiling, tb - ta))
         step = max(step, min_step)
         ta = tb
@@ -286,6 +309,18 @@ THETA_FLOOR = 0.25   # width(K)/width(X) of the first candidate as h -> 0 (modul
 THETA_TARGET = 0.85  # the ratio the predicted step aims at (a piece passes at once below 1)
 CEILING, CEILING_GROWTH = fmpq(2, 3), fmpq(1, 40)   # after a failed try: the step stays below CEILING of it,
 #                                                      raised by k * CEILING_GROWTH at the k-th passed piece since
+SHRINK_MARGIN = fmpq(9, 10)   # after a shrinking failure the ceiling is at most this times the shrink ratio
+SHRINK_WITHIN = 4   # a failure at most this many passed pieces after the last one, at a smaller step: the
+#                     passable step is taken to shrink geometrically (_per_piece_rate)
+
+
+def _per_piece_rate(shrink: fmpq, pieces: int) -> fmpq:
+    """The largest multiple r of 1/64 in [1/2, 1] with r**pieces <= shrink (1/2 if none): the per-piece factor
+    of a step limit that fell by ``shrink`` over ``pieces`` pieces (exact rationals: reproducible steps)."""
+    k = 64
+    while k > 32 and fmpq(k, 64) ** pieces > shrink:
+        k -= 1
+    return fmpq(k, 64)
 
 
 def _step_factor(theta: float | None, h: float, last=None) -> fmpq:
