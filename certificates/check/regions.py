@@ -13,6 +13,7 @@ claim {kind: "clearance-merge", clearance, poses}: merge PROVED, separation REFU
 
 from __future__ import annotations
 
+import math
 from fractions import Fraction
 
 from . import trig
@@ -114,16 +115,38 @@ def _touch_periodic(p, q) -> bool:
     return any(a <= d + 2 * k and c + 2 * k <= b for k in (-1, 0, 1))
 
 
+def _down(q: Fraction) -> float:
+    """A double <= q (q rounded to nearest, stepped down when above)."""
+    f = float(q)
+    return math.nextafter(f, -math.inf) if Fraction(f) > q else f
+
+
+def _up(q: Fraction) -> float:
+    f = float(q)
+    return math.nextafter(f, math.inf) if Fraction(f) < q else f
+
+
 def _periodic_pairs(boxes: list) -> list:
-    """Pairs (j, k) of (box, j) entries whose closed boxes touch (u modulo 2); sort-and-sweep on x."""
+    """Pairs (j, k) of (box, j) entries whose closed boxes touch (u modulo 2); sort-and-sweep on x. A pair
+    is first screened with doubles bounding the exact ends outward (a gap between them is a gap between the
+    exact ends: the pair does not touch); what the doubles cannot exclude is decided exactly."""
     import heapq
     order = sorted(boxes, key=lambda item: item[0][0][0])
+    outer = [[(_down(a), _up(b)) for a, b in box] for box, _ in order]
     active: list = []
     pairs = []
     for pos, (box, k) in enumerate(order):
         while active and active[0][0] < box[0][0]:
             heapq.heappop(active)
+        mine = outer[pos]
         for _, other in active:
+            theirs = outer[other]
+            if any(a[1] < b[0] or b[1] < a[0] for a, b in zip(mine[1:-1], theirs[1:-1])):
+                continue
+            (a, b), (c, d) = mine[-1], theirs[-1]
+            if not any(a <= math.nextafter(d + 2 * j, math.inf) and math.nextafter(c + 2 * j, -math.inf) <= b
+                       for j in (-1, 0, 1)):
+                continue      # each shifted end stepped outward past the rounding of the sum
             other_box, j = order[other]
             if _touch_periodic(box, other_box):
                 pairs.append((min(j, k), max(j, k)))
@@ -251,8 +274,9 @@ class RegionKinds:
         return None
 
     def _kind_separation(self, data) -> None:
-        data = _object(data, "data", ("prec", "domain", "parameters", "tree", "seeds"), ("angle",))
+        data = _object(data, "data", ("prec", "domain", "parameters", "tree", "seeds"), ("angle", "multipliers"))
         arith, domain, params, seeds = self._region(data)
+        multipliers = self._multipliers(data) if "multipliers" in data else []
         for i, seed in enumerate(seeds):
             bad = None if _point_in(seed, domain) is None else (-1, None)
             bad = bad or self._not_in_set(None, params, [(v, v) for v in seed])
@@ -271,8 +295,17 @@ class RegionKinds:
                 if a is None or a <= 0:
                     self.fail(path, f"interval enclosure of inequality {j} over the box is not certainly > 0: "
                                     f"{arith.fmt(value)}")
+            elif tag == "combined" and len(node) == 2:
+                k = _int(node[1], f"{path}[1]", 0, len(multipliers) - 1) if multipliers else None
+                if k is None:
+                    raise _Invalid(f"{path}[1]", "a combined leaf needs data.multipliers")
+                value = self._combined(box, multipliers[k])
+                a = _lower(value)
+                if a is None or a <= 0:
+                    self.fail(path, f"the centred form of the sum of data.multipliers[{k}] times the inequalities "
+                                    f"over the box is not certainly > 0: {arith.fmt(value)}")
             else:
-                raise _Invalid(path, "expected ['split', dim, at], ['out', j] or ['maybe']")
+                raise _Invalid(path, "expected ['split', dim, at], ['out', j], ['combined', k] or ['maybe']")
         parent = list(range(len(maybe)))   # union-find over touching maybe leaves
 
         def root(k: int) -> int:
@@ -297,8 +330,12 @@ class RegionKinds:
                       "problem.equations[j] <= 0} and in different connected components of S" + self._for_params())
 
     def _kind_merge(self, data) -> None:
-        data = _object(data, "data", ("prec", "domain", "parameters", "chain", "seeds"), ("angle",))
+        data = _object(data, "data", ("prec", "domain", "parameters", "seeds"), ("angle", "chain", "path", "pieces"))
         arith, domain, params, seeds = self._region(data)
+        if ("chain" in data) == ("path" in data) or ("path" in data) != ("pieces" in data):
+            raise _Invalid("data", "a merge has either data.chain or data.path with data.pieces")
+        if "path" in data:
+            return self._merge_path(data, domain, seeds)
         chain = [self.read.box(b, f"data.chain[{k}]", len(domain))
                  for k, b in enumerate(self.read.count(data["chain"], "data.chain", "boxes"))]
         if not chain:
@@ -322,6 +359,131 @@ class RegionKinds:
                       f"data.seeds lie in one connected component of S = {{x in data.domain "
                       f"({_box_text(domain, self.variables)}) : every problem.equations[j] <= 0}}: the chain of "
                       "boxes joins them inside S" + self._for_params())
+
+    # the multiplier exclusion and the path merge of a clearance space ---------------------------------
+    def _multipliers(self, data) -> list:
+        """data.multipliers: vectors of rationals >= 0, one per inequality, not all zero (clearance designs)."""
+        if self.legform is None:
+            raise _Invalid("data.multipliers", "multipliers are read for a clearance design only")
+        out = []
+        for k, vector in enumerate(_list(data["multipliers"], "data.multipliers")):
+            path = f"data.multipliers[{k}]"
+            values = [self.read.rational(v, f"{path}[{j}]")
+                      for j, v in enumerate(_list(vector, path, len(self.equations)))]
+            for j, v in enumerate(values):
+                if v < 0:
+                    self.fail(f"{path}[{j}]", "a multiplier must be >= 0")
+            if not any(values):
+                self.fail(path, "the multipliers are all zero")
+            out.append(values)
+        return out
+
+    def _legs_over(self, X, Y, C, S) -> list:
+        """Per leg (e_x, e_y, ∂e_x/∂θ, ∂e_y/∂θ) over the given enclosures (leg form)."""
+        out = []
+        for px, py, bx, by, _, _ in self.legform:
+            rx = C * px - S * py
+            ry = S * px + C * py
+            out.append((X + rx - bx, Y + ry - by, -ry, rx))
+        return out
+
+    def _trig(self, a: Fraction, b: Fraction) -> tuple:
+        arith = self.arith
+        (c_lo, c_hi), (s_lo, s_hi) = cos_sin_pi_point(a) if a == b else cos_sin_pi_bounds(a, b)
+        return arith.span(c_lo, c_hi), arith.span(s_lo, s_hi)
+
+    def _combined(self, box: list, mu: list):
+        """An enclosure of Φ = Σ_j μ_j g_j over a paved box by the centred form about the box centre m:
+        Φ(m) + Σ_k G_k (B_k - m_k), G the natural enclosure of ∇Φ over the box (x, y, u = θ/π: the
+        u-derivative is π times the θ-derivative), Φ = Σ_i a_i d_i² + K in the leg form."""
+        arith = self.arith
+        self.read.charge_work(60 * len(self.legform))
+        mid = [(lo + hi) / 2 for lo, hi in box]
+        Cm, Sm = self._trig(mid[2], mid[2])
+        centre = self._legs_over(arith.num(mid[0]), arith.num(mid[1]), Cm, Sm)
+        C, S = self._trig(box[2][0], box[2][1])
+        X, Y = arith.span(*box[0]), arith.span(*box[1])
+        over = self._legs_over(X, Y, C, S)
+        a = [Fraction(0)] * len(self.legform)
+        value = arith.zero
+        for (i, side), m in zip(self.model.sides, mu):
+            if m:
+                a[i] += m if side == "upper" else -m
+                bound = self.legform[i][4] if side == "upper" else self.legform[i][5]
+                value = value - arith.num(m) * bound if side == "upper" else value + arith.num(m) * bound
+        gx = gy = gu = arith.zero
+        for ai, (ex, ey, _, _), (Ex, Ey, Tx, Ty) in zip(a, centre, over):
+            if ai == 0:
+                continue
+            q = arith.num(ai)
+            value = value + q * (self._sq(ex) + self._sq(ey))
+            gx = gx + q * Ex
+            gy = gy + q * Ey
+            gu = gu + q * (Ex * Tx + Ey * Ty)
+        p_lo, p_hi = trig.pi_bounds()
+        two_pi = arith.span(2 * p_lo, 2 * p_hi)
+        two = arith.num(Fraction(2))
+        steps = [arith.span(lo - m, hi - m) for (lo, hi), m in zip(box, mid)]
+        return value + two * gx * steps[0] + two * gy * steps[1] + two_pi * gu * steps[2]
+
+    def _segment_inside(self, a: list, b: list, n: int):
+        """None if the segment a -> b lies in S (n equal pieces, each by the centred form in t, leg form), else
+        (piece, inequality, enclosure) of the first that fails."""
+        arith = self.arith
+        d = [q - p for p, q in zip(a, b)]
+        p_lo, p_hi = trig.pi_bounds()
+        two_pi = arith.span(2 * p_lo, 2 * p_hi)
+        two = arith.num(Fraction(2))
+        dx, dy, du = (arith.num(v) for v in d)
+        for i in range(n):
+            self.read.charge_work(60 * len(self.legform))
+            t0, t1 = Fraction(i, n), Fraction(i + 1, n)
+            p0 = [p + t0 * v for p, v in zip(a, d)]
+            p1 = [p + t1 * v for p, v in zip(a, d)]
+            pm = [(u + v) / 2 for u, v in zip(p0, p1)]
+            values = self._values([(v, v) for v in pm], None)
+            hull = [(min(u, v), max(u, v)) for u, v in zip(p0, p1)]
+            C, S = self._trig(*hull[2])
+            over = self._legs_over(arith.span(*hull[0]), arith.span(*hull[1]), C, S)
+            slopes = [two * Ex * dx + two * Ey * dy + two_pi * (Ex * Tx + Ey * Ty) * du for Ex, Ey, Tx, Ty in over]
+            half = arith.span(-(t1 - t0) / 2, (t1 - t0) / 2)
+            for j, ((leg, side), value) in enumerate(zip(self.model.sides, values)):
+                slope = slopes[leg] if side == "upper" else -slopes[leg]
+                total = value + slope * half
+                b_ = _upper(total)
+                if b_ is None or b_ > 0:
+                    return i, j, total
+        return None
+
+    def _merge_path(self, data, domain, seeds) -> None:
+        """data.path: points p_0 ... p_n (paved; the angle coordinate unreduced, |u| <= 8: a path on the circle),
+        data.pieces: n_k >= 1 per segment; every segment p_k -> p_(k+1) lies in S (its n_k pieces by the
+        centred form in t), x and y of every point in the domain; p_0 = seed 0 and p_n = seed 1 (u modulo 2).
+        The polyline is a connected subset of S holding both seeds."""
+        if self.legform is None:
+            raise _Invalid("data.path", "a path merge is read for a clearance design only")
+        arith = self.arith
+        n = len(domain)
+        points = [self.read.point(v, f"data.path[{k}]", n)
+                  for k, v in enumerate(self.read.count(data["path"], "data.path", "points"))]
+        pieces = [_int(v, f"data.pieces[{k}]", 1, 4096)
+                  for k, v in enumerate(self.read.count(data["pieces"], "data.pieces", "pieces"))]
+        if len(points) < 2 or len(pieces) != len(points) - 1:
+            raise _Invalid("data.pieces", "one count per segment of data.path (at least one segment)")
+        for k, p in enumerate(points):
+            if _point_in(p[:-1], domain[:-1]) is not None or abs(p[-1]) > 8:
+                self.fail(f"data.path[{k}]", "point outside the domain (x, y) or |u| > 8")
+        for i, k in ((0, 0), (1, len(points) - 1)):
+            p, s = points[k], seeds[i]
+            if list(p[:-1]) != list(s[:-1]) or (p[-1] - s[-1]) % 2 != 0:
+                self.fail(f"data.seeds[{i}]", f"seed is not data.path[{k}] (u modulo 2)")
+        for k in range(len(pieces)):
+            bad = self._segment_inside(points[k], points[k + 1], pieces[k])
+            if bad is not None:
+                self.fail(f"data.path[{k}]", f"piece {bad[0]} of the segment to data.path[{k + 1}]: the centred "
+                                             f"enclosure of inequality {bad[1]} is not certainly <= 0: "
+                                             f"{arith.fmt(bad[2])}")
+        return self._clearance_claim(domain, seeds, merged=True)
 
     def _clearance_claim(self, domain, seeds, merged: bool) -> None:
         """The design claim of a clearance space: the domain is the workspace (x, y exactly, divided by the

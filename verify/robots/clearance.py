@@ -226,3 +226,147 @@ def leg_evaluator(model: ClearanceModel, prec: int):
 def arb_interval(lo, hi):
     from ..arith.box import Box as _B
     return _B((lo,), (hi,)).to_arbs()[0]
+
+
+# the multiplier (Lagrangian) exclusion: Σ μ_j g_j > 0 on a box by the centred form -----------------------
+def inequality_multipliers(model: ClearanceModel, active, signs, nus, bits: int = 30) -> tuple | None:
+    """Non-negative multipliers μ_j, one per inequality of ``model``, from a saddle's ν_i (active legs
+    ``active`` with signs σ_i, verify/robots/saddle.py): g_j of leg i's circle σ_i (upper when σ_i = +1,
+    lower when σ_i = -1) gets λ_i = σ_i ν_i >= 0 (∇g_j = σ_i ∇d_i², so Σ λ_i ∇g_j = Σ ν_i ∇d_i² = 0 at the
+    saddle), rounded to a short rational and normalised to max 1; the other inequalities get 0. None if a
+    needed inequality is not in the model (a lower bound dropped because l_i - k_i Δ <= 0). Any μ >= 0 is
+    sound (where Σ μ_j g_j > 0 some g_j > 0); these make the sum stationary at the saddle."""
+    where = {side: j for j, side in enumerate(model.constraints)}
+    lam = {}
+    for i, sigma, (lo, hi) in zip(active, signs, nus):
+        value = sigma * (Fraction(lo) + Fraction(hi)) / 2
+        key = (i, "upper" if sigma > 0 else "lower")
+        if key not in where or not value > 0:
+            return None
+        lam[where[key]] = value
+    top = max(lam.values())
+    mu = [Fraction(0)] * len(model.constraints)
+    for j, value in lam.items():
+        mu[j] = (value / top).limit_denominator(1 << bits)
+        if not mu[j] > 0:
+            return None
+    return tuple(mu)
+
+
+def combined_evaluator(model: ClearanceModel, prec: int, vectors):
+    """excluded(box) -> k or None: the first multiplier vector μ = vectors[k] (μ_j >= 0) with
+    Φ = Σ_j μ_j g_j certainly > 0 on the paved box (so some g_j > 0 at every point: no pose of S_Δ in it).
+    Φ = Σ_i a_i d_i² + K (a_i, K exact from μ and the bounds) is enclosed by the centred (mean-value) form
+    about the box centre m: Φ(m) + Σ_k G_k (B_k - m_k), G the natural enclosure over the box of
+    ∂Φ/∂x = Σ 2 a_i e_x,i, ∂Φ/∂y = Σ 2 a_i e_y,i, ∂Φ/∂u = Σ 2π a_i (e_x,i ∂e_x,i/∂θ + e_y,i ∂e_y,i/∂θ)
+    (c' = -π s, s' = π c). Its overestimation is second order where ∇Φ vanishes (the saddle's
+    multipliers), so boxes of size ~ sqrt(relative distance to Δ*) are excluded at the pinch; the checker
+    evaluates the same form (certificates/check/regions.py)."""
+    from flint import arb
+
+    from ..arith.precision import workprec
+    from ..solve.connectivity import cos_sin_pi
+
+    inv = Fraction(1) / model.scale
+    d = Surd.rational(model.delta)
+    sides = model.constraints
+    with workprec(prec):
+        legs = []
+        for (px, py), leg in zip(model.robot.platform, model.robot.legs):
+            num = lambda v: (v * Surd.rational(inv)).to_arb(prec)  # noqa: E731
+            outer = (leg.length + leg.clearance_factor * d) * Surd.rational(inv)
+            inner = (leg.length - leg.clearance_factor * d) * Surd.rational(inv)
+            legs.append((num(px), num(py), num(leg.base[0]), num(leg.base[1]),
+                         (outer * outer).to_arb(prec), (inner * inner).to_arb(prec)))
+        forms = []
+        for mu in vectors:
+            a = [Fraction(0)] * len(legs)
+            K = arb(0)
+            for (i, side), m in zip(sides, mu):
+                if m:
+                    a[i] += m if side == "upper" else -m
+                    K += arb(fmpq(m.numerator, m.denominator)) * (-legs[i][4] if side == "upper" else legs[i][5])
+            forms.append(([arb(fmpq(q.numerator, q.denominator)) for q in a], K))
+        two_pi = 2 * arb.pi()
+
+    def d2_parts(X, Y, c, s):
+        out = []
+        for px, py, bx, by, _, _ in legs:
+            rx, ry = c * px - s * py, s * px + c * py
+            out.append((X + rx - bx, Y + ry - by, -ry, rx))   # e_x, e_y, ∂e_x/∂θ, ∂e_y/∂θ
+        return out
+
+    def excluded(box: Box):
+        with workprec(prec):
+            mid = [(box.lo[k] + box.hi[k]) / 2 for k in range(3)]
+            cm, sm = cos_sin_pi(mid[2], mid[2], prec)
+            centre = d2_parts(arb(mid[0]), arb(mid[1]), cm, sm)
+            X, Y = arb_interval(box.lo[0], box.hi[0]), arb_interval(box.lo[1], box.hi[1])
+            c, s = cos_sin_pi(box.lo[2], box.hi[2], prec)
+            over = d2_parts(X, Y, c, s)
+            steps = [arb_interval(box.lo[k] - mid[k], box.hi[k] - mid[k]) for k in range(3)]
+            for k, (a, K) in enumerate(forms):
+                value = K
+                gx = gy = gu = arb(0)
+                for ai, (ex, ey, _, _), (Ex, Ey, Tx, Ty) in zip(a, centre, over):
+                    if ai == 0:
+                        continue
+                    value += ai * (ex * ex + ey * ey)
+                    gx += ai * Ex
+                    gy += ai * Ey
+                    gu += ai * (Ex * Tx + Ey * Ty)
+                value += 2 * gx * steps[0] + 2 * gy * steps[1] + two_pi * gu * steps[2]
+                if value > 0:
+                    return k
+        return None
+
+    return excluded
+
+
+def segment_prover(model: ClearanceModel, prec: int):
+    """inside(a, b, n) -> bool: the segment from a to b (exact paved points, u unreduced: a path on the circle)
+    lies in S_Δ, shown on n equal pieces [t0, t1] of t in P(t) = a + t(b - a) by the centred form in t:
+    g_j(P(t)) in g_j(P(t_m)) + [D g_j over the piece's hull box · (b - a)]·[-(t1 - t0)/2, (t1 - t0)/2]
+    (D d_i² = (2 e_x, 2 e_y, 2π(e_x ∂e_x/∂θ + e_y ∂e_y/∂θ)), leg form), every enclosure <= 0. Along the
+    valley of the neck the directional derivative is small, so long segments pass where boxes must be tiny;
+    the checker evaluates the same form (certificates/check/regions.py)."""
+    from flint import arb
+
+    from ..arith.precision import workprec
+    from ..solve.connectivity import cos_sin_pi
+
+    point_values = leg_evaluator(model, prec)
+    inv = Fraction(1) / model.scale
+    with workprec(prec):
+        legs = [((px * Surd.rational(inv)).to_arb(prec), (py * Surd.rational(inv)).to_arb(prec),
+                 (leg.base[0] * Surd.rational(inv)).to_arb(prec), (leg.base[1] * Surd.rational(inv)).to_arb(prec))
+                for (px, py), leg in zip(model.robot.platform, model.robot.legs)]
+        two_pi = 2 * arb.pi()
+    sides = model.constraints
+
+    def inside(a, b, n: int) -> bool:
+        d = [b[k] - a[k] for k in range(3)]
+        with workprec(prec):
+            for i in range(n):
+                t0, t1 = fmpq(i, n), fmpq(i + 1, n)
+                p0 = [a[k] + t0 * d[k] for k in range(3)]
+                p1 = [a[k] + t1 * d[k] for k in range(3)]
+                pm = [(p0[k] + p1[k]) / 2 for k in range(3)]
+                centre = point_values(Box.from_intervals([(v, v) for v in pm]))
+                hull = [(min(p0[k], p1[k]), max(p0[k], p1[k])) for k in range(3)]
+                X, Y = arb_interval(*hull[0]), arb_interval(*hull[1])
+                c, s = cos_sin_pi(hull[2][0], hull[2][1], prec)
+                half = arb_interval(-(t1 - t0) / 2, (t1 - t0) / 2)
+                dx, dy, du = (arb(v) for v in d)
+                slopes = []
+                for px, py, bx, by in legs:
+                    rx, ry = c * px - s * py, s * px + c * py
+                    ex, ey = X + rx - bx, Y + ry - by
+                    slopes.append(2 * ex * dx + 2 * ey * dy + two_pi * (ey * rx - ex * ry) * du)
+                for (leg, side), value in zip(sides, centre):
+                    slope = slopes[leg] if side == "upper" else -slopes[leg]
+                    if not (value + slope * half <= 0):
+                        return False
+        return True
+
+    return inside

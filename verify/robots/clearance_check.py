@@ -39,8 +39,10 @@ from ..solve.progress import tick
 from ..solve.proofs import connectivity_certificate, provenance
 from ..verdicts import ClaimResult, Options, Verdict
 from .check import _poses
-from .clearance import clearance_design, clearance_model, leg_evaluator, pose_text
+from .clearance import clearance_design, clearance_model, combined_evaluator, inequality_multipliers, leg_evaluator, \
+    pose_text
 from .model import Robot, forward_kinematics, normalising_scale
+from .neck import neck_path
 from .saddle import find_saddle, grid_minimax
 
 ANGLE = AngleChart(cos=2, sin=3)
@@ -106,14 +108,73 @@ def _named(claim: Claim, robot: Robot, solutions: list) -> tuple:
 
 
 def decide_merge(robot: Robot, scale: Fraction, delta: Fraction, seeds, *, seconds: float, max_leaves: int,
-                 prec: int = 53):
-    """One decision at Δ: (model, ConnectivityResult)."""
+                 prec: int = 53, saddle=None):
+    """One decision at Δ: (model, ConnectivityResult). With a certified ``saddle`` below Δ: first the polyline
+    through its neck (verify/robots/neck.py; a MERGED with ``result.path``); above Δ (or when the walk
+    fails): the path-refined paving aimed at the saddle (graded toward it) with the multiplier exclusion
+    of the saddle's KKT multipliers (``result.multipliers``)."""
     model = clearance_model(robot, delta, scale)
-    budget = ConnectivityBudget(max_leaves=max_leaves, seconds=max(seconds, 1e-3), min_width=MIN_WIDTH)
+    began = time.monotonic()
+    multipliers, focus = None, None
+    if saddle is not None and saddle.value[1] < model.delta:
+        points, pieces, proofs = neck_path(model, saddle, seeds, prec=prec, seconds=max(seconds, 1e-3) / 2)
+        if points is not None:
+            return model, _PathResult(model, seeds, prec, tuple(points), tuple(pieces), proofs,
+                                      time.monotonic() - began)
+    if saddle is not None:
+        mu = inequality_multipliers(model, saddle.active, saddle.signs, saddle.multipliers)
+        multipliers = (mu,) if mu is not None else None
+        x, y, u = _saddle_paved(saddle)
+        focus = ((_f(x), _f(y), _f(u)), fmpq(1, 2 ** 20), fmpq(1, 8))
+    budget = ConnectivityBudget(max_leaves=max_leaves, seconds=max(seconds - (time.monotonic() - began), 1e-3),
+                                min_width=MIN_WIDTH)
     result = decide_along_paths(model.system, model.domain, seeds, model.parameters, angle=ANGLE, prec=prec,
                                 budget=budget, evaluate=leg_evaluator(model, prec),
-                                progress=lambda leaves, rounds: tick("clearance paving", leaves))
+                                progress=lambda leaves, rounds: tick("clearance paving", leaves),
+                                exclude=combined_evaluator(model, prec, multipliers) if multipliers else None,
+                                focus=focus)
+    if multipliers and result.outcome == SEPARATED and any(node[0] == "combined" for node in result.tree):
+        result = _WithMultipliers(result, multipliers)
     return model, result
+
+
+class _WithMultipliers:
+    """A SEPARATED result whose tree has ("combined", k) leaves, with the multiplier vectors they use."""
+
+    def __init__(self, result, multipliers):
+        self.__dict__.update(result.__dict__)
+        self.result, self.multipliers = result, multipliers
+
+
+class _PathResult:
+    """A MERGED decision by a polyline (``path``: exact paved points, ``pieces`` per segment)."""
+
+    outcome = CONNECTED
+
+    def __init__(self, model, seeds, prec, path, pieces, proofs, seconds):
+        self.model, self.seeds, self.prec, self.path, self.pieces = model, seeds, prec, path, pieces
+        self.leaves, self.seconds, self.reason = proofs, seconds, ""
+
+
+def _saddle_paved(saddle) -> tuple:
+    """The saddle's rational point as paved coordinates (x/L, y/L, u), u rounded (only aims the paving)."""
+    x, y, c, s = saddle.point
+    with workprec(64):
+        u = Fraction(float((arb.atan2(arb(_f(s)), arb(_f(c))) / arb.pi()).mid())).limit_denominator(1 << 40)
+    return x, y, u
+
+
+def _path_certificate(result, claimed, verdict, prov) -> dict:
+    """Kind merge with data.path / data.pieces (the polyline of verify/robots/neck.py)."""
+    from ..solve.proofs import _document
+    from ..solve.proofs import _box, _point
+
+    model = result.model
+    data = {"prec": result.prec, "domain": _box(model.domain), "parameters": _box(model.parameters),
+            "seeds": [_point(s) for s in result.seeds], "path": [[rational_text(v) for v in p] for p in result.path],
+            "pieces": list(result.pieces)}
+    method = {"name": "inner path", "steps": "float walk from the saddle, segments proven by the centred form"}
+    return _document("merge", claimed, verdict, model.system, method, data, prov)
 
 
 def merge_certificate(design: Design, claim: Claim, model, result, seeds) -> dict:
@@ -126,7 +187,12 @@ def merge_certificate(design: Design, claim: Claim, model, result, seeds) -> dic
         "data.seeds are points of the certified enclosures of the design's forward-kinematics solutions named "
         "by the claim (the checker verifies they lie in the clearance space, not that they are FK solutions)"])
     prov["source"] = {"file": design.path, "claim": claim.index}
-    doc = connectivity_certificate(result, claimed, verdict, prov)
+    if isinstance(result, _PathResult):
+        doc = _path_certificate(result, claimed, verdict, prov)
+    else:
+        doc = connectivity_certificate(getattr(result, "result", result), claimed, verdict, prov)
+        if getattr(result, "multipliers", None):
+            doc["data"]["multipliers"] = [[rational_text(m) for m in mu] for mu in result.multipliers]
     doc["data"]["angle"] = {"cos": "c", "sin": "s"}
     doc["design"] = clearance_design(model)
     return doc
@@ -188,23 +254,26 @@ def _critical(design, claim, robot, scale, seeds, figures, opts, began) -> Claim
         figures["saddle"] = {"value": {"lo": decimal_down(fmpq(centre.numerator, centre.denominator), 15),
                                        "hi": decimal_up(fmpq(centre_hi.numerator, centre_hi.denominator), 15)},
                              "active_legs": [i + 1 for i in saddle.active], "signs": list(saddle.signs)}
-    gap = Fraction(rel) / (2 + Fraction(rel)) * Fraction(9, 10)   # (1 + g)/(1 - g) - 1 < rel_width
+    # asymmetric: the separation (multiplier exclusion, boxes ~ sqrt(gap)) is cheap close to Δ_c, the
+    # merge (a polyline, O(log 1/gap) segments) takes most of the width; (1 + g_hi)/(1 - g_lo) - 1 < rel_width
+    gap = Fraction(rel) / (2 + Fraction(rel)) * Fraction(9, 10)
     best = None
     parts = None
     while True:
         remaining = opts.seconds - (time.monotonic() - began)
         if remaining <= 0 or gap > Fraction(1, 2):
             break
-        scale_of = gap * centre   # 2^-digits well below the gap: exact bit lengths (no libm on this path)
+        g_lo, g_hi = (gap / 8, gap * 15 / 8) if saddle is not None else (gap, gap)
+        scale_of = g_lo * centre   # 2^-digits well below the gap: exact bit lengths (no libm on this path)
         digits = max(8, scale_of.denominator.bit_length() - scale_of.numerator.bit_length() + 8)
-        lo = _round(centre * (1 - gap), False, digits)
-        hi = _round(centre_hi * (1 + gap), True, digits)
+        lo = _round(centre * (1 - g_lo), False, digits)
+        hi = _round(centre_hi * (1 + g_hi), True, digits)
         m_lo, r_lo = decide_merge(robot, scale, lo, seeds, seconds=remaining / 2, max_leaves=opts.max_boxes,
-                                  prec=opts.prec)
+                                  prec=opts.prec, saddle=saddle)
         if r_lo.outcome == SEPARATED:
             remaining = opts.seconds - (time.monotonic() - began)
             m_hi, r_hi = decide_merge(robot, scale, hi, seeds, seconds=remaining, max_leaves=opts.max_boxes,
-                                      prec=opts.prec)
+                                      prec=opts.prec, saddle=saddle)
             if r_hi.outcome == CONNECTED:
                 best = (lo, hi, r_lo.leaves + r_hi.leaves)
                 parts = ((m_lo, r_lo), (m_hi, r_hi))

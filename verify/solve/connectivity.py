@@ -183,7 +183,10 @@ def _preorder(root: _Node) -> tuple:
             out.append(("split", node.split[0], node.split[1]))
             stack.extend(reversed(node.children))
         else:
-            out.append(("out", node.j) if node.status == "out" else ("maybe",))
+            if node.status == "out":
+                out.append(node.j if isinstance(node.j, tuple) else ("out", node.j))
+            else:
+                out.append(("maybe",))
     return tuple(out)
 
 
@@ -341,10 +344,11 @@ class _AngleClassifier(_Classifier):
     """Arb classification of paved boxes (no float screening: cos(πu) enclosures come from Arb)."""
 
     def __init__(self, system: PolySystem, parameters: Box | None, prec: int, angle: AngleChart | None,
-                 evaluate=None):
+                 evaluate=None, exclude=None):
         super().__init__(system, parameters, prec)
         self.angle = angle
         self.evaluate = evaluate
+        self.exclude = exclude
 
     def values(self, box: Box) -> list:
         if self.evaluate is not None:
@@ -371,12 +375,29 @@ class _AngleClassifier(_Classifier):
                     node.status, node.j = "out", j
                 elif all(v <= 0 for v in values):
                     node.status = "in"
+                elif self.exclude is not None:
+                    k = self.exclude(node.box)
+                    if k is not None:
+                        node.status, node.j = "out", ("combined", k)
 
     def point_in_set(self, point) -> bool:
         box = Box.point(point)
         with workprec(self.prec):
             values = self.values(box)
         return all(v <= 0 for v in values)
+
+
+def _distance(box: Box, point, periodic: bool) -> fmpq:
+    """The ∞-distance from ``point`` to ``box`` (0 inside); the last coordinate modulo 2 when periodic."""
+    top = fmpq(0)
+    for k in range(box.dim):
+        lo, hi, v = box.lo[k], box.hi[k], point[k]
+        if periodic and k == box.dim - 1:
+            gap = min(max(lo - w, w - hi, fmpq(0)) for w in (v - 2, v, v + 2))
+        else:
+            gap = max(lo - v, v - hi, fmpq(0))
+        top = max(top, gap)
+    return top
 
 
 def _distances(starts: list, neighbours: dict) -> dict:
@@ -429,7 +450,8 @@ def _inner_path(starts: list, goals: list, neighbours: dict) -> list:
 def decide_along_paths(system: PolySystem, domain: Box, seeds: Sequence, parameters: Box | None = None, *,
                        angle: AngleChart | None = None, prec: int = 53,
                        budget: ConnectivityBudget = ConnectivityBudget(), first_splits: Sequence = (),
-                       progress=None, evaluate=None, slack: int = 0, max_splits: int = 256) -> ConnectivityResult:
+                       progress=None, evaluate=None, slack: int = 0, max_splits: int = 256,
+                       exclude=None, focus=None) -> ConnectivityResult:
     """SEPARATED / CONNECTED / UNDECIDED as :func:`decide_connectivity`, refining along candidate paths.
 
     Same sets, leaves and certificates; the search differs: each round takes a path of touching non-``out``
@@ -446,7 +468,12 @@ def decide_along_paths(system: PolySystem, domain: Box, seeds: Sequence, paramet
     precision) to use instead of the expanded polynomials -- a domain's tighter form of the same functions
     (its checker must evaluate the same form). Each round bisects the ``maybe`` leaves of the corridor of
     near-cheapest paths (d0 + d1 - 1 <= best + ``slack``, d0/d1 the 0-1 BFS costs from either seed), at most
-    ``max_splits`` of them (cheapest first, then widest)."""
+    ``max_splits`` of them (cheapest first, then widest). ``exclude``: a rigorous test of a leaf no single
+    g_j excludes, returning k when some combination k (the domain's, e.g. Σ μ_j g_j > 0 with μ >= 0) is
+    > 0 on the whole leaf; the leaf is then ``out`` and written ("combined", k) in the tree. ``focus``:
+    (point, w0, kappa) -- a graded refinement toward a known pinch (a saddle): of the corridor only the
+    leaves wider than kappa·(their ∞-distance to the point, u periodic) + w0 are bisected, while there are
+    any (the regions' tubes away from the pinch stay coarse); then the whole corridor as without it."""
     check_prec(prec)
     n = system.nvars - (1 if angle is not None else 0)
     if domain.dim != n:
@@ -460,7 +487,7 @@ def decide_along_paths(system: PolySystem, domain: Box, seeds: Sequence, paramet
     seeds = tuple(_exact_point(s, n, f"seeds[{i}]") for i, s in enumerate(seeds))
     periodic = angle is not None
     began = time.monotonic()
-    classifier = _AngleClassifier(system, parameters, prec, angle, evaluate)
+    classifier = _AngleClassifier(system, parameters, prec, angle, evaluate, exclude)
 
     def result(outcome, **kw):
         return ConnectivityResult(outcome, system, domain, parameters, seeds, prec,
@@ -506,6 +533,10 @@ def decide_along_paths(system: PolySystem, domain: Box, seeds: Sequence, paramet
         corridor = [node for node in alive if node.status == "maybe" and id(node) in d0 and id(node) in d1
                     and d0[id(node)] + d1[id(node)] - 1 <= best + slack]
         corridor.sort(key=lambda node: (d0[id(node)] + d1[id(node)], -node.box.width()))
+        if focus is not None:
+            aimed = [node for node in corridor if node.box.width() > focus[2] * _distance(node.box, focus[0], periodic)
+                     + focus[1]]
+            corridor = aimed or corridor
         todo = corridor[:max_splits]
         todo = [node for node in todo if node.box.width() > budget.min_width]
         if not todo:
