@@ -25,6 +25,9 @@ a contracted box once more), its levels, projection box-passes, float Krawczyk i
 Krawczyk tests; codac's contractor calls (the nodes of its paving tree: ``pave`` contracts each node
 once, with one CtcInverse call = forward-backward + centred form).
 
+Each kinecert case also records a profile: its time by phase (projection, J(B), inverses, the float
+Krawczyk screen, root certification, Arb tests, bookkeeping), from runs outside the timed ones.
+
 Consistency check: every kinecert root enclosure meets some codac box (both enclose the same
 true roots). Run ``python benchmarks/bench_fk_paving.py [--quick]``.
 """
@@ -111,6 +114,7 @@ def run(reps: int, quick: bool) -> dict:
           "max_certified_box_width": max((float(r.box.width()) for r in roots), default=None),
           "undecided_boxes": len(result.undecided),
           "proves": {"existence": True, "uniqueness": True, "no_other_roots": bool(result.complete)}}
+    kc["profile"] = profile(system, domain, budget)
     payload["cases"].append({"tool": "kinecert", "setting": "solve_all, prec 53", **kc})
     ok = result.complete and result.count == EXPECTED_COUNT
     if available:
@@ -191,6 +195,7 @@ def _example(payload: dict, path: str, expected: int, reps: int, available: bool
         "complete": result.complete, "count": result.count, "expected_count": expected, "reason": result.reason,
         "boxes_processed": result.boxes, "certified_boxes": len(roots), "stats": result.stats,
         "max_enclosure_width": kc_width, "undecided_boxes": len(result.undecided),
+        "profile": profile(system, domain, budget),
         "proves": {"existence": True, "uniqueness": True, "no_other_roots": bool(result.complete)}})
     for (form, _, eps), key in zip(settings, [k for k in tools if k != "kinecert"]):
         pr = last[key]
@@ -203,6 +208,69 @@ def _example(payload: dict, path: str, expected: int, reps: int, available: bool
             "meets_every_kinecert_enclosure": meets,
             "proves": {"existence": False, "uniqueness": False, "no_other_roots": True}})
     return ok
+
+
+PROFILE_REPS = 5
+
+
+def profile(system, domain, budget: Budget, reps: int = PROFILE_REPS) -> dict:
+    """Where one solve_all spends its time, by phase (best of ``reps`` untimed-elsewhere runs, outside
+    the interleaved timing): each phase's wall time measured by wrapping the solver's methods
+    (nested phases are counted once, in the innermost); "bookkeeping" is the rest (the per-box
+    Python of the levels: nodes, exact boxes, cuts, the queue and the certificate tree)."""
+    import kinecert.verify.solve.branch_and_prune as bp
+    import kinecert.verify.solve.projection_np as pn
+
+    phases = {}
+    stack = []
+    saved = []
+
+    def wrap(owner, attr, label):
+        original = getattr(owner, attr)
+        saved.append((owner, attr, original))
+
+        def timed(*args, **kwargs):
+            start = time.perf_counter()
+            stack.append(0.0)
+            try:
+                return original(*args, **kwargs)
+            finally:
+                inner = stack.pop()
+                spent = time.perf_counter() - start
+                phases[label] = phases.get(label, 0.0) + spent - inner
+                if stack:
+                    stack[-1] += spent
+        setattr(owner, attr, timed)
+
+    wrap(pn.ProjectionContractor, "fixpoint", "projection passes (to a fixpoint, all boxes of a level)")
+    wrap(bp, "_krawczyk_promising", "J(B) midpoint inverses and the Newton-regime estimate")
+    wrap(bp, "krawczyk_screen", "float Krawczyk screen (F at the centres, centred form, K(B))")
+    wrap(bp, "krawczyk_images", "float Krawczyk images of root-box candidates")
+    wrap(bp, "certify_root", "certify_root (float path, Arb where it cannot decide)")
+    wrap(bp._Solver, "_ktest", "Arb Krawczyk tests")
+    for name in ("_cover_near_root", "_try_krawczyk", "_register", "_inflate", "_self_certified",
+                 "_register_certified_box"):
+        wrap(bp._Solver, name, "root certification: covers, registration (Python, float hints)")
+    best = None
+    try:
+        j_eval = bp._compiled(system)[2]
+        wrap(j_eval, "evaluate", "J(B) enclosures (float engine)")
+        for _ in range(reps):
+            phases.clear()
+            start = time.perf_counter()
+            solve_all(system, domain, budget=budget)
+            total = time.perf_counter() - start
+            if best is None or total < best[0]:
+                best = (total, dict(phases))
+    finally:
+        for owner, attr, original in reversed(saved):
+            setattr(owner, attr, original)
+    total, spent = best
+    spent["bookkeeping (per-box Python of the levels, the queue, the certificate tree)"] = \
+        total - sum(spent.values())
+    return {"total_ms": total * 1e3, "reps": reps, "statistic": "the run of least total time",
+            "phases_ms": {k: v * 1e3 for k, v in sorted(spent.items(), key=lambda kv: -kv[1])},
+            "shares": {k: v / total for k, v in sorted(spent.items(), key=lambda kv: -kv[1])}}
 
 
 def table(payload: dict) -> str:
@@ -253,6 +321,11 @@ def table(payload: dict) -> str:
                 lines.append(f"  On the same expanded polynomials kinecert evaluates: codac {like['median_ms']:.4g} ms "
                              f"({like['setting']}, {like['contractor_calls']} contractor calls): ratio "
                              f"{kc['median_ms'] / like['median_ms']:.3g}.")
+    for c in payload["cases"]:
+        prof = c.get("profile")
+        if c["tool"] == "kinecert" and prof:
+            parts = ", ".join(f"{k.split(' (')[0]} {100 * v:.0f}%" for k, v in prof["shares"].items() if v >= 0.005)
+            lines.append(f"- Profile, {c['system']} ({prof['total_ms']:.3g} ms, best of {prof['reps']}): {parts}.")
     diag = payload.get("diagnostic_kinecert_under_codac_rounding")
     if diag:
         lines.append(f"- Caution: `import codac` switches the process to {diag['rounding_mode']} rounding; "
