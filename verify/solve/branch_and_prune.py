@@ -197,6 +197,7 @@ class _Solver:
         self.ktests: dict[tuple, object] = {}   # Arb Krawczyk verdicts by (box, point, preconditioner)
         self.levels = 0
         self.level_size = 1
+        self.level_cuts = self.cuts
         self.reason: str | None = None
 
     # bookkeeping ----------------------------------------------------------------------------
@@ -241,6 +242,7 @@ class _Solver:
             ids = [queue.popleft() for _ in range(min(self.batch, len(queue)))]
             self.levels += 1
             self.level_size = len(ids)
+            self.level_cuts = self._cuts()
             self.count += len(ids)
             tick("paving", self.count, self.count + len(queue))
             for ident, children in zip(ids, self._process_batch(ids)):
@@ -402,6 +404,7 @@ class _Solver:
             k_shrink = finite & ~k_empty & ~k_inside & ((k_hi - k_lo) <= 0.8 * (bhi - blo)).any(axis=1)
         nxt, nslots = [], []
         centred_any = excluded_centred.any(axis=1).tolist()
+        smear_l = smear.tolist()
         centred_first = np.argmax(excluded_centred, axis=1).tolist()
         k_empty_l, k_shrink_l, k_inside_l = k_empty.tolist(), k_shrink.tolist(), k_inside.tolist()
         promising_l = promising.tolist()
@@ -441,7 +444,7 @@ class _Solver:
                         nxt.append(child)
                         nslots.append(slot)
                     continue
-            out[slot] = self._process_box(ident, box, promising_l[k] or k_inside_l[k], smear[k])
+            out[slot] = self._process_box(ident, box, promising_l[k] or k_inside_l[k], smear_l[k])
         return nxt, nslots
 
     def _drop_floats(self, ident: int) -> None:
@@ -477,7 +480,7 @@ class _Solver:
         self._drop_floats(ident)
         return child
 
-    def _process_box(self, ident: int, box: Box, promising: bool, smear: np.ndarray):
+    def _process_box(self, ident: int, box: Box, promising: bool, smear: list[float]):
         j = self._root_containing(box)
         if j is not None:
             self.nodes[ident] = ("root", j)
@@ -486,32 +489,32 @@ class _Solver:
             decided = self._try_krawczyk(ident, box)
             if decided is not None:
                 return decided
-        if box.width() <= self.budget.min_width:
+        widths = box.widths()
+        if max(widths) <= self.budget.min_width:
             self.nodes[ident] = ("undecided",)
             self.undecided.append(ident)
             return ()
-        dims = self._split_dims(box, smear)
+        dims = self._split_dims(box, smear, widths)
         return self._multisect(ident, box, dims)
 
-    def _split_dims(self, box: Box, smear: np.ndarray) -> list[int]:
+    def _split_dims(self, box: Box, smear: list[float], widths: list[fmpq] | None = None) -> list[int]:
         """The components to cut: the best two by smear (or width), so each level quadrisects a box.
 
         Cutting twice per visit halves the depth of the search and doubles the boxes per batch, which
         is what the vectorised screens are paid per call for.
         """
-        widths = box.widths()
-        use_smear = self.bisection == "smear" and np.all(np.isfinite(smear)) and smear.max() > 0
-        if use_smear:
+        if widths is None:
+            widths = box.widths()
+        top = max(smear) if smear else 0.0
+        if self.bisection == "smear" and 0 < top < math.inf and all(map(math.isfinite, smear)):
             # beyond the first, only components whose smear is a sizeable part of the largest: a cut of
             # a component that hardly moves F (e.g. an auxiliary unknown already contracted to a sliver)
             # multiplies the boxes and decides nothing
-            values = smear.tolist()
-            top = max(values)
-            order = [d for d in sorted(range(box.dim), key=lambda i: (-values[i], i))
-                     if values[d] >= SMEAR_SHARE * top]
+            order = [d for d in sorted(range(box.dim), key=lambda i: (-smear[i], i))
+                     if smear[d] >= SMEAR_SHARE * top]
         else:
             order = sorted(range(box.dim), key=lambda i: (-widths[i], i))
-        dims = [d for d in order if widths[d] > 0][: self._cuts()]
+        dims = [d for d in order if widths[d] > 0][: self.level_cuts]
         return dims or [box.widest()]
 
     def _cuts(self) -> int:
