@@ -577,6 +577,11 @@ class CompiledSystem:
             pr = np.broadcast_to(np.asarray(prad, dtype=np.float64), (nb, npar))
         exact_point = npar == 0 or not np.any(pr)
         rows = nb if exact_point else 2 * nb
+        if npar == 0:   # the boxes are <y, rho> themselves (the same values as copied below)
+            mm, mr = self.monomials(y, rho, self._jlevels)
+            jm, jr = self.j.apply(mm, mr)
+            fm, fr = self.f.apply_exact_point(*self.monomials_exact_point(y))
+            return self._krawczyk_image(y, rho, yy, jm, jr, fm, fr)
         mid = np.empty((rows, self.nnames))
         rad = np.empty((rows, self.nnames))
         mid[:nb, :n] = y
@@ -595,6 +600,12 @@ class CompiledSystem:
             fm, fr = self.f.apply_exact_point(*self.monomials_exact_point(mid))
         else:
             fm, fr = self.f.apply(mm[nb:], mr[nb:])  # F(y): (nb, n)
+        return self._krawczyk_image(y, rho, yy, jm, jr, fm, fr)
+
+    def _krawczyk_image(self, y, rho, yy, jm, jr, fm, fr) -> "KrawczykBatch":
+        """(B4) from the enclosures J(X) = <jm, jr> and F(y) = <fm, fr>."""
+        n = self.nvars
+        nb = y.shape[0]
         g = (n + 1) * U
         absy = np.abs(yy)
         vec = _matvec_index(nb, n)

@@ -833,8 +833,9 @@ def _next_tightening(r, system, parameters) -> None:
     """Set up the next candidate box widen_within(K, X) (as _finish), or conclude."""
     near_rounding = 2.0 ** -(FLOAT_PREC - 16)
     klo, khi, _ = r.tight
-    widths = khi - klo
-    if r.tightenings >= 3 or np.all(widths <= near_rounding * (np.abs((klo + khi) / 2) + 1)):
+    # every width near the rounding level (Python floats: the same roundings as the array form)
+    if r.tightenings >= 3 or all(b - a <= near_rounding * (abs((a + b) / 2) + 1)
+                                 for a, b in zip(klo.tolist(), khi.tolist())):
         _conclude(r, system, parameters)
         return
     cand = _float_widen_within(klo, khi, r.lo, r.hi)
@@ -853,10 +854,13 @@ def _conclude(r, system, parameters) -> None:
     """Record the last box that passed (with its image), confirming a thin margin with Arb."""
     r.done = True
     klo, khi, krad = r.tight
-    margin = np.minimum(klo - r.lo, r.hi - khi)
-    need = np.maximum(_MARGIN_OF_RADIUS * krad, _MARGIN_ABS * (np.abs(r.y) + 1))
+    # margin min(klo - lo, hi - khi) >= max(c K's radius, c' (|y| + 1)) everywhere (Python floats:
+    # the same roundings as the array form of the batch)
+    thick = all(min(a - lo, hi - b) >= max(_MARGIN_OF_RADIUS * kr, _MARGIN_ABS * (abs(yy) + 1))
+                for a, b, kr, lo, hi, yy in zip(klo.tolist(), khi.tolist(), krad.tolist(), r.lo.tolist(),
+                                                 r.hi.tolist(), r.y.tolist()))
     box = point = None
-    if not (margin >= need).all():
+    if not thick:
         box, point = _exact_box(r.lo, r.hi), _exact_point(r.y)
         arb_outcome = krawczyk_test(system, box, point, r.inv, parameters, FLOAT_PREC)
         if arb_outcome.status is not Status.CERTIFIED:
@@ -913,9 +917,10 @@ def _certify_float_one(system: PolySystem, start, parameters: Box | None, inflat
         r = _Root()
         r.done, r.result = False, None
         r.y, r.inv = x, inv
-        r.floor = 2.0 ** -(FLOAT_PREC - 12) * (np.abs(x) + 1)
+        scale = np.abs(x) + 1
+        r.floor = 2.0 ** -(FLOAT_PREC - 12) * scale
         r.rad = np.maximum(4 * np.abs(step), r.floor)
-        r.cap = np.maximum(2.0 ** -10 * (np.abs(x) + 1), 2.0 ** 20 * r.rad)
+        r.cap = np.maximum(2.0 ** -10 * scale, 2.0 ** 20 * r.rad)
         r.tries, r.tightenings, r.tight = 0, 0, None
         y1, inv1 = x[None], inv[None]
         while not r.done:
