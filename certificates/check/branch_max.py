@@ -8,6 +8,7 @@ from fractions import Fraction
 from kinecert.certificates import canonical
 
 from .primitives import _System, _add, _box_inside, _derivative, _excludes_zero, _lower, _magnitude, _upper
+from .branches import Segment
 from .reading import _Invalid, _int, _list, _object, _show
 from .sentences import _approx, _bound_text, _line_text
 
@@ -32,6 +33,22 @@ def _taylor_range(qc, qpc, qpp, left, right) -> tuple:
     return -_quadratic_max(-a0, -b1, -b0, -c0 / 2, left, right), _quadratic_max(a1, b0, b1, c1 / 2, left, right)
 
 
+class _View:
+    """What kind branch-max reads differently for one chart and for a chain of chart segments: the segments
+    (one for a chart), the range's first and last positions (segment, t), ``at`` (a point's values: the
+    unknowns, then the parameters), the t name index ``ti``, the tracer, the linkage setting (None without a
+    design), ``chart(seg)`` (that segment's system, equations, tracer and compiled forms, cached), and the
+    range tests (``outside`` text, ``covered``, ``inside``)."""
+
+    def __init__(self, chained: bool, segments, first, last, ti: int, tracer):
+        self.chained, self.segments, self.first, self.last, self.ti, self.tracer = \
+            chained, segments, first, last, ti, tracer
+        self.charts: dict = {}
+        self.count = None      # "a chain of k chart segments" (chains only)
+        self.t_name = None     # the parameter (one chart only)
+        self.setting = self.at = self.chart = self.outside = self.covered = self.inside = None
+
+
 class BranchMaxKind:
     """Methods of the document checker (document._Check) for kind branch-max."""
 
@@ -48,9 +65,12 @@ class BranchMaxKind:
 
     def _kind_branch_max(self, data) -> None:
         data = _object(data, "data", ("prec", "branch", "range", "tracer", "line", "bound", "pieces", "witnesses"))
-        if isinstance(data["branch"], dict) and "segments" in data["branch"]:
-            self._kind_branch_max_chain(data)
-            return
+        chained = isinstance(data["branch"], dict) and "segments" in data["branch"]
+        self._branch_max(data, self._chain_view(data) if chained else self._chart_view(data))
+
+    def _chart_view(self, data) -> "_View":
+        """One chart (kind branch data over the parameter t_name, the others fixed): a chain of one segment,
+        positions (0, t); without a design (setting None) the bound is about the system's branch."""
         t_name, _, pieces = self._branch(data["branch"], "data.branch")
         arith = self._start(data)
         r0, r1 = self.read.point(data["range"], "data.range", 2)
@@ -59,66 +79,127 @@ class BranchMaxKind:
         values = data["branch"]["parameter_values"]
         fixed = {p: arith.num(self.read.rational(values[p], f"data.branch.parameter_values.{p}"))
                  for p in self.parameters if p != t_name}
+        view = _View(False, [Segment(0, None, t_name, self.equations, self.names, pieces, *self.branch_range)],
+                     (0, r0), (0, r1), self.n + self.parameters.index(t_name), self._tracer(data))
+        view.t_name = t_name
+        view.at = lambda xs, t: xs + [t if p == t_name else fixed[p] for p in self.parameters]
+        view.setting = setting = self._straight_line_setting(pieces, view.tracer)
+        view.chart = lambda seg: view.charts.setdefault("chart", {"system": self.system, "tracer": view.tracer,
+                                                                   "equations": self.equations})
+        view.outside = lambda s, t: f"{_show(t)} is not in data.range"
+        view.covered = lambda: r0 <= setting["tau"][0][0] and r1 >= setting["tau"][1][1]
+        view.inside = lambda positions: self._witnesses_inside(setting, [t for _, t in positions])
+        return view
 
-        def at(xs, t):
-            return xs + [t if p == t_name else fixed[p] for p in self.parameters]
+    def _chain_view(self, data) -> "_View":
+        """A chain of chart segments (check/branches.py): positions are (segment, t); leaves and witnesses name
+        their segment, and each segment's chart has its own system and tracer (the τ chart's is data.tracer,
+        checked against the design; the σ chart's is the checker's rebuild)."""
+        segments = self._chain(data["branch"], "data.branch")
+        arith = self._start(data)
+        tracer = self._tracer(data)
+        setting = self._straight_line_setting(None, tracer, segments)
+        first = self._chain_position(_list(data["range"], "data.range", 2)[0], "data.range[0]", segments)
+        last = self._chain_position(data["range"][1], "data.range[1]", segments)
+        if not first < last:
+            raise _Invalid("data.range", "expected a first position before the last one")
+        view = _View(True, segments, first, last, self.n, tracer)
+        view.setting = setting
+        view.at = lambda xs, t: xs + [t]
+        view.count = f"a chain of {len(segments)} chart segment{'s' if len(segments) != 1 else ''}"
 
-        ti = self.n + self.parameters.index(t_name)
-        X, Y, W = (self.read.polynomial(v, f"data.tracer[{i}]", self.names)
-                   for i, v in enumerate(_list(data["tracer"], "data.tracer", 3)))
-        setting = self._straight_line_setting(pieces, (X, Y, W))
-        witnesses, witness_ts = [], []
+        def chart(seg) -> dict:
+            if seg.param not in view.charts:
+                if seg.param == "tau":
+                    view.charts["tau"] = {"system": self.system, "tracer": tracer, "equations": self.equations}
+                else:
+                    sm = self.sigma_model
+                    Xs, Ys, k = sm.points[setting["tracer"]]
+                    view.charts["sigma"] = {"system": _System(seg.equations, self.n, arith, 1),
+                                            "equations": seg.equations, "tracer": (Xs, Ys, sm.polys.power(sm.w, k))}
+            return view.charts[seg.param]
+        view.chart = chart
+        view.outside = lambda s, t: f"{_show(t)} (segment {s}) is not in data.range"
+        view.covered = lambda: self._covers(segments, first, last, setting)
+        view.inside = lambda positions: self._positions_inside(segments, setting, positions)
+        return view
+
+    def _tracer(self, data) -> tuple:
+        return tuple(self.read.polynomial(v, f"data.tracer[{i}]", self.names)
+                     for i, v in enumerate(_list(data["tracer"], "data.tracer", 3)))
+
+    def _segment_of(self, view, obj, path):
+        """The segment an object (witness, leaf) names: its ``segment`` in a chain, the one chart otherwise."""
+        if not view.chained:
+            return view.segments[0]
+        return view.segments[_int(obj["segment"], f"{path}.segment", 0, len(view.segments) - 1)]
+
+    def _branch_max(self, data, view) -> None:
+        """Kind branch-max over ``view`` (_View: one chart or a chain of chart segments)."""
+        arith, n, at, setting = self.arith, self.n, view.at, view.setting
+        extra = ("segment",) if view.chained else ()
+        witnesses, positions = [], []
         for j, w in enumerate(self.read.count(data["witnesses"], "data.witnesses", "witnesses")):
             path = f"data.witnesses[{j}]"
-            w = _object(w, path, ("t", "piece", "box", "point", "preconditioner"))
-            k = _int(w["piece"], f"{path}.piece", 0, len(pieces) - 1)
+            w = _object(w, path, extra + ("t", "piece", "box", "point", "preconditioner"))
+            seg = self._segment_of(view, w, path)
+            k = _int(w["piece"], f"{path}.piece", 0, len(seg.pieces) - 1)
             t = self.read.rational(w["t"], f"{path}.t")
-            box = self.read.box(w["box"], f"{path}.box", self.n)
-            if not r0 <= t <= r1:
-                self.fail(f"{path}.t", f"{_show(t)} is not in data.range")
-            self._on_branch(path, pieces[k], (t, t), box, w["point"], w["preconditioner"], at)
-            witnesses.append((at(arith.intervals(box), arith.num(t)), path))
-            witness_ts.append(t)
+            box = self.read.box(w["box"], f"{path}.box", n)
+            if not view.first <= (seg.index, t) <= view.last:
+                self.fail(f"{path}.t", view.outside(seg.index, t))
+            with self._system_of(view.chart(seg)["system"]):
+                self._on_branch(path, seg.pieces[k], (t, t), box, w["point"], w["preconditioner"], at)
+            witnesses.append((at(arith.intervals(box), arith.num(t)), path, seg))
+            positions.append((seg.index, t))
+        count = f" ({view.count})" if view.count else ""
         if data["line"] is None:   # three configurations whose tracer points are not collinear
             if data["bound"] is not None or _list(data["pieces"], "data.pieces"):
                 raise _Invalid("data", "without a line, bound is null and pieces is empty")
             if len(witnesses) != 3:
                 raise _Invalid("data.witnesses", f"without a line, expected 3 witnesses, got {len(witnesses)}")
-            self._not_collinear([([arith.enclose(arith.compile(p), vals, {}) for p in (X, Y, W)], path)
-                                 for vals, path in witnesses])
-            sentence = ("the tracer points (X/W, Y/W) of data.tracer at three configurations of the branch "
-                        "(data.witnesses) are not collinear")
+            self._not_collinear([([arith.enclose(arith.compile(p), vals, {}) for p in view.chart(seg)["tracer"]], path)
+                                 for vals, path, seg in witnesses])   # homogeneous points (X, Y, W) of their charts
             if setting is None:
                 self.conclude({"kind": "not-collinear"}, {"PROVED"},
-                              f"{sentence}: over {t_name} in data.range it moves on no straight line")
+                              "the tracer points (X/W, Y/W) of data.tracer at three configurations of the branch "
+                              f"(data.witnesses) are not collinear: over {view.t_name} in data.range it moves on no "
+                              "straight line")
                 return
-            inside = self._witnesses_inside(setting, witness_ts)
+            inside = view.inside(positions)
             claim = dict(setting["claim"], line=None, tolerance=None)
             self.conclude(claim, {"REFUTED"} if inside else set(),
                           f"the tracer {setting['tracer']} of the linkage {setting['name']} is on no straight line "
                           f"over θ in {setting['range_text']}: three certified positions in that range, on the "
-                          f"branch {setting['through']}, are not collinear (the claim is REFUTED)")
+                          f"branch {setting['through']}{count}, are not collinear (the claim is REFUTED)")
             return
         a, b, c = self.read.point(data["line"], "data.line", 3)
         if a == 0 and b == 0:
             raise _Invalid("data.line", "a and b cannot both be 0")
         n2 = a * a + b * b
-        N = _add(_add({e: a * v for e, v in X.items()}, {e: b * v for e, v in Y.items()}),
-                 {e: c * v for e, v in W.items()})
         lo, hi = _list(data["bound"], "data.bound", 2)
         lo = self.read.rational(lo, "data.bound[0]")
         hi = None if hi is None else self.read.rational(hi, "data.bound[1]")
         if lo < 0 or (hi is not None and hi < lo):
             raise _Invalid("data.bound", f"needs 0 <= lo <= hi, got [{_show(lo)}, {_show(hi)}]")
-        q_terms = [arith.compile(N), arith.compile(W)]
 
-        def quotient(vals, ar=arith):
-            num, den = (ar.enclose(p, vals, {}) for p in q_terms)
+        def forms(ch) -> dict:   # the distance's numerator N and W of the chart, compiled
+            if "N" not in ch:
+                TX, TY, TW = ch["tracer"]
+                ch["N"] = _add(_add({e: a * v for e, v in TX.items()}, {e: b * v for e, v in TY.items()}),
+                               {e: c * v for e, v in TW.items()})
+                ch["W"] = TW
+                ch["q_terms"] = [arith.compile(ch["N"]), arith.compile(TW)]
+            return ch
+
+        def quotient(ch, vals, ar=arith):
+            num, den = (ar.enclose(p, vals, {}) for p in forms(ch)["q_terms"])
             return None if not _excludes_zero(den) else num / den, num, den
 
         if lo > 0:
             def best_of(ar):   # the witnesses' largest certain |q|, in the arithmetic ar
-                return max((_magnitude(q)[0] for q, _, _ in (quotient([ar.mine(x) for x in v], ar) for v, _ in witnesses)
+                return max((_magnitude(q)[0] for q, _, _ in (quotient(view.chart(seg), [ar.mine(x) for x in v], ar)
+                                                             for v, _, seg in witnesses)
                             if q is not None), default=Fraction(0))
             best = arith.until(best_of, lambda b: b * b >= lo * lo * n2)
             if best * best < lo * lo * n2:
@@ -127,35 +208,51 @@ class BranchMaxKind:
         if hi is None and leaves:
             raise _Invalid("data.pieces", "without an upper bound, pieces is empty")
         if hi is not None:
-            self.read.charge((len(self.equations) + 2 * self.n + 2) * (len(N) + len(W)), "data (derivatives)")
-            derivs = [arith.compile(_derivative(p, v)) for p in (N, W) for v in list(range(self.n)) + [ti]]
-            f_t = [arith.compile(_derivative(p, ti)) for p in self.equations]
-            forms = {"q_terms": q_terms, "derivs": derivs, "f_t": f_t, "ti": ti, "equations": list(self.equations),
-                     "N": N, "W": W}
-            t_end = r0
+            ti = view.ti
+            position = view.first
             for j, leaf in enumerate(leaves):
                 path = f"data.pieces[{j}]"
-                leaf = _object(leaf, path, ("piece", "t", "box", "point", "preconditioner", "centre"))
-                k = _int(leaf["piece"], f"{path}.piece", 0, len(pieces) - 1)
+                leaf = _object(leaf, path, extra + ("piece", "t", "box", "point", "preconditioner", "centre"))
+                seg = self._segment_of(view, leaf, path)
+                k = _int(leaf["piece"], f"{path}.piece", 0, len(seg.pieces) - 1)
                 ta, tb = self.read.point(leaf["t"], f"{path}.t", 2)
-                if ta != t_end or not ta < tb:
-                    raise _Invalid(f"{path}.t", f"expected [{_show(t_end)}, tb] with tb > {_show(t_end)}")
-                t_end = tb
-                box = self.read.box(leaf["box"], f"{path}.box", self.n)
-                precond = self._on_branch(path, pieces[k], (ta, tb), box, leaf["point"], leaf["preconditioner"], at)
-                vals = at(arith.intervals(box), arith.span(ta, tb))
-                q = self._leaf_distance(path, leaf["centre"], box, (ta, tb), precond, vals, forms, at, quotient,
-                                        hi * hi * n2)
+                s_prev, t_prev = position
+                if seg.index == s_prev:
+                    follows = ta == t_prev
+                else:   # the next segment, from its start, once the previous one is covered to its end
+                    follows = seg.index == s_prev + 1 and t_prev == view.segments[s_prev].t1 and ta == seg.t0
+                if not follows or not ta < tb:
+                    raise _Invalid(f"{path}.t", f"expected to continue the cover from segment {s_prev} at "
+                                                f"{_show(t_prev)} (the next segment from its start once a segment "
+                                                "is covered to its end)" if view.chained else
+                                   f"expected [{_show(t_prev)}, tb] with tb > {_show(t_prev)}")
+                position = (seg.index, tb)
+                ch = forms(view.chart(seg))
+                if "derivs" not in ch:
+                    N, TW = ch["N"], ch["W"]
+                    self.read.charge((len(self.equations) + 2 * n + 2) * (len(N) + len(TW)), "data (derivatives)")
+                    ch["derivs"] = [arith.compile(_derivative(p, v)) for p in (N, TW) for v in list(range(n)) + [ti]]
+                    ch["f_t"] = [arith.compile(_derivative(p, ti)) for p in ch["equations"]]
+                    ch.update(ti=ti, equations=list(ch["equations"]))
+                box = self.read.box(leaf["box"], f"{path}.box", n)
+                with self._system_of(ch["system"]):
+                    precond = self._on_branch(path, seg.pieces[k], (ta, tb), box, leaf["point"],
+                                              leaf["preconditioner"], at)
+                    vals = at(arith.intervals(box), arith.span(ta, tb))
+                    q = self._leaf_distance(path, leaf["centre"], box, (ta, tb), precond, vals, ch, at,
+                                            lambda v, ar, ch=ch: quotient(ch, v, ar), hi * hi * n2)
                 if q is None or _magnitude(q)[1] is None or _magnitude(q)[1] ** 2 > hi * hi * n2:
                     self.fail(path, f"the distance on this piece is not shown <= {_show(hi)}: q = "
                                     f"{'undefined' if q is None else arith.fmt(q)}")
-            if t_end != r1:
-                self.fail("data.pieces", f"cover data.range only up to {_show(t_end)}")
+            if position != view.last:
+                self.fail("data.pieces", f"cover data.range only up to segment {position[0]} at {_show(position[1])}"
+                          if view.chained else f"cover data.range only up to {_show(position[1])}")
         line_text = _line_text(a, b, c)
         bounds = f"the maximum distance of the tracer to {line_text} is >= {_bound_text(lo, False)}" + \
             ("" if hi is None else f" and <= {_bound_text(hi, True)}")
         if setting is None:   # a bound on the system's branch; with a tolerance, the verdict follows from it
-            where = f"over {t_name} in data.range [{_approx(r0)}, {_approx(r1)}] along data.branch, {bounds}"
+            (_, r0), (_, r1) = view.first, view.last
+            where = f"over {view.t_name} in data.range [{_approx(r0)}, {_approx(r1)}] along data.branch, {bounds}"
             if "tolerance" not in self.claim:
                 self.conclude({"kind": "max-distance"}, {"PROVED"}, where)
                 return
@@ -170,22 +267,24 @@ class BranchMaxKind:
         if claim["line"] is not None and claim["line"] != given_line:
             claim = dict(claim, line=given_line)   # the line the data bound the distance to
         verdicts, name, tracer = set(), setting["name"], setting["tracer"]
-        covered = r0 <= setting["tau"][0][0] and r1 >= setting["tau"][1][1]
-        if hi is not None and hi <= tol and covered and (claim["line"] is not None or setting["tolerance"] is not None):
+        if hi is not None and hi <= tol and view.covered() and \
+                (claim["line"] is not None or setting["tolerance"] is not None):
             verdicts.add("PROVED")
             sentence = (f"the tracer {tracer} of the linkage {name} stays within {_show(tol)} of {line_text} for every "
-                        f"θ in {setting['range_text']} along the branch {setting['through']} (certified maximum "
-                        f"distance <= {_bound_text(hi, True)}; >= {_bound_text(lo, False)} at a certified "
-                        "configuration): the claim is PROVED")
-        elif lo > tol and claim["line"] is not None and self._witnesses_inside(setting, witness_ts):
+                        f"θ in {setting['range_text']} along the branch {setting['through']} "
+                        f"({view.count + '; ' if view.count else ''}certified maximum distance <= "
+                        f"{_bound_text(hi, True)}; >= {_bound_text(lo, False)} at a certified configuration): "
+                        "the claim is PROVED")
+        elif lo > tol and claim["line"] is not None and view.inside(positions):
             verdicts.add("REFUTED")
             sentence = (f"the tracer {tracer} of the linkage {name} is farther than {_show(tol)} from {line_text} at a "
                         f"certified configuration with θ in {setting['range_text']} on the branch {setting['through']} "
-                        f"(distance >= {_bound_text(lo, False)}): the claim is REFUTED")
+                        f"({view.count + '; ' if view.count else ''}distance >= {_bound_text(lo, False)}): "
+                        "the claim is REFUTED")
         else:
-            sentence = (f"over θ in data.range along the branch {setting['through']}, {bounds}; no verdict on the "
-                        "claim follows (bounds straddle the tolerance, the range is not covered, or a witness lies "
-                        "outside the claim's θ range)")
+            sentence = (f"over {'' if view.chained else 'θ in '}data.range along the branch {setting['through']}"
+                        f"{count}, {bounds}; no verdict on the claim follows (bounds straddle the tolerance, the range "
+                        "is not covered, or a witness lies outside the claim's θ range)")
         self.conclude(claim, verdicts, sentence)
 
     def _leaf_distance(self, path, centre, box, t, precond, vals, forms, at, quotient, bound2):
@@ -339,161 +438,3 @@ class BranchMaxKind:
         if not segments[s].t0 <= t <= segments[s].t1:
             raise _Invalid(f"{path}[1]", f"{_show(t)} is not in the range of data.branch.segments[{s}]")
         return s, t
-
-    def _kind_branch_max_chain(self, data) -> None:
-        """Kind branch-max over a chain of chart segments (check/branches.py): positions are (segment, t);
-        leaves and witnesses name their segment, and each segment's chart has its own system and tracer
-        (the τ chart's is data.tracer, checked against the design; the σ chart's is the checker's rebuild)."""
-        segments = self._chain(data["branch"], "data.branch")
-        arith = self._start(data)
-        n = self.n
-        X, Y, W = (self.read.polynomial(v, f"data.tracer[{i}]", self.names)
-                   for i, v in enumerate(_list(data["tracer"], "data.tracer", 3)))
-        setting = self._straight_line_setting(None, (X, Y, W), segments)
-        first = self._chain_position(_list(data["range"], "data.range", 2)[0], "data.range[0]", segments)
-        last = self._chain_position(data["range"][1], "data.range[1]", segments)
-        if not first < last:
-            raise _Invalid("data.range", "expected a first position before the last one")
-        charts: dict = {}
-
-        def chart(seg) -> dict:
-            if seg.param not in charts:
-                if seg.param == "tau":
-                    charts["tau"] = {"system": self.system, "tracer": (X, Y, W), "equations": self.equations}
-                else:
-                    sm = self.sigma_model
-                    Xs, Ys, k = sm.points[setting["tracer"]]
-                    charts["sigma"] = {"system": _System(seg.equations, n, arith, 1), "equations": seg.equations,
-                                       "tracer": (Xs, Ys, sm.polys.power(sm.w, k))}
-            return charts[seg.param]
-
-        def at(xs, t):
-            return xs + [t]
-
-        witnesses, positions = [], []
-        for j, w in enumerate(self.read.count(data["witnesses"], "data.witnesses", "witnesses")):
-            path = f"data.witnesses[{j}]"
-            w = _object(w, path, ("segment", "t", "piece", "box", "point", "preconditioner"))
-            seg = segments[_int(w["segment"], f"{path}.segment", 0, len(segments) - 1)]
-            k = _int(w["piece"], f"{path}.piece", 0, len(seg.pieces) - 1)
-            t = self.read.rational(w["t"], f"{path}.t")
-            box = self.read.box(w["box"], f"{path}.box", n)
-            if not first <= (seg.index, t) <= last:
-                self.fail(f"{path}.t", f"{_show(t)} (segment {seg.index}) is not in data.range")
-            with self._system_of(chart(seg)["system"]):
-                self._on_branch(path, seg.pieces[k], (t, t), box, w["point"], w["preconditioner"], at)
-            witnesses.append((at(arith.intervals(box), arith.num(t)), path, seg))
-            positions.append((seg.index, t))
-        count = f"a chain of {len(segments)} chart segment{'s' if len(segments) != 1 else ''}"
-        if data["line"] is None:   # three configurations whose tracer points are not collinear
-            if data["bound"] is not None or _list(data["pieces"], "data.pieces"):
-                raise _Invalid("data", "without a line, bound is null and pieces is empty")
-            if len(witnesses) != 3:
-                raise _Invalid("data.witnesses", f"without a line, expected 3 witnesses, got {len(witnesses)}")
-            self._not_collinear([([arith.enclose(arith.compile(p), vals, {}) for p in chart(seg)["tracer"]], path)
-                                 for vals, path, seg in witnesses])   # homogeneous points (X, Y, W) of their charts
-            inside = self._positions_inside(segments, setting, positions)
-            claim = dict(setting["claim"], line=None, tolerance=None)
-            self.conclude(claim, {"REFUTED"} if inside else set(),
-                          f"the tracer {setting['tracer']} of the linkage {setting['name']} is on no straight line "
-                          f"over θ in {setting['range_text']}: three certified positions in that range, on the "
-                          f"branch {setting['through']} ({count}), are not collinear (the claim is REFUTED)")
-            return
-        a, b, c = self.read.point(data["line"], "data.line", 3)
-        if a == 0 and b == 0:
-            raise _Invalid("data.line", "a and b cannot both be 0")
-        n2 = a * a + b * b
-        lo, hi = _list(data["bound"], "data.bound", 2)
-        lo = self.read.rational(lo, "data.bound[0]")
-        hi = None if hi is None else self.read.rational(hi, "data.bound[1]")
-        if lo < 0 or (hi is not None and hi < lo):
-            raise _Invalid("data.bound", f"needs 0 <= lo <= hi, got [{_show(lo)}, {_show(hi)}]")
-
-        def forms(ch) -> dict:   # the distance's numerator N and W of the chart, compiled
-            if "N" not in ch:
-                TX, TY, TW = ch["tracer"]
-                ch["N"] = _add(_add({e: a * v for e, v in TX.items()}, {e: b * v for e, v in TY.items()}),
-                               {e: c * v for e, v in TW.items()})
-                ch["q_terms"] = [arith.compile(ch["N"]), arith.compile(TW)]
-            return ch
-
-        def quotient(ch, vals, ar=arith):
-            num, den = (ar.enclose(p, vals, {}) for p in forms(ch)["q_terms"])
-            return None if not _excludes_zero(den) else num / den, num, den
-
-        if lo > 0:
-            def best_of(ar):   # the witnesses' largest certain |q|, in the arithmetic ar
-                return max((_magnitude(q)[0] for q, _, _ in (quotient(chart(seg), [ar.mine(x) for x in v], ar)
-                                                             for v, _, seg in witnesses)
-                            if q is not None), default=Fraction(0))
-            best = arith.until(best_of, lambda b: b * b >= lo * lo * n2)
-            if best * best < lo * lo * n2:
-                self.fail("data.bound[0]", f"no witness shows a distance >= {_show(lo)}")
-        leaves = self.read.count(data["pieces"], "data.pieces", "pieces")
-        if hi is None and leaves:
-            raise _Invalid("data.pieces", "without an upper bound, pieces is empty")
-        if hi is not None:
-            ti = n
-            position = first
-            for j, leaf in enumerate(leaves):
-                path = f"data.pieces[{j}]"
-                leaf = _object(leaf, path, ("segment", "piece", "t", "box", "point", "preconditioner", "centre"))
-                seg = segments[_int(leaf["segment"], f"{path}.segment", 0, len(segments) - 1)]
-                k = _int(leaf["piece"], f"{path}.piece", 0, len(seg.pieces) - 1)
-                ta, tb = self.read.point(leaf["t"], f"{path}.t", 2)
-                s_prev, t_prev = position
-                if seg.index == s_prev:
-                    follows = ta == t_prev
-                else:   # the next segment, from its start, once the previous one is covered to its end
-                    follows = seg.index == s_prev + 1 and t_prev == segments[s_prev].t1 and ta == seg.t0
-                if not follows or not ta < tb:
-                    raise _Invalid(f"{path}.t", f"expected to continue the cover from segment {s_prev} at "
-                                                f"{_show(t_prev)} (the next segment from its start once a segment "
-                                                "is covered to its end)")
-                position = (seg.index, tb)
-                ch = forms(chart(seg))
-                if "derivs" not in ch:
-                    N, TW = ch["N"], ch["tracer"][2]
-                    self.read.charge((len(self.equations) + 2 * n + 2) * (len(N) + len(TW)), "data (derivatives)")
-                    ch["derivs"] = [arith.compile(_derivative(p, v)) for p in (N, TW) for v in list(range(n)) + [ti]]
-                    ch["f_t"] = [arith.compile(_derivative(p, ti)) for p in ch["equations"]]
-                    ch.update(ti=ti, W=TW)
-                    ch["equations"] = list(ch["equations"])
-                box = self.read.box(leaf["box"], f"{path}.box", n)
-                with self._system_of(ch["system"]):
-                    precond = self._on_branch(path, seg.pieces[k], (ta, tb), box, leaf["point"],
-                                              leaf["preconditioner"], at)
-                    vals = at(arith.intervals(box), arith.span(ta, tb))
-                    q = self._leaf_distance(path, leaf["centre"], box, (ta, tb), precond, vals, ch, at,
-                                            lambda v, ar: quotient(ch, v, ar), hi * hi * n2)
-                if q is None or _magnitude(q)[1] is None or _magnitude(q)[1] ** 2 > hi * hi * n2:
-                    self.fail(path, f"the distance on this piece is not shown <= {_show(hi)}: q = "
-                                    f"{'undefined' if q is None else arith.fmt(q)}")
-            if position != last:
-                self.fail("data.pieces", f"cover data.range only up to segment {position[0]} at {_show(position[1])}")
-        line_text = _line_text(a, b, c)
-        bounds = f"the maximum distance of the tracer to {line_text} is >= {_bound_text(lo, False)}" + \
-            ("" if hi is None else f" and <= {_bound_text(hi, True)}")
-        claim, tol = setting["claim"], setting["tolerance"]
-        tol = Fraction(0) if tol is None else tol
-        given_line = [canonical.rational_text(v) for v in (a, b, c)]
-        if claim["line"] is not None and claim["line"] != given_line:
-            claim = dict(claim, line=given_line)   # the line the data bound the distance to
-        verdicts, name, tracer = set(), setting["name"], setting["tracer"]
-        covered = self._covers(segments, first, last, setting)
-        if hi is not None and hi <= tol and covered and (claim["line"] is not None or setting["tolerance"] is not None):
-            verdicts.add("PROVED")
-            sentence = (f"the tracer {tracer} of the linkage {name} stays within {_show(tol)} of {line_text} for every "
-                        f"θ in {setting['range_text']} along the branch {setting['through']} ({count}; certified "
-                        f"maximum distance <= {_bound_text(hi, True)}; >= {_bound_text(lo, False)} at a certified "
-                        "configuration): the claim is PROVED")
-        elif lo > tol and claim["line"] is not None and self._positions_inside(segments, setting, positions):
-            verdicts.add("REFUTED")
-            sentence = (f"the tracer {tracer} of the linkage {name} is farther than {_show(tol)} from {line_text} at a "
-                        f"certified configuration with θ in {setting['range_text']} on the branch {setting['through']} "
-                        f"({count}; distance >= {_bound_text(lo, False)}): the claim is REFUTED")
-        else:
-            sentence = (f"over data.range along the branch {setting['through']} ({count}), {bounds}; no verdict on the "
-                        "claim follows (bounds straddle the tolerance, the range is not covered, or a witness lies "
-                        "outside the claim's θ range)")
-        self.conclude(claim, verdicts, sentence)
