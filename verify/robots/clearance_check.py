@@ -125,7 +125,10 @@ def decide_merge(robot: Robot, scale: Fraction, delta: Fraction, seeds, *, secon
         mu = inequality_multipliers(model, saddle.active, saddle.signs, saddle.multipliers)
         multipliers = (mu,) if mu is not None else None
         x, y, u = _saddle_paved(saddle)
-        focus = ((_f(x), _f(y), _f(u)), fmpq(1, 2 ** 20), fmpq(1, 8))
+        # leaves at the pinch of width ~ sqrt(relative distance g to Δ_c): 2^-20 at g = 2^-24 (bit lengths)
+        g = max((saddle.value[0] - model.delta) / saddle.value[0], Fraction(1, 1 << 40))
+        bits = min(24, max(6, 20 - (g.numerator.bit_length() - g.denominator.bit_length() + 24) // 2))
+        focus = ((_f(x), _f(y), _f(u)), fmpq(1, 2 ** bits), fmpq(1, 4))
     budget = ConnectivityBudget(max_leaves=max_leaves, seconds=max(seconds - (time.monotonic() - began), 1e-3),
                                 min_width=MIN_WIDTH)
     result = decide_along_paths(model.system, model.domain, seeds, model.parameters, angle=ANGLE, prec=prec,
@@ -218,8 +221,9 @@ def decide_clearance_claim(design: Design, claim: Claim, opts: Options) -> Claim
     figures = {"fk_solutions": [a[0], b[0]], "seeds": [_pose_figures(s, scale) for s in seeds]}
     if claim.kind == "clearance-merge":
         delta = claim.fields["clearance"]
+        _, saddle = _saddle_between(robot, scale, seeds)
         model, result = decide_merge(robot, scale, delta, seeds, seconds=opts.seconds - (time.monotonic() - began),
-                                     max_leaves=opts.max_boxes, prec=opts.prec)
+                                     max_leaves=opts.max_boxes, prec=opts.prec, saddle=saddle)
         figures.update(boxes=result.leaves, seconds=f"{time.monotonic() - began:.3f}",
                        clearance=rational_text(delta))
         if result.outcome not in (CONNECTED, SEPARATED):
@@ -232,6 +236,12 @@ def decide_clearance_claim(design: Design, claim: Claim, opts: Options) -> Claim
     return _critical(design, claim, robot, scale, seeds, figures, opts, began)
 
 
+def _saddle_between(robot, scale, seeds) -> tuple:
+    """(grid estimate, certified saddle) between the two seeds' poses; either may be None."""
+    estimate = grid_minimax(robot, [_float_pose(seeds[0], scale), _float_pose(seeds[1], scale)])
+    return estimate, (find_saddle(robot, scale, estimate) if estimate is not None else None)
+
+
 def _round(q: Fraction, up: bool, digits: int) -> Fraction:
     """q rounded down / up to a multiple of 2^-digits (short rationals for the bracket ends)."""
     k = q * (1 << digits)
@@ -241,11 +251,10 @@ def _round(q: Fraction, up: bool, digits: int) -> Fraction:
 
 def _critical(design, claim, robot, scale, seeds, figures, opts, began) -> ClaimResult:
     rel = claim.fields.get("rel_width", Fraction(1, 10 ** 6))
-    estimate = grid_minimax(robot, [seeds[0] and _float_pose(seeds[0], scale), _float_pose(seeds[1], scale)])
+    estimate, saddle = _saddle_between(robot, scale, seeds)
     if estimate is None:
         return ClaimResult(claim.index, claim.kind, Verdict.UNDECIDED, claim.expect, figures=figures,
                            reason="the grid search found no path between the two poses")
-    saddle = find_saddle(robot, scale, estimate)
     if saddle is None:
         centre, centre_hi = Fraction(estimate.value), Fraction(estimate.value)
         figures["grid_estimate"] = f"{estimate.value:.6g}"

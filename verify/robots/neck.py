@@ -189,7 +189,7 @@ class _Walker:
             q = tuple(q[k] + sum(y[j] * rows[j][k] for j in range(len(rows))) for k in range(3))
         return q
 
-    def walk(self, start, kick, seed):
+    def walk(self, start, kick, seed, other):
         """(points, pieces) from the saddle ``start`` (exact) to ``seed`` (exact; u shifted by a multiple of 2
         to follow the walk), each segment proven inside S_Δ on its pieces; None when the walk does not get
         there."""
@@ -207,6 +207,10 @@ class _Walker:
             goal = (seed[0], seed[1], seed[2] - shift)
             gap = [float(goal[k]) - q[k] for k in range(3)]
             dist = math.sqrt(_dot(gap, gap))
+            if f < 0.5 * D:
+                away = [float(other[k]) - q[k] for k in range(2)] + [(float(other[2]) - q[2] + 1) % 2 - 1]
+                if _dot(away, away) < _dot(gap, gap):
+                    return None              # this side of the valley descends to the other seed
             if f < 0.5 * D or dist < 2 * h:
                 n = self.segment(pts[-1], goal)
                 if n:
@@ -269,7 +273,7 @@ def neck_path(model: ClearanceModel, saddle, seeds, *, prec: int, seconds: float
     for kick in kicks:
         for k in (0, 1):
             if walks[k] is None:
-                walks[k] = walker.walk(start, kick, seeds[k])
+                walks[k] = walker.walk(start, kick, seeds[k], seeds[1 - k])
                 if walks[k] is not None:
                     break
         if walks[0] is not None and walks[1] is not None:
