@@ -402,6 +402,22 @@ def test_chain_positions_and_leaves_are_checked():
     assert not check_document(seal(doc)).valid
 
 
+def test_chained_taylor_leaves_and_their_forgeries():
+    """Leaves of a chained bound use the Taylor form of order 2 (centre.order 2) in both charts; marking the
+    one that attains the bound as a mean-value leaf, or lowering the bound below it, is rejected."""
+    doc = _bound()
+    leaves = doc["data"]["pieces"]
+    taylor = [j for j, leaf in enumerate(leaves) if leaf["centre"] and leaf["centre"].get("order") == 2]
+    assert taylor and len({leaves[j]["segment"] for j in taylor}) >= 2   # (a σ and a τ segment)
+    for j in taylor:
+        del leaves[j]["centre"]["order"]
+    _rejected(doc, "not shown <=")
+    doc = _bound()
+    lo, hi = (Fraction(v) for v in doc["data"]["bound"])
+    doc["data"]["bound"] = ["0", rational_text(hi - (hi - lo) * 2 - hi / 10 ** 7)]
+    _rejected(doc, "not shown <=")
+
+
 def test_a_claim_range_beyond_the_chain_is_not_proved():
     doc = _bound()   # data.range ends at 8/5 (outer): a claim up to 17/10 is not covered
     doc["claim"]["range"] = ["3/2", "17/10"]
