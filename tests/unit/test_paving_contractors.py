@@ -144,3 +144,53 @@ def test_float_krawczyk_contractions_are_rechecked_and_forgeries_rejected():
     node = forged["data"]["tree"][empty[0]]
     node[2] = [["0"] * len(row) for row in node[2]]
     assert not check_document(seal(forged)).valid
+
+
+def _planted_system(rng: random.Random, n: int, terms: int):
+    """A random square system with exact rational coefficients, terms of degree <= 2, and a planted
+    rational root r (each equation's constant makes F(r) = 0 exactly)."""
+    names = [f"x{i}" for i in range(n)]
+    root = [Fraction(rng.randint(-40, 40), rng.choice([1, 2, 3, 8])) for _ in range(n)]
+    equations = []
+    for _ in range(n):
+        parts, value = [], Fraction(0)
+        for _ in range(terms):
+            c = Fraction(rng.randint(-9, 9) or 1, rng.choice([1, 2, 5, 7]))
+            i, j = rng.randrange(n), rng.randrange(n)
+            kind = rng.randrange(3)
+            if kind == 0:
+                parts.append(f"({c})*{names[i]}")
+                value += c * root[i]
+            elif kind == 1:
+                parts.append(f"({c})*{names[i]}^2")
+                value += c * root[i] ** 2
+            else:
+                parts.append(f"({c})*{names[i]}*{names[j]}")
+                value += c * root[i] * root[j]
+        equations.append(" + ".join(parts) + f" - ({value})")
+    return PolySystem.from_strings(equations, names), root
+
+
+def test_projection_never_loses_a_planted_root_of_random_systems():
+    """Random systems of 2..5 unknowns and 2..16 terms per equation (prefix and suffix scans of every
+    length), boxes around the planted root, some with the root on a face: the root stays in the box
+    after any number of passes, and a box the contractor calls empty holds no root."""
+    rng = random.Random(11)
+    for _ in range(40):
+        n, terms = rng.randint(2, 5), rng.randint(2, 16)
+        system, root = _planted_system(rng, n, terms)
+        projector = ProjectionContractor(system.term_lists, system.nvars, system.nvars)
+        r = np.array([float(v) for v in root])
+        m = 24
+        lo = r - np.array([[rng.uniform(0, 2.0) for _ in range(n)] for _ in range(m)])
+        hi = r + np.array([[rng.uniform(0, 2.0) for _ in range(n)] for _ in range(m)])
+        lo[::3, 0], hi[1::3, -1] = r[0], r[-1]   # the root on a face of a third of the boxes each
+        lo, hi = np.nextafter(lo, -np.inf), np.nextafter(hi, np.inf)   # floats around the exact root
+        for passes in (1, 3, 8):
+            clo, chi, empty = projector.contract(lo, hi, passes)
+            assert not empty.any()
+            for k in range(m):
+                assert all(Fraction(a) <= v <= Fraction(b) for a, v, b in zip(clo[k], root, chi[k]))
+        plo, phi, empty, _, _, natural = projector.fixpoint(lo, hi)
+        assert not empty.any() and not natural.any()
+        assert all(Fraction(a) <= v <= Fraction(b) for k in range(m) for a, v, b in zip(plo[k], root, phi[k]))
