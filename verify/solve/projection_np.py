@@ -10,11 +10,12 @@ that interval (e = 1) or in the hull of its square roots of both signs met with 
 
 One pass here applies this to every equation, term and unknown at once from the box at the start of
 the pass (a Jacobi step: all term enclosures, their prefix and suffix products over a term's
-factors, the sums of the other terms of each equation from prefix and suffix sums, all (term,
-unknown) pairs, as arrays over all boxes), and meets the projections of each unknown with the box.
-Every interval operation is inclusion-isotone and rounded outward (one step to the next float after
-each IEEE operation in round-to-nearest: verify/solve/outward_np.py), so every root of B lies in the contracted box, and an empty
-result proves B root-free.
+factors, the sums of the other terms of each equation from prefix and suffix sums (doubling scans:
+ceil(log2 T) rounded array sums for T terms), all (term, unknown) pairs, as arrays over all boxes),
+and meets the projections of each unknown with the box. Every interval operation is
+inclusion-isotone and rounded outward (one step to the next float after each IEEE operation in
+round-to-nearest: verify/solve/outward_np.py), so every root of B lies in the contracted box, and an
+empty result proves B root-free.
 
 The certificate records the number of passes; the independent checker (certificates/check/
 primitives.py, _Arith.project) repeats them equation by equation, updating the box after each
