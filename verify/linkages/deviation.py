@@ -598,7 +598,7 @@ def _predict(trend: _Trend, target: float, room: float) -> float:
         lo, hi = 0.0, 3 * trend.h
         for _ in range(40):
             mid = (lo + hi) / 2
-            if s * mid + k * mid ** 3 / (2 * trend.h) <= d:
+            if s * mid + k * (mid * mid * mid) / (2 * trend.h) <= d:   # (no libm pow: reproducible)
                 lo = mid
             else:
                 hi = mid
