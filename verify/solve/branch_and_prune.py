@@ -184,7 +184,8 @@ class _Solver:
         dlo, dhi = domain.to_floats()
         self.domain_widths = np.array(dhi) - np.array(dlo)   # float widths of the domain (a hint)
         self.nodes: dict[int, tuple] = {}
-        self.boxes: dict[int, Box] = {}
+        self.boxes: dict[int, Box] = {}     # every node's box but the inner nodes of a multisection
+        self.next_id = 0
         self.floats: dict[int, tuple[tuple, tuple]] = {}   # outward float endpoints of the boxes still open
         self.roots: list[CertifiedRoot] = []
         self.undecided: list[int] = []
@@ -204,26 +205,14 @@ class _Solver:
     def _new(self, box: Box, floats: tuple[tuple, tuple] | None = None) -> int:
         """Register a box; ``floats`` are its outward float endpoints (tuples of Python floats) when
         already known."""
-        ident = len(self.boxes)
+        ident = self.next_id
+        self.next_id += 1
         self.boxes[ident] = box
         if floats is None:
             lo, hi = box.to_floats()
             floats = (tuple(lo), tuple(hi))
         self.floats[ident] = floats
         return ident
-
-    def _split(self, ident: int, box: Box, dim: int, at: fmpq) -> tuple[int, int]:
-        """Bisect, deriving the children's float endpoints from the parent's (exact when ``at`` is a float)."""
-        a, b = box.lo[dim], box.hi[dim]
-        if not a < at < b:
-            raise BoxError(f"cut {at} not strictly inside component {dim} [{a}, {b}]", field="box")
-        left = Box._trusted(box.lo, box.hi[:dim] + (at,) + box.hi[dim + 1:])
-        right = Box._trusted(box.lo[:dim] + (at,) + box.lo[dim + 1:], box.hi)
-        lo, hi = self.floats[ident]
-        f = float(at)
-        down, up = (f, f) if fmpq(*f.as_integer_ratio()) == at else outward_float_bounds(at, at)
-        return (self._new(left, (lo, hi[:dim] + (up,) + hi[dim + 1:])),
-                self._new(right, (lo[:dim] + (down,) + lo[dim + 1:], hi)))
 
     def run(self) -> SolveResult:
         start = time.monotonic()
@@ -526,19 +515,37 @@ class _Solver:
         return self.cuts
 
     def _multisect(self, ident: int, box: Box, dims: list[int]) -> tuple[int, ...]:
-        """Cut ``box`` at the midpoints of ``dims`` in turn; the inner nodes are recorded as splits."""
-        frontier = [(ident, box)]
-        for dim in dims:
+        """Cut ``box`` at the midpoints of ``dims`` in turn; the inner nodes are recorded as splits.
+
+        The parts are carried as endpoint tuples (exact, and outward floats derived from the parent's:
+        exact when the cut is a float); only the final parts become boxes (an inner node is never
+        screened itself)."""
+        flo, fhi = self.floats[ident]
+        frontier = [(ident, box.lo, box.hi, flo, fhi)]
+        last = len(dims) - 1
+        for step, dim in enumerate(dims):
             nxt = []
-            for node, part in frontier:
-                at = dyadic_between(part.lo[dim], part.hi[dim])
-                li, ri = self._split(node, part, dim, at)
-                self.nodes[node] = ("split", dim, at, li, ri)
-                if node != ident:
-                    del self.floats[node]  # an inner node is never screened itself
-                nxt += [(li, self.boxes[li]), (ri, self.boxes[ri])]
+            for node, lo, hi, flo, fhi in frontier:
+                a, b = lo[dim], hi[dim]
+                at = dyadic_between(a, b)
+                if not a < at < b:
+                    raise BoxError(f"cut {at} not strictly inside component {dim} [{a}, {b}]", field="box")
+                f = float(at)
+                down, up = (f, f) if fmpq(*f.as_integer_ratio()) == at else outward_float_bounds(at, at)
+                parts = ((lo, hi[:dim] + (at,) + hi[dim + 1:], flo, fhi[:dim] + (up,) + fhi[dim + 1:]),
+                         (lo[:dim] + (at,) + lo[dim + 1:], hi, flo[:dim] + (down,) + flo[dim + 1:], fhi))
+                ids = []
+                for plo, phi, pflo, pfhi in parts:
+                    if step == last:
+                        child = self._new(Box._trusted(plo, phi), (pflo, pfhi))
+                    else:
+                        child = self.next_id
+                        self.next_id += 1
+                    ids.append(child)
+                    nxt.append((child, plo, phi, pflo, pfhi))
+                self.nodes[node] = ("split", dim, at, ids[0], ids[1])
             frontier = nxt
-        return tuple(node for node, _ in frontier)
+        return tuple(node for node, *_ in frontier)
 
     def _ktest(self, system, box: Box, point, precond, parameters, prec):
         """The Arb Krawczyk test, once per (box, point, preconditioner): the same data, the same verdict."""
