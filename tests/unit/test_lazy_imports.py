@@ -65,6 +65,7 @@ def test_an_exact_straight_line_verdict_imports_only_what_it_uses():
     assert "kinecert.verify.solve.parametric" in mods          # (the probe did decide the claim)
     assert [m for m in mods if m.startswith(SOLVERS_NOT_FOR_A_BRANCH)] == []
     assert "numpy.ma" not in mods
+    assert "ctypes.util" not in mods and "subprocess" not in mods   # fpmode loads libm only to switch the mode
     assert [m for m in mods if m.split(".")[0] in HEAVY] == []
 
 

@@ -10,22 +10,29 @@ the caller's mode afterwards, through the C library's ``fesetround``.
 from __future__ import annotations
 
 import contextlib
-import ctypes
-import ctypes.util
 from typing import Iterator
 
 _FE_TONEAREST = 0  # the value of FE_TONEAREST on x86-64 and aarch64 (glibc)
+_LOADED = []       # the C maths library (or None), loaded on first need: find_library runs ldconfig, tens of ms
 
 
 def _libm():
-    name = ctypes.util.find_library("m")
-    try:
-        return ctypes.CDLL(name) if name else ctypes.CDLL(None)
-    except OSError:  # pragma: no cover - no C library to ask
-        return None
+    if not _LOADED:
+        import ctypes
+        import ctypes.util
+
+        name = ctypes.util.find_library("m")
+        try:
+            _LOADED.append(ctypes.CDLL(name) if name else ctypes.CDLL(None))
+        except OSError:  # pragma: no cover - no C library to ask
+            _LOADED.append(None)
+    return _LOADED[0]
 
 
-_LIBM = _libm()
+def __getattr__(name: str):
+    if name == "_LIBM":   # the library itself, for callers that switch the mode (tests), loaded then
+        return _libm()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def is_round_to_nearest(one: float = 1.0, tiny: float = 2.0 ** -53) -> bool:
@@ -39,19 +46,20 @@ def is_round_to_nearest(one: float = 1.0, tiny: float = 2.0 ** -53) -> bool:
 @contextlib.contextmanager
 def round_to_nearest() -> Iterator[None]:
     """Run the block in round-to-nearest; restore the caller's rounding mode afterwards."""
-    if is_round_to_nearest() or _LIBM is None:
+    libm = None if is_round_to_nearest() else _libm()
+    if libm is None:
         if not is_round_to_nearest():  # pragma: no cover
             raise RuntimeError("the floating-point rounding mode is not round-to-nearest and cannot be set")
         yield
         return
-    saved = _LIBM.fegetround()
-    _LIBM.fesetround(_FE_TONEAREST)
+    saved = libm.fegetround()
+    libm.fesetround(_FE_TONEAREST)
     try:
         if not is_round_to_nearest():  # pragma: no cover
             raise RuntimeError("could not set round-to-nearest with fesetround")
         yield
     finally:
-        _LIBM.fesetround(saved)
+        libm.fesetround(saved)
 
 
 def in_round_to_nearest(func):
