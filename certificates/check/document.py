@@ -33,6 +33,7 @@ from .regions import ClearanceBracket, RegionKinds
 from .composite import CompositeKind
 from .partial import PartialKind
 from .family import FamilyNormKind
+from .family_instance import FamilyInstanceKind
 
 
 class _FastRejected(Exception):
@@ -58,7 +59,8 @@ class Report:
 
 
 class _Check(RootKinds, PavingKind, BranchKind, RangeBoundKind, BranchMaxKind, TowerNormKind, StraightLineClaim,
-             ExactKinds, RegionKinds, ClearanceBracket, CompositeKind, PartialKind, FamilyNormKind):
+             ExactKinds, RegionKinds, ClearanceBracket, CompositeKind, PartialKind, FamilyNormKind,
+             FamilyInstanceKind):
     """Checks one parsed document; collects reasons, raises _Invalid / LimitExceeded."""
 
     def __init__(self, doc: dict, limits: Limits, budget: list | None = None, depth: int = 1,
@@ -114,6 +116,7 @@ class _Check(RootKinds, PavingKind, BranchKind, RangeBoundKind, BranchMaxKind, T
                     "branch-max": self._kind_branch_max, "tower-norm": self._kind_tower_norm,
                     "partial": self._kind_partial,
                     "family-norm": self._kind_family_norm,
+                    "family-instance": self._kind_family_instance,
                     "morphing-error": lambda data: morphing.check_morphing(self, data)}
         dispatch[kind](doc["data"])
         self._radicals_positive(doc["data"])

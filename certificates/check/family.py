@@ -523,6 +523,12 @@ class _Sparse:
             out[m] = out.get(m, 0) + c
         return SPoly({m: c for m, c in out.items() if c}, self)
 
+    def tau_power(self, e: int):
+        """τ^e (τ at position 0 of the packed monomial, or its integer value)."""
+        if 0 in self.at:
+            return self.const(self.at[0] ** e)
+        return SPoly({e: 1}, self) if e else self.one
+
     @staticmethod
     def is_zero(c) -> bool:
         return not c.t

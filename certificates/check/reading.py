@@ -16,7 +16,8 @@ from kinecert.certificates import canonical
 FORMAT = "kinecert.certificate/1"
 
 KINDS = ("krawczyk", "exclusion", "paving", "branch", "range-bound", "identity", "rank", "separation",
-         "merge", "composite", "branch-max", "tower-norm", "partial", "morphing-error", "family-norm")
+         "merge", "composite", "branch-max", "tower-norm", "partial", "morphing-error", "family-norm",
+         "family-instance")
 
 VERDICTS = ("PROVED", "REFUTED", "UNDECIDED")
 

@@ -177,6 +177,9 @@ class _Decision:
     # ------------------------------------------------------------------ the decision
     def run(self) -> ClaimResult:
         sl = self.sl
+        proved = self.family_instance()
+        if proved is not None:
+            return proved
         br = self.branch = self.follow()
         self.branch_figures(br)
         if not self.reaches(br):
@@ -188,6 +191,24 @@ class _Decision:
         if sl.tolerance is None:
             return self.exact(br, line)
         return self.tolerance(br, line)
+
+    def family_instance(self) -> ClaimResult | None:
+        """An exact claim on an instance of a proved family whose line holds in every conjugate: PROVED from the
+        family certificate (verify/linkages/family_instance.py; checked by the independent checker before it is
+        returned), without the per-instance branch, norm and pin; None otherwise."""
+        from .family_instance import prove_instance
+
+        found = prove_instance(self)
+        if found is None:
+            return None
+        doc, figures = found
+        self.figures.update(figures)
+        self.figures["line"] = {k: str(v.as_rational()) for k, v in zip("abc", self.sl.line)}
+        self.figures["max_deviation"] = {"lo": "0", "hi": "0"}
+        self.figures["branch_range_covered"] = {"lo": str(self.sl.range[0]), "hi": str(self.sl.range[1]),
+                                                "unit": self.unit, "complete": True}
+        return ClaimResult(self.claim.index, self.claim.kind, Verdict.PROVED, self.claim.expect,
+                           figures=self.figures, certificate=doc)
 
     def exact(self, br: BranchResult, line) -> ClaimResult:
         if line is None:
@@ -389,6 +410,9 @@ class _ChainDecision(_Decision):
         self.tracer = tracer_position(linkage, sl.tracer)
         self.figures: dict = {}
         self.figures["assembly"] = linkage.assembly.figure()
+
+    def family_instance(self):   # the family path is single-chart (the sign conditions are over τ)
+        return None
 
     def tracer_in(self, segment):
         return segment.model.points[self.sl.tracer]
