@@ -73,7 +73,6 @@ from .krawczyk_batch import krawczyk_images, krawczyk_screen
 from .projection_np import ProjectionContractor
 
 FEW_BOXES = ((2, 4), (8, 3))  # (level size at most, components cut per box)
-SMEAR_SHARE = 0.0  # a component is cut (beyond the first) only if its smear is this share of the largest
 ROUNDS = 1  # screening rounds per batch (a box contracted by Krawczyk in the last one is queued)
 
 
@@ -496,11 +495,7 @@ class _Solver:
             widths = box.widths()
         top = max(smear) if smear else 0.0
         if self.bisection == "smear" and 0 < top < math.inf and all(map(math.isfinite, smear)):
-            # beyond the first, only components whose smear is a sizeable part of the largest: a cut of
-            # a component that hardly moves F (e.g. an auxiliary unknown already contracted to a sliver)
-            # multiplies the boxes and decides nothing
-            order = [d for d in sorted(range(box.dim), key=lambda i: (-smear[i], i))
-                     if smear[d] >= SMEAR_SHARE * top]
+            order = sorted(range(box.dim), key=lambda i: (-smear[i], i))
         else:
             order = sorted(range(box.dim), key=lambda i: (-widths[i], i))
         dims = [d for d in order if widths[d] > 0][: self.level_cuts]
