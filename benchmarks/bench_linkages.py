@@ -12,7 +12,8 @@ peer (numpy/scipy) measured interleaved in the same run, and the independent che
 Goals: issue 4, exact proofs < 1 s each and certified deviation < 5 s each; issue 11, every claim <= 1 s
 (tolerance claims refined to 1e-9 relative included) and branch piece tries <= 1.2x pieces. The work is
 reported beside the times (load-independent): branch pieces and pieces tried, deviation leaves and
-leaves tried. Correctness checks
+leaves tried, and the certificate's leaves bounded by the Taylor form of order 2 (centre.order 2,
+docs/certificates.md). Correctness checks
 (``checks_passed``): every claim gets its expected verdict, every certificate checks valid, and for
 tolerance claims the peer's polished float maximum lies in kinecert's certified [lo, hi] (or above
 lo when the bound stopped early). Also times the symbolic Dijksman-family proof once.
@@ -116,6 +117,10 @@ def run(reps: int, quick: bool) -> dict:
                 check_ms = (time.perf_counter() - t0) * 1e3
                 cert_valid = report.valid
                 ok &= report.valid
+            taylor = None
+            if res.certificate is not None and res.certificate.get("kind") == "branch-max":
+                taylor = sum(1 for leaf in res.certificate["data"]["pieces"]
+                             if leaf.get("centre") and leaf["centre"].get("order") == 2)
             dev = res.figures.get("max_deviation")
             consistent = True
             if dev is not None and res.figures.get("exact_method") is None:
@@ -130,7 +135,8 @@ def run(reps: int, quick: bool) -> dict:
                            "branch_pieces": res.figures.get("branch_pieces"),
                            "branch_tries": res.figures.get("branch_tries"),
                            "deviation_leaves": res.figures.get("deviation_leaves"),
-                           "deviation_tries": res.figures.get("deviation_tries")})
+                           "deviation_tries": res.figures.get("deviation_tries"),
+                           "taylor_leaves": taylor})
         n = max(len(claims), 1)
         payload["cases"].append({"file": path.name, "claims": claims,
                                  "kinecert": harness.summary_ms(times["kinecert"]),
@@ -165,8 +171,9 @@ def table(payload: dict) -> str:
         checks = "; ".join(harness.fmt(k["check_ms"]) for k in c["claims"])
         first = c["claims"][0] if c["claims"] else {}
         work = f"{first.get('branch_pieces')} / {first.get('branch_tries')}"
-        leaves = next((f"{k['deviation_leaves']} / {k['deviation_tries']}" for k in c["claims"]
-                       if k.get("deviation_leaves")), "—")
+        leaves = next((f"{k['deviation_leaves']} / {k['deviation_tries']}"
+                       + (f" ({k['taylor_leaves']} Taylor)" if k.get("taylor_leaves") else "")
+                       for k in c["claims"] if k.get("deviation_leaves")), "—")
         exact = all(k["tolerance"] is None for k in c["claims"])
         goal_ms = (EXACT_GOAL_S if exact else DEVIATION_GOAL_S) * 1e3
         met = "met" if c["per_verdict_ms"] < goal_ms else "NOT met"
