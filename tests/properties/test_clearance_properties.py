@@ -14,7 +14,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 import kinecert
-from kinecert.verify.robots.clearance_check import ANGLE, _fk
+from kinecert.verify.robots.clearance_check import ANGLE, _fk, _saddle_between, decide_merge
 from kinecert.verify.robots.clearance import clearance_model, leg_evaluator
 from kinecert.verify.robots.model import normalising_scale, parse_robot
 from kinecert.verify.solve.connectivity import CONNECTED, SEPARATED, ConnectivityBudget, decide_along_paths
@@ -40,17 +40,23 @@ def decide(model, seeds, slack, splits, seconds=3.0):
                               budget=ConnectivityBudget(max_leaves=30_000, seconds=seconds))
 
 
-def _check(d, deltas, seconds=3.0):
+def _check(d, deltas, seconds=3.0, aimed=False):
     robot = parse_robot(tomllib.loads(perturbed(d)), "t.toml")[1]
     scale, solutions, _ = _fk(robot, Options(seconds=20))
     assume(solutions is not None and len(solutions) >= 2)
     seeds = (solutions[0][1], solutions[1][1])
+    saddle = _saddle_between(robot, scale, seeds)[1] if aimed else None
     outcomes = []
     for delta in sorted(deltas):
         model = clearance_model(robot, delta, scale)
         a = decide(model, seeds, 0, 256, seconds).outcome
         b = decide(model, seeds, 1, 64, seconds).outcome
-        assert {a, b} != {SEPARATED, CONNECTED}, (d, delta)
+        got = {a, b}
+        if aimed:   # the decisions aimed at the certified saddle: polyline above it, multiplier paving below
+            if saddle is not None:
+                got.add(decide_merge(robot, scale, delta, seeds, seconds=seconds, max_leaves=30_000,
+                                     saddle=saddle)[1].outcome)
+        assert not {SEPARATED, CONNECTED} <= got, (d, delta, got)
         outcomes.append((delta, a if a in (SEPARATED, CONNECTED) else b))
     merged = [delta for delta, o in outcomes if o == CONNECTED]
     separated = [delta for delta, o in outcomes if o == SEPARATED]
@@ -74,6 +80,20 @@ def test_never_both_separated_and_merged(d, delta):
 @given(OFFSETS, DELTAS)
 def test_never_both_separated_and_merged_campaign(d, deltas):
     _check(d, deltas)
+
+
+@pytest.mark.slow
+@settings(max_examples=8, deadline=None, suppress_health_check=list(HealthCheck))
+@given(OFFSETS, st.lists(st.fractions(Fraction(-1, 100), Fraction(1, 100), max_denominator=10 ** 6), min_size=1,
+                         max_size=2, unique=True))
+def test_never_both_near_the_saddle(d, offsets):
+    """Δ within 1% of each robot's certified saddle value, where the aimed decisions act."""
+    robot = parse_robot(tomllib.loads(perturbed(d)), "t.toml")[1]
+    scale, solutions, _ = _fk(robot, Options(seconds=20))
+    assume(solutions is not None and len(solutions) >= 2)
+    saddle = _saddle_between(robot, scale, (solutions[0][1], solutions[1][1]))[1]
+    assume(saddle is not None)
+    _check(d, [saddle.value[0] * (1 + q) for q in offsets], aimed=True)
 
 
 def _mpmath_critical(start):
@@ -109,8 +129,8 @@ def _mpmath_critical(start):
 
 @pytest.mark.slow
 def test_the_bracket_holds_an_independent_estimate():
-    text = GEOMETRY + ('[[claims]]\nkind = "critical-clearance"\nposes = [[5, 5, 0], [3.37, 6.22, -0.81]]\n'
-                       'rel_width = "1/2"\n')
+    text = GEOMETRY + '[[claims]]\nkind = "critical-clearance"\nposes = [[5, 5, 0], [3.37, 6.22, -0.81]]\n'
+    # the default rel_width 1e-6
     claim = kinecert.check(text).claims[0]
     assert str(getattr(claim.verdict, "value", claim.verdict)) == "PROVED", claim.reason
     cc = claim.figures["critical_clearance"]   # an api.Interval [lo, hi] with the saddle value in extra

@@ -204,3 +204,33 @@ def test_fast_and_mpmath_checks_give_the_same_report(request, which):
             primitives.FAST = saved
         assert fast.valid and slow.valid
         assert fast.as_dict() == slow.as_dict()
+
+
+@pytest.mark.slow
+def test_the_polyline_crosses_theta_pi_when_the_neck_is_there():
+    """The turned platform of tests/unit/test_clearance.py (saddle at θ ≈ -π + 0.01): just above its saddle the
+    regions are MERGED by a polyline whose u leaves [-1, 1] (a path on the circle through θ = ±π)."""
+    import kinecert
+    from kinecert.verify.robots.clearance_check import _saddle_between
+
+    source = (ROOT / "tests/unit/test_clearance.py").read_text()
+    WRAPPED = source.split("WRAPPED = '''")[1].split("'''")[0]
+    robot = parse_robot(tomllib.loads(WRAPPED), "t.toml")[1]
+    scale = normalising_scale(robot)
+    fk = kinecert.check(WRAPPED).claims[0].figures["fk_solutions"]
+    seeds = []
+    for p in fk:
+        x, y, t = ((Fraction(p[k].lo) + Fraction(p[k].hi)) / 2 for k in ("x", "y", "theta"))
+        seeds.append((x / scale, y / scale, Fraction(float(t) / 3.141592653589793).limit_denominator(1 << 40)))
+    _, found = _saddle_between(robot, scale, seeds)
+    assert found is not None
+    delta = found.value[1] * (1 + Fraction(1, 10 ** 5))
+    model, result = decide_merge(robot, scale, delta, tuple(seeds), seconds=60, max_leaves=100_000, saddle=found)
+    assert isinstance(result, _PathResult)
+    assert any(abs(p[2]) > 1 for p in result.path), "the path must cross θ = ±π"
+
+    class D:
+        path, sha256 = "test.toml", "0" * 64
+    doc = seal(merge_certificate(D, Claim(0, "clearance-merge", Verdict.PROVED, {}), model, result, tuple(seeds)))
+    report = check_document(doc)
+    assert report.valid, report.reasons
