@@ -8,7 +8,10 @@ moved by 1e-8 in every coordinate (seeded signs).
 
 - kinecert: ``certify_root(system, start)`` (Newton polish with a fixed midpoint-inverse preconditioner,
   epsilon-inflation, the Krawczyk test in the compiled midpoint-radius float engine with rigorous
-  rounding bounds -- Arb balls where it cannot decide --, tightening; the certificate box is rigorous).
+  rounding bounds -- Arb balls where it cannot decide --, tightening; the certificate box is rigorous),
+  *and* reading the exact result (box, enclosure, point, preconditioner): the float path builds
+  those rationals on first access, so the timed call reads them, as a certificate does.
+  ``kinecert_verdict`` is the call alone (what a screen that wants only the verdict pays).
 - mpmath.iv: benchmarks/peers/mpmath_krawczyk.py, the same steps at 53 bits.
 - scipy hybr: ``scipy.optimize.root(f, start, jac=jac, method="hybr", options={"xtol": 1e-14})``
   with the numpy residual and analytic Jacobian (no guarantee of anything).
@@ -57,6 +60,17 @@ def _arb_path(system, start):
         return certify_root(system, start)
     finally:
         krawczyk._FLOAT_PATH = True
+
+
+def _with_exact_result(result):
+    """Read the exact data a certificate records (built lazily by the float path)."""
+    if result.certified:
+        result.box, result.enclosure, result.point, result.preconditioner  # noqa: B018
+    return result
+
+
+def certify_with_result(system, start):
+    return _with_exact_result(certify_root(system, start))
 
 
 def scipy_solve(bs: systems.BenchSystem, start):
@@ -112,7 +126,8 @@ def measure_case(bs: systems.BenchSystem, root_index: int, reps: int, with_mpmat
     t0 = time.perf_counter()
     certify_root(fresh, start)
     cold_ms = (time.perf_counter() - t0) * 1e3
-    tools = {"kinecert": lambda: certify_root(system, start),
+    tools = {"kinecert": lambda: certify_with_result(system, start),
+             "kinecert_verdict": lambda: certify_root(system, start),
              "kinecert_arb_path": lambda: _arb_path(system, start),
              "scipy_hybr": lambda: scipy_solve(bs, start)}
     if with_newton:
@@ -125,6 +140,8 @@ def measure_case(bs: systems.BenchSystem, root_index: int, reps: int, with_mpmat
               "start": list(start), "meta": bs.meta, "tools": {}}
     record["tools"]["kinecert"] = {**harness.summary_ms(times["kinecert"]), "cold_ms": cold_ms,
                                    **kinecert_facts(last["kinecert"], bs, root_index)}
+    record["tools"]["kinecert_verdict"] = {**harness.summary_ms(times["kinecert_verdict"]),
+                                           "certified": bool(last["kinecert_verdict"].certified)}
     record["tools"]["kinecert_arb_path"] = {**harness.summary_ms(times["kinecert_arb_path"]),
                                             **kinecert_facts(last["kinecert_arb_path"], bs, root_index)}
     sol = last["scipy_hybr"]
@@ -160,7 +177,8 @@ def measure_batch(bs: systems.BenchSystem, reps: int, count: int = BATCH) -> dic
 
     system = systems.kinecert_system(bs)
     starts = [bs.start(0, seed=s) for s in range(count)]
-    tools = {"kinecert_batch": lambda: certify_roots(system, starts),
+    tools = {"kinecert_batch": lambda: [_with_exact_result(r) for r in certify_roots(system, starts)],
+             "kinecert_batch_verdict": lambda: certify_roots(system, starts),
              "scipy_hybr": lambda: [scipy_solve(bs, st) for st in starts]}
     times, last = harness.interleaved(tools, max(3, reps // 3))
     per_root = {k: {key: v / count for key, v in harness.summary_ms(t).items() if key in ("median_ms", "min_ms", "max_ms")}
@@ -206,6 +224,12 @@ def run(reps: int, quick: bool) -> dict:
         payload["cases"].append(measure_case(bs, k, reps))
     payload["batch"] = [measure_batch(systems.planted_quadratic(15), reps), measure_batch(systems.dense_quadratic(15), reps)]
     payload["goals"] = goals(payload["cases"])
+    for b, (key, goal) in zip(payload["batch"], (("per_root_ms_at_n15_batched", GOAL_MS_N15),
+                                                  ("per_root_ms_at_n15_dense_batched", GOAL_MS_N15_DENSE))):
+        ms = b["per_root"]["kinecert_batch"]["median_ms"]
+        payload["goals"][key] = {"goal_ms": goal, "measured_ms": ms, "met": ms <= goal, "system": b["system"],
+                                 "candidates": b["candidates"], "scipy_hybr_ms": b["per_root"]["scipy_hybr"]["median_ms"],
+                                 "note": "certify_roots on the candidates at once, exact results read, per root"}
     payload["checks_passed"] = all(
         c["tools"]["kinecert"]["certified"] and c["tools"]["kinecert"].get("encloses_exact_root", True)
         and c["tools"]["mpmath_iv"]["certified"] and c["tools"]["mpmath_iv"].get("encloses_exact_root", True)
@@ -214,7 +238,7 @@ def run(reps: int, quick: bool) -> dict:
 
 
 def table(payload: dict) -> str:
-    headers = ["system", "n", "root", "kinecert ms", "kinecert min ms", "Arb path ms", "mpmath.iv ms",
+    headers = ["system", "n", "root", "kinecert ms", "kinecert min ms", "verdict only ms", "Arb path ms", "mpmath.iv ms",
                "scipy hybr ms", "scipy hybr min ms", "numpy Newton ms", "kinecert / scipy", "kinecert / Newton",
                "Arb path / kinecert", "mpmath / kinecert", "certified (kc, mp)", "enclosure width (kc, mp)"]
     rows = []
@@ -222,6 +246,7 @@ def table(payload: dict) -> str:
         t = c["tools"]
         kc, mp = t["kinecert"], t["mpmath_iv"]
         rows.append([c["system"], c["n"], c["root"], kc["median_ms"], kc["min_ms"],
+                     t.get("kinecert_verdict", {}).get("median_ms"),
                      t.get("kinecert_arb_path", {}).get("median_ms"), mp["median_ms"],
                      t["scipy_hybr"]["median_ms"], t["scipy_hybr"]["min_ms"], t["numpy_newton"]["median_ms"],
                      c["ratios"]["kinecert/scipy_hybr"], c["ratios"]["kinecert/numpy_newton"],
@@ -231,16 +256,21 @@ def table(payload: dict) -> str:
     text = harness.markdown_table(headers, rows)
     g = payload["goals"]
     lines = [text, ""]
-    for key in ("per_root_ms_at_n15", "per_root_ms_at_n15_dense"):
+    for key in ("per_root_ms_at_n15", "per_root_ms_at_n15_dense", "per_root_ms_at_n15_batched",
+                "per_root_ms_at_n15_dense_batched"):
         if key in g:
             p = g[key]
-            lines.append(f"- Goal <= {p['goal_ms']:g} ms per certified root, {p.get('system', 'n = 15')}: "
+            how = f" ({p['candidates']} candidates batched)" if "candidates" in p else " (one root alone)"
+            lines.append(f"- Goal <= {p['goal_ms']:g} ms per certified root, {p.get('system', 'n = 15')}{how}: "
                          f"measured {p['measured_ms']:.3g} ms (scipy hybr {p.get('scipy_hybr_ms', float('nan')):.3g} ms "
                          f"in the same run) — {'met' if p['met'] else 'NOT met'}.")
     for b in payload.get("batch", []):
         kb, sp = b["per_root"]["kinecert_batch"], b["per_root"]["scipy_hybr"]
+        kv = b["per_root"].get("kinecert_batch_verdict", {})
         lines.append(f"- Batched: certify_roots on {b['candidates']} candidates of the {b['system']}: "
-                     f"{kb['median_ms']:.3g} ms per root (scipy hybr {sp['median_ms']:.3g} ms per root, "
+                     f"{kb['median_ms']:.3g} ms per root with the exact results "
+                     f"({kv.get('median_ms', float('nan')):.3g} ms the verdicts alone; "
+                     f"scipy hybr {sp['median_ms']:.3g} ms per root, "
                      f"ratio {b['ratio_per_root']:.3g}x); {b['certified']}/{b['candidates']} certified.")
     r = g["certification_over_float_solve"]
     lines.append(f"- Goal certification <= {r['goal_ratio']:g}x the float solve (scipy hybr): worst ratio "
@@ -253,11 +283,11 @@ def profile_certify(n: int = 15, calls: int = 20, top: int = 14, dense: bool = F
     bs = systems.dense_quadratic(n) if dense else systems.planted_quadratic(n)
     system = systems.kinecert_system(bs)
     start = bs.start(0)
-    certify_root(system, start)  # warm-up
+    certify_with_result(system, start)  # warm-up
     prof = cProfile.Profile()
     prof.enable()
     for _ in range(calls):
-        certify_root(system, start)
+        certify_with_result(system, start)
     prof.disable()
     out = io.StringIO()
     stats = pstats.Stats(prof, stream=out)

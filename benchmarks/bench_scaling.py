@@ -23,7 +23,7 @@ NAME = "scaling"
 DESCRIPTION = ("Certification time per root vs number of unknowns (planted quadratic systems): "
                "kinecert certify_root vs scipy hybr / numpy Newton")
 SIZES = (5, 10, 15, 20, 25, 30, 35, 40)
-TOOLS = ("kinecert", "kinecert_arb_path", "scipy_hybr", "numpy_newton")
+TOOLS = ("kinecert", "kinecert_verdict", "kinecert_arb_path", "scipy_hybr", "numpy_newton")
 
 
 def fit_exponent(ns, ms) -> float | None:
@@ -57,14 +57,14 @@ def run(reps: int, quick: bool) -> dict:
 
 
 def table(payload: dict) -> str:
-    headers = ["n", "kinecert ms", "kinecert min ms", "kinecert cold ms", "Arb path ms", "scipy hybr ms",
+    headers = ["n", "kinecert ms", "kinecert min ms", "verdict only ms", "kinecert cold ms", "Arb path ms", "scipy hybr ms",
                "scipy hybr min ms", "numpy Newton ms", "kinecert / scipy", "Arb path / kinecert", "certified",
                "enclosure width"]
     rows = []
     for c in payload["cases"]:
         t = c["tools"]
         kc = t["kinecert"]
-        rows.append([c["n"], kc["median_ms"], kc["min_ms"], kc["cold_ms"],
+        rows.append([c["n"], kc["median_ms"], kc["min_ms"], t.get("kinecert_verdict", {}).get("median_ms"), kc["cold_ms"],
                      t.get("kinecert_arb_path", {}).get("median_ms"), t["scipy_hybr"]["median_ms"],
                      t["scipy_hybr"]["min_ms"], t["numpy_newton"]["median_ms"], c["ratios"]["kinecert/scipy_hybr"],
                      c["ratios"].get("arb_path/kinecert"), kc["certified"], kc.get("enclosure_max_width")])

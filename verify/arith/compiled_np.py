@@ -56,6 +56,14 @@ Monomials are evaluated through a product tree: a monomial of degree d >= 2 is t
 first ceil(d/2) factors and the rest, so one elementwise product per tree level serves every
 monomial of that level (one level for a quadratic system's F, none for its Jacobian).
 
+Fewer, larger array operations, the same bits: gathers by ``np.take`` (``x[:, idx]`` comes out
+column-major and every later reshape would copy it); independent sums of one image (Y mid F(y), its
+radius, |mid C| rho, (rad J + g |mid J|) rho; the three sums of (B5)) in ONE ``np.bincount`` over
+stacked weights with each block's buckets offset -- every bucket still adds its own terms in their
+order, so each sum is bit for bit what its own call gave; a large batch of boxes in chunks that stay
+in cache (a box's image does not depend on the others); the one-matrix Gauss-Jordan inverse without
+row exchanges (a permutation list records them; the same operations on the same rows).
+
 Non-finite values propagate (inf or NaN) and read as "undecided", never as a finite wrong bound.
 The tests (tests/unit/test_compiled_np.py, tests/properties/test_compiled_np_properties.py) compare
 the enclosures with Arb at 256 bits and the products with exact rationals.

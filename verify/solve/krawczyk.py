@@ -25,6 +25,14 @@ rounding between the two, and otherwise after the Arb test confirms it. Whatever
 cannot decide goes through the Arb precision ladder as before. :func:`krawczyk_test_batch` tests many
 boxes at once (for branch-and-prune and the search); :func:`krawczyk_test` and :func:`krawczyk_image`
 stay Arb (their images feed callers' certificates).
+
+Array speed (issue 11). One root takes :func:`_certify_float_one` (the batch's arithmetic step for
+step, scalar bookkeeping, decisions on Python floats -- comparisons, maxima and equalities of floats
+are exact, and a Python float operation is the same IEEE operation as numpy's); many roots take
+:func:`_inflate_and_tighten_batch` (the same steps vectorised over the roots, no Python loop per
+root). Either way a root's bits do not depend on the batch (tests compare them). A float-path
+CERTIFIED result keeps its box, enclosure, point and preconditioner as the float arrays they are
+exactly and builds the rationals on first access (:class:`_FloatRootResult`): the same values.
 """
 
 from __future__ import annotations
