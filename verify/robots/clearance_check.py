@@ -5,17 +5,23 @@ Both claims name two FK poses approximately (``poses``); each is matched to one 
 solution, or two poses naming the same solution, is bad input). The seeds are exact rational points of
 those solutions' certified enclosures (x/L, y/L, u = θ/π).
 
-``clearance-merge`` at Δ: :func:`decide_merge` (path-refined paving of verify/solve/connectivity.py in the
-paved coordinates (x, y, u), u periodic, leg-form enclosures of verify/robots/clearance.py): MERGED
-(certificate kind ``merge``) -> PROVED; SEPARATED (kind ``separation``) -> REFUTED; else UNDECIDED.
+``clearance-merge`` at Δ: :func:`decide_merge`. With the certified saddle Δ_c between the two poses
+(verify/robots/saddle.py): above Δ_c first a polyline through the neck (verify/robots/neck.py, every
+segment proven inside S_Δ; certificate kind ``merge`` with ``data.path``); otherwise the path-refined
+paving of verify/solve/connectivity.py in the paved coordinates (x, y, u), u periodic, leg-form
+enclosures of verify/robots/clearance.py, graded toward the saddle (leaf width <= |distance|/4 + w0,
+w0 ~ sqrt(relative distance to Δ_c)) and with the multiplier exclusion Σ μ_j g_j > 0 (μ the saddle's KKT
+multipliers, centred form; tree leaves ("combined", 0) and ``data.multipliers``). MERGED -> PROVED;
+SEPARATED (kind ``separation``) -> REFUTED; else UNDECIDED. Without a saddle: the plain paving.
 
-``critical-clearance``: the saddle Δ_c (verify/robots/saddle.py, Krawczyk-certified), then the two aimed
-decisions SEPARATED at Δ_lo < Δ_c and MERGED at Δ_hi > Δ_c with (Δ_hi - Δ_lo) <= rel_width·Δ_lo. S_Δ
-grows with Δ, so Δ* = inf{Δ : merged} lies in [Δ_lo, Δ_hi]: PROVED with a composite certificate of the
-two. When an aimed decision does not come out (budget), the gap is widened (x4, up to 1/2 of Δ_c) and the
-claim is UNDECIDED with the narrowest certified bracket found (figures). The cost of a decision near Δ*
-grows like (relative distance)^(-1/2) leaves at least (the regions meet at a pinch that axis-aligned boxes
-must resolve), so brackets of relative width 1e-6 are out of reach of the default budget today.
+``critical-clearance``: the saddle Δ_c, then the two aimed decisions SEPARATED at Δ_lo = Δ_c(1 - g/8) and
+MERGED at Δ_hi = Δ_c(1 + 15g/8), 2g ~ 0.9·rel_width so that (Δ_hi - Δ_lo) <= rel_width·Δ_lo. S_Δ grows
+with Δ, so Δ* = inf{Δ : merged} lies in [Δ_lo, Δ_hi]: PROVED with a composite certificate of the two.
+Near Δ_c the separation needs leaves of size ~ sqrt(g) at the pinch only (O(log 1/g) of them around it)
+and the merge O(log 1/g) segments, so the default rel_width 1e-6 costs little more than two decisions
+(about 10 s for examples/robots/3prr-clearance.toml). When an aimed decision does not come out
+(budget), the gap is widened (x4, up to 1/2 of Δ_c) and the claim is UNDECIDED with the narrowest
+certified bracket found (figures).
 """
 
 from __future__ import annotations
