@@ -6,12 +6,18 @@ argument is certificates/check/family_instance.py's).
 every conjugate (level = radicals): design points to family points by name (the crank's pivot and point to the
 family's crank step), the parameter values solved exactly from the design's fixed coordinates, crank radius
 and bar lengths (one unknown parameter at a time, from a monomial equation with a rational root). Nothing is
-believed: the certificate is built and handed to the independent checker, and only a valid one is returned.
-What the checker verifies (the family certificate, region membership, the design's equations identically,
-the tracer and the line, Sturm sign conditions over the τ range, the pin at the start) is all exact.
+believed: with flint, exactly, at those values (the family specialised, verify/linkages/family_spec.py), the
+construction must satisfy every design equation identically, the tracer's distance Φ to the claim's line must
+vanish in every conjugate, and over the τ range [τa, τb] (from the driver's start to the claim's end) every
+radicand must be > 0 and N(Z) of every point, N(hom(W)) and N(hom(det ∂F/∂x)) must have no real root (roots
+enclosed by flint's certified complex root isolation; a root not certainly off [τa, τb] fails); a one-piece
+certified branch at the start (verify/linkages/model.branch) holds the assembly, and the conjugate strictly
+inside its box is the pinned one (verify/linkages/exact.py's test). The checker redoes it all in its own way
+(certificates/check/family_instance.py), from the family certificate instead of Φ.
 
-Guarantee: ``prove_instance`` returns a PROVED family-instance certificate that the independent checker has
-accepted, or None (the caller then runs the per-instance proof).
+Guarantee: ``prove_instance`` returns a PROVED family-instance certificate for which every condition above
+holds (the argument of certificates/check/family_instance.py then proves the claim), or None (the caller runs
+the per-instance proof).
 """
 
 from __future__ import annotations
@@ -20,6 +26,7 @@ import os
 import time
 from fractions import Fraction
 from math import isqrt
+from math import prod as _prod
 
 from kinecert.certificates.canonical import parse_polynomial, rational_text, seal
 
@@ -128,10 +135,8 @@ def recognise(linkage, family_name: str):
 
 
 def prove_instance(decision):
-    """A checked PROVED family-instance certificate for ``decision``'s exact claim (check.py's _Decision) and the
-    figures, or None."""
-    from kinecert.certificates.check import check_document
-
+    """A PROVED family-instance certificate for ``decision``'s exact claim (check.py's _Decision) and the figures,
+    or None (module docstring)."""
     linkage, sl = decision.linkage, decision.sl
     if not ENABLED:
         return None
@@ -147,52 +152,143 @@ def prove_instance(decision):
         if found is None:
             continue
         values, names = found
-        fam = _family_doc(name)
-        if fam is None:
-            continue
         assign = {}
         for joint, (i, j) in linkage.model.joint_unknowns.items():
             if joint not in names:
                 break
-            assign[system.names[i]] = [names[joint], "x"]
-            assign[system.names[j]] = [names[joint], "y"]
+            assign[system.names[i]] = (names[joint], 0)
+            assign[system.names[j]] = (names[joint], 1)
         else:
-            doc = _certificate(decision, fam, values, assign, line)
-            if doc is None:
+            checked = _verify(decision, name, values, assign, line)
+            if checked is None:
                 continue
-            for signs in ([1], [-1]):
-                doc["data"]["pin"]["signs"] = signs * len(doc["data"]["pin"]["signs"])
-                sealed = seal(doc)
-                report = check_document(sealed)
-                if report.valid and report.verdict == "PROVED":
-                    figures = {"exact_method": "family-instance", "family": name,
-                               "family_values": dict(zip(fam["data"]["parameters"], (rational_text(v) for v in values))),
-                               "per_instance_pin": False, "start_pieces": len(doc["data"]["start"]["pieces"]),
-                               "family_instance_seconds": round(time.perf_counter() - start, 3)}
-                    return doc, figures
+            br, t_pin, signs, (lo, hi) = checked
+            fam = _family_doc(name)
+            if fam is None:
+                continue
+            doc = _certificate(decision, fam, values, assign, line, br, t_pin, signs, (lo, hi))
+            figures = {"exact_method": "family-instance", "family": name,
+                       "family_values": dict(zip(fam["data"]["parameters"], (rational_text(v) for v in values))),
+                       "per_instance_pin": False, "start_pieces": len(br.pieces),
+                       "family_instance_seconds": round(time.perf_counter() - start, 3)}
+            return doc, figures
     return None
 
 
-def _certificate(decision, fam: dict, values: list, assign: dict, line: list) -> dict | None:
-    from flint import fmpq
+def _no_real_root(poly, lo, hi) -> bool:
+    """poly (fmpq_mpoly in τ alone) has no real root in [lo, hi], by flint's certified root isolation (a root
+    enclosure not certainly non-real and meeting [lo, hi] counts as a root)."""
+    from flint import arb, fmpq_poly
+
+    coeffs = [0] * (poly.degrees()[0] + 1) if not poly.is_zero() else []
+    if not coeffs:
+        return False
+    for (e,), c in poly.to_dict().items():
+        coeffs[e] = c
+    p = fmpq_poly(coeffs)
+    if p.degree() == 0:
+        return True
+    a, b = arb(lo), arb(hi)
+    for root, _ in p.numer().complex_roots():
+        if root.imag.contains(0) and not (root.real < a or root.real > b):
+            return False
+    return True
+
+
+def _verify(decision, family_name: str, values: list, assign: dict, line: list):
+    """The producer's exact checks (module docstring): (start branch, pin τ, signs, (τa, τb)) or None."""
+    from flint import fmpq, fmpq_mpoly_ctx
+
+    from ..arith.precision import workprec
+    from ..arith.tower import Tower
+    from . import family_catalog, family_spec
+    from .exact import PIN_PREC, _Hom, _ours_inside
 
     linkage = decision.linkage
+    model = linkage.model
+    system = model.system
+    names = list(system.names)
+    family = family_catalog.FAMILIES[family_name]
+    region = family_spec.certificate_data(family)["region"]
+    at = dict(zip(family.params, values))
+
+    def value(text):
+        return sum((Fraction(c) * _prod(at[p] ** e for p, e in zip(family.params, exps))
+                    for exps, c in parse_polynomial(text, list(family.params)).items()), Fraction(0))
+
+    if any(value(t) == 0 for t in region["nonzero"]) or any(not value(t) > 0 for t in region["positive"]):
+        return None   # outside the family's region
+    subs = {p: rational_text(v) for p, v in zip(family.params, values)}
+    try:
+        inst = family_spec.specialise(family, name="instance", title="instance", params=(), subs=subs, witness=(0, ()))
+    except (ValueError, ZeroDivisionError):
+        return None
+    ctx = fmpq_mpoly_ctx.get(("tau",), "lex")
+    T = Tower(ctx)
+    pts = family_spec.realize(inst, T)
+    if any(m for R in T.radicands for m in R):
+        return None   # a nested radicand: the sign conditions are over Q[τ] only
+    hom = _Hom(T, names, assign, pts, names.index(system.parameters[0]))
+    if any(not T.is_zero(hom(f)) for f in system.equations):
+        return None
+    a, b, c = (fmpq(v.numerator, v.denominator) for v in line)
+    X, Y, W = decision.tracer.homogeneous
+    if not T.is_zero(hom(X * a + Y * b + W * c)):
+        return None
     t_start, t_end = decision.tau_lo, decision.claim_tau[1]
     lo, hi = min(t_start, decision.claim_tau[0]), t_end
-    k = sum(1 for s in fam["data"]["steps"] if "dyad" in s and "root" not in s["dyad"])
-    width = fmpq(START_WIDTH.numerator, START_WIDTH.denominator)
-    br = branch(linkage, linkage.assembly, (t_start, min(t_start + width, t_end)), seconds=decision.opts.seconds)
-    if not br.pieces or br.reached < min(t_start + width, t_end):
+    conditions = [R.get(0) for R in T.radicands]
+    if any(R is None or not _no_real_root(R, lo, hi) for R in conditions):
         return None
-    prov = decision.prov()
-    start = branch_certificate(br, None, "PROVED", prov)["data"]
+    n = len(system.variables)
+    if len(system.equations) != n:
+        return None
+    jac = [[f.derivative(v) for v in system.variables] for f in system.equations]
+    memo: dict = {}
+
+    def det(i: int, cols: int):
+        if i == n:
+            return system.equations[0].context().from_dict({}) + 1
+        if cols in memo:
+            return memo[cols]
+        total, sign = system.equations[0].context().from_dict({}), 1
+        for j in range(n):
+            if cols >> j & 1:
+                if not jac[i][j].is_zero():
+                    total += sign * jac[i][j] * det(i + 1, cols & ~(1 << j))
+                sign = -sign
+        memo[cols] = total
+        return total
+
+    others = [T.norm(P[2]).get(0) for P in pts.values()] + [T.norm(hom(W)).get(0), T.norm(hom(det(0, (1 << n) - 1))).get(0)]
+    if any(v is None or not _no_real_root(v, lo, hi) for v in others):
+        return None
+    width = fmpq(START_WIDTH.numerator, START_WIDTH.denominator)
+    end = min(t_start + width, t_end)
+    br = branch(linkage, linkage.assembly, (t_start, end), seconds=decision.opts.seconds)
+    if not br.pieces or br.reached < end:
+        return None
     piece = br.pieces[0]
     t_pin = (piece.t_lo + piece.t_hi) / 2
+    index = {v: i for i, v in enumerate(br.system.variables)}
+    k = T.depth
+    with workprec(PIN_PREC):
+        for signs in ([1] * k, [-1] * k):
+            if _ours_inside(T, pts, assign, index, piece, T.conjugate_roots([t_pin], signs), t_pin) is None:
+                return br, t_pin, signs, (lo, hi)
+    return None
+
+
+def _certificate(decision, fam: dict, values: list, assign: dict, line: list, br, t_pin, signs, bounds) -> dict:
+    linkage = decision.linkage
+    prov = decision.prov()
+    start = branch_certificate(br, None, "PROVED", prov)["data"]
     X, Y, W = (poly_text(p, linkage.model.system.names) for p in decision.tracer.homogeneous)
     q = lambda v: rational_text(Fraction(int(v.p), int(v.q)) if hasattr(v, "p") else Fraction(v))   # noqa: E731
-    data = {"family": fam, "values": [rational_text(v) for v in values], "assign": assign,
+    data = {"family": fam, "values": [rational_text(v) for v in values],
+            "assign": {v: [p, "xy"[c]] for v, (p, c) in assign.items()},
             "tracer": [X, Y, W], "line": [rational_text(Fraction(v.numerator, v.denominator)) for v in line],
-            "range": [q(lo), q(hi)], "start": start, "pin": {"t": q(t_pin), "signs": [1] * k}}
+            "range": [q(bounds[0]), q(bounds[1])], "start": start, "pin": {"t": q(t_pin), "signs": list(signs)}}
     method = {"name": "family-instance",
               "steps": "the design as an instance of a proved straight-line family: exact match of its equations, "
                        "region membership, Sturm sign conditions over the tau range, pin at the start"}
