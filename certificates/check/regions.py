@@ -18,7 +18,7 @@ from fractions import Fraction
 
 from . import trig
 from .models import ClearanceModel, number_bounds
-from .primitives import _box_inside, _box_separated, _lower, _overlapping_pairs, _point_in, _upper
+from .primitives import _F, _box_inside, _box_separated, _lower, _overlapping_pairs, _point_in, _Undecided, _upper
 from .reading import _Invalid, _int, _list, _object, _show
 from .sentences import _box_text, _quote
 
@@ -85,9 +85,10 @@ def cos_sin_pi_point(u: Fraction) -> tuple:
 
 
 def _holds(a: Fraction, b: Fraction, offset: Fraction) -> bool:
-    """Some offset + 2k (k an integer) lies in [a, b]."""
-    k = -((-(a - offset)) // 2)
-    return offset + 2 * k <= b
+    """Some offset + 2k (k an integer) lies in [a, b] (exact, in integers: k = ceil((a - offset)/2))."""
+    an, ad, bn, bd, on, od = a.numerator, a.denominator, b.numerator, b.denominator, offset.numerator, offset.denominator
+    k = -((on * ad - an * od) // (2 * ad * od))
+    return (on + 2 * k * od) * bd <= bn * od
 
 
 def cos_sin_pi_bounds(a: Fraction, b: Fraction) -> tuple:
@@ -129,24 +130,30 @@ def _up(q: Fraction) -> float:
 def _periodic_pairs(boxes: list) -> list:
     """Pairs (j, k) of (box, j) entries whose closed boxes touch (u modulo 2); sort-and-sweep on x. A pair
     is first screened with doubles bounding the exact ends outward (a gap between them is a gap between the
-    exact ends: the pair does not touch); what the doubles cannot exclude is decided exactly."""
+    exact ends: the pair does not touch; the shifted u ends are stepped outward past the rounding of the
+    sum); what the doubles cannot exclude is decided exactly. Paved boxes only (x, ..., u)."""
     import heapq
+    up, down = math.inf, -math.inf
+    step = math.nextafter
     order = sorted(boxes, key=lambda item: item[0][0][0])
-    outer = [[(_down(a), _up(b)) for a, b in box] for box, _ in order]
+    outer = []
+    for box, _ in order:
+        ends = [(_down(a), _up(b)) for a, b in box[1:]]
+        (c, d) = ends[-1]
+        shifted = tuple((step(c + 2 * j, down), step(d + 2 * j, up)) for j in (-1, 0, 1))
+        outer.append((ends[:-1], c, d, shifted))
     active: list = []
     pairs = []
     for pos, (box, k) in enumerate(order):
         while active and active[0][0] < box[0][0]:
             heapq.heappop(active)
-        mine = outer[pos]
+        middle, a, b, _ = outer[pos]
         for _, other in active:
-            theirs = outer[other]
-            if any(a[1] < b[0] or b[1] < a[0] for a, b in zip(mine[1:-1], theirs[1:-1])):
+            theirs, _, _, shifted = outer[other]
+            if any(p[1] < q[0] or q[1] < p[0] for p, q in zip(middle, theirs)):
                 continue
-            (a, b), (c, d) = mine[-1], theirs[-1]
-            if not any(a <= math.nextafter(d + 2 * j, math.inf) and math.nextafter(c + 2 * j, -math.inf) <= b
-                       for j in (-1, 0, 1)):
-                continue      # each shifted end stepped outward past the rounding of the sum
+            if not any(a <= hi and lo <= b for lo, hi in shifted):
+                continue
             other_box, j = order[other]
             if _touch_periodic(box, other_box):
                 pairs.append((min(j, k), max(j, k)))
@@ -244,6 +251,14 @@ class RegionKinds:
         return out
 
     def _sq(self, v):
+        if type(v) is _F:   # the fast path: [0, top²] stepped up when v holds 0, else the product
+            if v.lo <= 0.0 <= v.hi:
+                top = max(-v.lo, v.hi)
+                hi = math.nextafter(top * top, math.inf)
+                if hi == math.inf:
+                    raise _Undecided("overflow")
+                return _F(0.0, hi)
+            return v * v
         a, b = _lower(v), _upper(v)
         if a is not None and b is not None and a <= 0 <= b:
             top = max(-a, b)
@@ -305,7 +320,7 @@ class RegionKinds:
                     self.fail(path, f"the centred form of the sum of data.multipliers[{k}] times the inequalities "
                                     f"over the box is not certainly > 0: {arith.fmt(value)}")
             else:
-                raise _Invalid(path, "expected ['split', dim, at], ['out', j], ['combined', k] or ['maybe']")
+                raise _Invalid(path, "expected ['split', dim, at], ['combined', k], ['out', j] or ['maybe']")
         parent = list(range(len(maybe)))   # union-find over touching maybe leaves
 
         def root(k: int) -> int:
