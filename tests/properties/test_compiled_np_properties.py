@@ -284,3 +284,16 @@ def test_certify_roots_is_certify_root_bit_for_bit_on_random_candidates(planted,
         one = K.certify_root(system, s)
         assert (r.status, r.box, r.enclosure, r.point, r.preconditioner, r.prec) == \
                (one.status, one.box, one.enclosure, one.point, one.preconditioner, one.prec)
+
+
+@given(st.lists(st.floats(allow_nan=False, allow_infinity=False) | st.sampled_from(
+    [0.0, -0.0, 5e-324, -5e-324, 2.0 ** -1022, 1.7976931348623157e308, -2.0 ** 52 - 1, 1 / 3]), min_size=1, max_size=12))
+def test_exact_rationals_of_float_arrays_are_the_floats_values(values):
+    """The float path's conversion (frexp mantissas times cached powers of 2) gives each float's exact value."""
+    out = K._exact_point(np.array(values, dtype=np.float64))
+    assert [F(int(q.p), int(q.q)) for q in out] == [F(v) for v in values]
+
+
+def test_a_non_finite_float_has_no_exact_rational():
+    with pytest.raises(ValueError):
+        K._exact_point(np.array([1.0, np.inf]))

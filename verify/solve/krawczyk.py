@@ -607,9 +607,26 @@ def _exact_box(lo, hi) -> Box:
     return Box._trusted(_exact_point(lo), _exact_point(hi))
 
 
+_POWERS: dict = {}
+
+
 def _exact_point(v) -> tuple[fmpq, ...]:
-    """The exact values of a float array, as rationals (a float is a dyadic p / 2^k)."""
-    return tuple(fmpq(p, q) for p, q in map(float.as_integer_ratio, v.tolist()))
+    """The exact values of a float array, as rationals: v = m 2^(e - 53) with m = frexp's fraction
+    times 2^53, an integer (|m| < 2^53; frexp and the scaling by 2^53 are exact bit operations, also
+    for subnormals), times the cached rational 2^(e - 53) -- one flint product per value instead of
+    a constructor call and Python's as_integer_ratio (the same rationals)."""
+    frac, expo = np.frexp(v)
+    if not np.isfinite(frac).all():
+        raise ValueError("a non-finite float has no exact rational value")
+    mant = np.ldexp(frac, 53).astype(np.int64).tolist()
+    powers = _POWERS
+    out = []
+    for m, k in zip(mant, (53 - expo).tolist()):
+        scale = powers.get(k)
+        if scale is None:
+            scale = powers[k] = fmpq(1, 1 << k) if k >= 0 else fmpq(1 << -k)
+        out.append(scale * m)
+    return tuple(out)
 
 
 _UNSET = object()
