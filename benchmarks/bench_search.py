@@ -2,7 +2,8 @@
 and scaling from 1 to 2 local workers.
 
 1. Starts per second on the four-bar nine-point path-synthesis system (24 unknowns, 24 equations):
-   ``search.lm.lm_batch`` on all starts at once (no deflation) against ``scipy.optimize.least_squares``
+   ``search.lm.lm_batch`` on all starts at once (no deflation; the problem's ``lm_system``: dense normal
+   equations below 48 unknowns, the block-arrow solver above) against ``scipy.optimize.least_squares``
    (method "lm", MINPACK, the same analytic Jacobian, at most twice as many function evaluations as the
    batched solver's iteration cap) called in a loop on the same starts. Also the fraction of starts that
    converge to a root (max |F| <= 1e-11 (1 + max |x|)) and the roots per second of each.
@@ -11,17 +12,25 @@ and scaling from 1 to 2 local workers.
    Krawczyk triage of every distinct design), 1 worker.
 3. The same campaign on 2 local worker processes: the speed-up (on a shared 2-core machine, expect
    less than 2).
-4. Watt-I2 at Luo & Dai's size (eqs. (13a)–(13c), 16 points = 15 besides the first, 164 unknowns in 165
+4. The same ratio on a Stephenson-I through ten points of a planted design (110 unknowns).
+5. Watt-I2 at Luo & Dai's size (eqs. (13a)–(13c), 16 points = 15 besides the first, 164 unknowns in 165
    equations; points of a planted Watt-I2 rounded to 1e-4): batched LM starts/s against the scipy loop,
    and a whole campaign (LM, the degeneracy filter of their conditions (23)–(24), exclusion triage of
    every kept near miss) timed end to end, against their "couple of days".
 
 Run ``python benchmarks/bench_search.py [--quick]``; writes benchmarks/results/search.json.
+
+``python benchmarks/bench_search.py --campaign N [--workers K]`` runs only a Watt-I2 campaign of N starts
+at Luo & Dai's size (case 4's instance and settings) with triage of every kept candidate, timed end to end,
+and writes benchmarks/results/search-campaign.json (Luo & Dai give no number of starts, only "a couple of
+days of program running"; the JSON records the starts per second, so that what 48 hours of either solver
+would cover can be read off, labelled as an extrapolation).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import json
 import statistics
 import sys
 import tempfile
@@ -124,6 +133,72 @@ def watt_case(quick: bool, reps: int) -> dict:
     return out
 
 
+def stephenson_case(quick: bool, reps: int) -> dict:
+    """Stephenson-I through ten points of a planted generic design (Luo & Dai eqs. (1)-(3), 110 unknowns,
+    square): batched LM starts/s against the scipy loop."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "unit"))
+    from test_search_stephenson import ANGLES, GENERIC, problem_through
+
+    from kinecert.search import stephenson as st
+
+    _, qs = st.planted_vector(GENERIC, ANGLES)
+    problem = problem_through([(Fraction(q.real).limit_denominator(10 ** 6), Fraction(q.imag).limit_denominator(10 ** 6))
+                               for q in qs])
+    return {"unknowns": problem.nvars, "equations": problem.neqs,
+            "lm": lm_speed(problem, 32 if quick else 128, 2 if quick else 8, reps)}
+
+
+def watt_campaign(starts: int, workers: int, chunk: int = 64) -> dict:
+    """A Watt-I2 campaign of ``starts`` random starts (16 points of the planted Watt-I2 rounded to 1e-4,
+    164 unknowns in 165 equations): LM with deflation, the degeneracy filter, dedup and exclusion triage of
+    every kept near miss, on ``workers`` local processes; wall time from start to the last verdict."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "unit"))
+    from test_search_watt import planted
+
+    from kinecert.search.campaign import Campaign
+
+    problem, _ = planted(16, 4)
+    spec = dataclasses.replace(problem.spec, chunk=chunk, near_miss=1e-6)
+    lines: list[str] = []
+    with tempfile.TemporaryDirectory() as tmp:
+        t = time.perf_counter()
+        c = Campaign(spec, Path(tmp) / "w.jsonl", starts=starts, report=lines.append)
+        summ = c.run(workers=workers)
+        seconds = time.perf_counter() - t
+        residuals = sorted(float(d.residual) for d in c.designs)
+        widths = sorted(r.get("box_radius_log2") for r in c.triaged.values() if r.get("box_radius_log2") is not None)
+    return {"instance": "tests/unit/test_search_watt.py planted(16, 4)", "unknowns": problem.nvars,
+            "equations": problem.neqs, "starts": summ["starts"], "chunk": chunk, "workers": workers,
+            "seconds": round(seconds, 1), "starts_per_s": round(summ["starts"] / seconds, 2),
+            "designs": summ["designs"], "verdicts": summ["verdicts"], "lm": summ["lm"],
+            "kept_residuals": {"min": residuals[0] if residuals else None,
+                               "median": residuals[len(residuals) // 2] if residuals else None,
+                               "max": residuals[-1] if residuals else None},
+            "exclusion_box_radius_log2": {"min": widths[0] if widths else None,
+                                          "max": widths[-1] if widths else None},
+            "progress_last": lines[-1] if lines else None}
+
+
+def campaign_main(starts: int, workers: int, out: Path | None) -> int:
+    payload = harness.base_payload(NAME + "-campaign", "Watt-I2 campaign at Luo & Dai's size, triage included, "
+                                   "timed end to end", 1, False)
+    payload["campaign"] = c = watt_campaign(starts, workers)
+    hours = c["seconds"] / 3600
+    payload["reading"] = {
+        "measured": f"{c['starts']} starts in {c['seconds']} s on {workers} workers ({c['starts_per_s']} starts/s, "
+                    f"{c['designs']} kept candidates, verdicts {c['verdicts']})",
+        "extrapolated_starts_in_one_hour": round(c["starts_per_s"] * 3600),
+        "extrapolated_starts_in_48_hours": round(c["starts_per_s"] * 48 * 3600),
+        "note": "extrapolations assume the measured rate holds (deflation within a chunk only, so it does); "
+                "Luo & Dai report no number of starts",
+        "hours": round(hours, 3)}
+    payload["checks_passed"] = c["verdicts"]["CERTIFIED_DESIGN"] == 0 and c["verdicts"]["UNDECIDED"] == 0
+    path = harness.write_json(NAME + "-campaign", payload, out or harness.RESULTS)
+    print(json.dumps(payload["campaign"], indent=1))
+    print(f"wrote {path}")
+    return 0 if payload["checks_passed"] else 1
+
+
 def run(reps: int, quick: bool) -> dict:
     from kinecert.search.problems import make_problem
 
@@ -140,6 +215,7 @@ def run(reps: int, quick: bool) -> dict:
                            "two": {k: v for k, v in two.items() if k != "results"},
                            "speedup": round(one["seconds"] / two["seconds"], 2),
                            "identical_results": one["results"] == two["results"]}
+    payload["stephenson_i"] = stephenson_case(quick, reps)
     payload["watt_i2"] = watt_case(quick, reps)
     payload["checks_passed"] = bool(payload["campaign"]["identical_results"] and one["undecided"] == 0
                                     and payload["watt_i2"]["campaign"]["verdicts"]["CERTIFIED_DESIGN"] == 0)
@@ -161,6 +237,11 @@ def table(payload: dict) -> str:
                                     "certified / min"], crow)
     body += (f"\n\n- 1 -> 2 workers: {c['speedup']}x; identical designs and verdicts: {c['identical_results']}. "
              "Every certified design has a krawczyk certificate.")
+    st = payload.get("stephenson_i")
+    if st:
+        sl = st["lm"]
+        body += (f"\n- Stephenson-I, 10 points ({st['unknowns']} unknowns): batched LM {sl['batched_starts_per_s']} "
+                 f"starts/s vs scipy loop {sl['scipy_loop_starts_per_s']} (**{sl['ratio']}x**).")
     w = payload.get("watt_i2")
     if w:
         wl, wc = w["lm"], w["campaign"]
@@ -173,6 +254,17 @@ def table(payload: dict) -> str:
 
 
 def main(argv=None) -> int:
+    import argparse
+
+    pre = argparse.ArgumentParser(add_help=False)
+    pre.add_argument("--campaign", type=int, default=None, metavar="N")
+    pre.add_argument("--workers", type=int, default=2)
+    pre.add_argument("--out", type=Path, default=None)
+    known, rest = pre.parse_known_args(argv)
+    if known.campaign is not None:
+        if rest:
+            pre.error(f"--campaign takes only --workers and --out, not {' '.join(rest)}")
+        return campaign_main(known.campaign, known.workers, known.out)
     return harness.standalone_main(NAME, DESCRIPTION, run, table, 3, argv)
 
 
