@@ -11,8 +11,9 @@ about (3.370, 6.217, -0.807), Δ* ≈ 0.2019955284158 (certified saddle).
   leaf (at least 1/128: finer does not finish in minutes), then ``connected_subsets`` and whether one subset holds both poses (uncertified: outer subsets can
   only suggest separation, and codac does not identify θ = -π with θ = π).
 * bracket: the whole ``critical-clearance`` claim (FK, grid minimax, Krawczyk saddle, the two aimed
-  decisions) at rel_width 1/2 and 1/5 (smaller widths grow like width^(-1/2) leaves and are out of reach on
-  this machine within the default budget: the 1e-6 goal of issue 12 is NOT met).
+  decisions: the multiplier-exclusion paving below the saddle, the polyline through the neck above it) at
+  rel_width 1/2, 1e-3 and the default 1e-6, with the certificate's re-check time; the goal of issue 12 is
+  the 1e-6 bracket in less time than codac's single uncertified decision (the slower of the two above).
 """
 
 from __future__ import annotations
@@ -122,13 +123,20 @@ def bracket(rel: str):
     import kinecert
     text = EXAMPLE.read_text().split("[[claims]]")[0] + (
         f'[[claims]]\nkind = "critical-clearance"\nposes = [[5, 5, 0], [3.37, 6.22, -0.81]]\nrel_width = "{rel}"\n')
+    from kinecert.certificates.check import check_document
     start = time.perf_counter()
     report = kinecert.check(text)
     seconds = time.perf_counter() - start
     claim = report.claims[0]
     cc = claim.figures.get("critical_clearance")
+    check = valid = None
+    if claim.certificate is not None:
+        start = time.perf_counter()
+        valid = check_document(claim.certificate).valid
+        check = time.perf_counter() - start
     return {"rel_width": rel, "seconds": seconds, "verdict": str(getattr(claim.verdict, "value", claim.verdict)),
-            "lo": cc and str(cc.lo), "hi": cc and str(cc.hi), "reason": claim.reason}
+            "lo": cc and str(cc.lo), "hi": cc and str(cc.hi), "reason": claim.reason,
+            "boxes": claim.figures.get("boxes"), "valid": valid, "check_seconds": check}
 
 
 def run(reps: int, quick: bool) -> dict:
@@ -152,7 +160,8 @@ def run(reps: int, quick: bool) -> dict:
             case["codac"] = sorted(theirs, key=lambda r: r["seconds"])[len(theirs) // 2]
             case["codac_ms"] = [r["seconds"] * 1e3 for r in theirs]
         payload["cases"].append(case)
-    payload["brackets"] = [bracket(rel) for rel in (("1/2",) if quick else ("1/2", "1/5"))]
+    payload["brackets"] = [bracket(rel) for rel in (("1/2", "1e-6") if quick else ("1/2", "1e-3", "1e-6"))]
+    checks &= all(b["verdict"] == "PROVED" and b["valid"] for b in payload["brackets"])
     payload["checks_passed"] = bool(checks)
     return payload
 
@@ -170,10 +179,17 @@ def table(payload: dict) -> str:
          "codac pave+subsets ms", "codac outer boxes", "codac subsets", "codac: the two poses in"], rows)
     lines = [body, ""]
     for b in payload.get("brackets", []):
+        extra = f", {b.get('boxes')} boxes, re-check {b['check_seconds']:.1f} s" if b.get("check_seconds") else ""
         lines.append(f"- critical-clearance at rel_width {b['rel_width']}: {b['verdict']} in "
-                     f"{b['seconds']:.1f} s, bracket [{b['lo']}, {b['hi']}]" + (f" ({b['reason']})" if b["reason"] else ""))
-    lines.append("- Goal (issue 12): the certified Δ* bracket at 1e-6 in less time than codac's single uncertified "
-                 "separation test: NOT met (1e-6 is out of reach; see the widths above).")
+                     f"{b['seconds']:.1f} s{extra}, bracket [{b['lo']}, {b['hi']}]"
+                     + (f" ({b['reason']})" if b["reason"] else ""))
+    codac = [(case["delta"], case["codac"]["seconds"]) for case in payload["cases"] if case.get("codac")]
+    tight = [b for b in payload.get("brackets", []) if b["rel_width"] == "1e-6"]
+    if codac and tight:
+        t = tight[0]["seconds"] if tight[0]["verdict"] == "PROVED" else math.inf
+        shown = ", ".join(f"{c:.1f} s at Δ = {d} ({'faster' if t < c else 'slower'})" for d, c in codac)
+        lines.append(f"- Goal (issue 12): the certified Δ* bracket at 1e-6 ({tight[0]['seconds']:.1f} s) against codac's "
+                     f"single uncertified decision (pave + connected_subsets at eps >= 1/128, far from Δ*): {shown}.")
     return "\n".join(lines)
 
 
