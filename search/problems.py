@@ -51,11 +51,31 @@ class _Problem:
     def shape(self) -> str:
         return "square" if self.neqs == self.nvars else ("under" if self.neqs < self.nvars else "over")
 
+    def _barrier(self, X):
+        """None, or m(x) (S,) and ∇log m (S, structural unknowns): a factor of F that is ∞ on degenerate
+        solution sets (so that starts are repelled from them; the roots elsewhere stay)."""
+        return None
+
     def evaluate(self, X):
-        return self.batched.evaluate(X)
+        """F and F' (dense J), times the problem's barrier m when it has one: m F and m (J + F ∇log mᵀ)."""
+        F, J = self.batched.evaluate(X)
+        b = self._barrier(X)
+        if b is None:
+            return F, J
+        m, grad = b
+        J[:, :, :grad.shape[1]] += F[:, :, None] * grad[:, None, :]
+        return m[:, None] * F, m[:, None, None] * J
 
     def evaluate_blocks(self, X):
-        return self.batched.evaluate_blocks(X, len(self.structural))
+        """The same in block-arrow form (the barrier's gradient lies in the shared, structural columns)."""
+        F, Jb = self.batched.evaluate_blocks(X, len(self.structural))
+        b = self._barrier(X)
+        if b is None:
+            return F, Jb
+        m, grad = b
+        S, K, r, _ = Jb.shape
+        Jb[:, :, :, :grad.shape[1]] += F.reshape(S, K, r)[..., None] * grad[:, None, None, :]
+        return m[:, None] * F, m[:, None, None, None] * Jb
 
     @property
     def lm_system(self):
@@ -87,7 +107,6 @@ class FourBarProblem(_Problem):
         super().__init__(spec, fb.fourbar_system(spec.points))
         self._barrier_length = self.size / 20
 
-
     def _barrier(self, X):
         """m(x) = (1 + (L/|A0 − B0|)²)(1 + (L/|A − B|)²), L = size/20, and ∇log m (S, 8): it multiplies F, so
         that the roots stay and the degenerate solution sets A0 = B0 and A = B, which would otherwise
@@ -107,21 +126,6 @@ class FourBarProblem(_Problem):
             grad[:, k] -= g * dx
             grad[:, l] -= g * dy
         return m, grad
-
-    def evaluate(self, X):
-        """F and F' times the barrier m of ``_barrier`` (dense J)."""
-        F, J = self.batched.evaluate(X)
-        m, grad = self._barrier(X)
-        J[:, :, :8] += F[:, :, None] * grad[:, None, :]
-        return m[:, None] * F, m[:, None, None] * J
-
-    def evaluate_blocks(self, X):
-        """The same in block-arrow form (the barrier's gradient lies in the shared columns)."""
-        F, Jb = self.batched.evaluate_blocks(X, 8)
-        m, grad = self._barrier(X)
-        S, K, r, _ = Jb.shape
-        Jb[:, :, :, :8] += F.reshape(S, K, r)[..., None] * grad[:, None, None, :]
-        return m[:, None] * F, m[:, None, None, None] * Jb
 
     def sample(self, rng: np.random.Generator, count: int) -> np.ndarray:
         x0, x1, y0, y1 = self.region

@@ -82,8 +82,8 @@ def test_a_dijksman_linkage_through_ten_points_of_its_line_is_not_isolated():
     assert out["verdict"] == UNDECIDED and "Krawczyk" in out["reason"]
 
 
-@pytest.mark.slow
 def test_the_searcher_finds_the_planted_stephenson_design_from_nearby_starts(generic):
+    """On the block-arrow solver (~1 s; 52 s on the dense normal equations of its 110 unknowns)."""
     from kinecert.search.lm import LMOptions, deflated_search
 
     problem, x = generic
@@ -92,7 +92,7 @@ def test_the_searcher_finds_the_planted_stephenson_design_from_nearby_starts(gen
     X0[:, :10] += rng.uniform(-0.05, 0.05, (6, 10))
     th = np.arctan2(x[11::2], x[10::2]) + rng.uniform(-0.05, 0.05, (6, 50))
     X0[:, 10::2], X0[:, 11::2] = np.cos(th), np.sin(th)
-    found, _ = deflated_search(problem.evaluate, X0, LMOptions(batch=6), scale=problem.scale,
+    found, _ = deflated_search(problem.lm_system, X0, LMOptions(batch=6), scale=problem.scale,
                                accept=problem.accept)
     assert len(found) == 1 and np.allclose(st.design_key(found[0].x), st.design_key(x), atol=1e-5)
     assert triage(problem, found[0].x)["verdict"] == CERTIFIED_DESIGN
