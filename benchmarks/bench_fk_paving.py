@@ -28,6 +28,13 @@ once, with one CtcInverse call = forward-backward + centred form).
 Each kinecert case also records a profile: its time by phase (projection, J(B), inverses, the float
 Krawczyk screen, root certification, Arb tests, bookkeeping), from runs outside the timed ones.
 
+Each system is also solved in kinecert's lifted formulation (verify/robots/model.py
+``forward_kinematics(..., formulation="lifted")``; for the benchmark 3-RPR the same lifted equations,
+written out in systems.py): the leg vector e_i of every leg whose platform point is not (0, 0) becomes
+two unknowns with two linear equations and |e_i|^2 - l_i^2 = 0 — the information of the factored
+form, as short sparse polynomials. Same box for (x, y, c, s), the same stopping rule; its poses are
+the (x, y, c, s) projections of its roots, checked against the expanded formulation's.
+
 Consistency check: every kinecert root enclosure meets some codac box (both enclose the same
 true roots). Run ``python benchmarks/bench_fk_paving.py [--quick]``.
 """
@@ -48,6 +55,7 @@ from peers import codac_fk  # noqa: E402
 
 from kinecert.formats import load_design  # noqa: E402
 from kinecert.verify.arith.box import Box  # noqa: E402
+from kinecert.verify.arith.polynomial import PolySystem  # noqa: E402
 from kinecert.verify.robots.model import forward_kinematics, normalising_scale  # noqa: E402
 from kinecert.verify.solve.branch_and_prune import Budget, solve_all  # noqa: E402
 
@@ -78,7 +86,11 @@ def run(reps: int, quick: bool) -> dict:
     roots = first.distinct_roots
     kc_width = max((float(r.enclosure.width()) for r in roots), default=1e-9)
     available = codac_fk.available()
-    tools = {"kinecert": lambda: solve_all(system, domain, budget=budget)}
+    lifted_system = PolySystem.from_strings(systems.RPR_LIFTED_EQUATIONS, systems.RPR_LIFTED_VARIABLES)
+    lifted_domain = Box.from_intervals(systems.RPR_LIFTED_DOMAIN)
+    _check_lifted_3rpr(lifted_system, bs)
+    tools = {"kinecert": lambda: solve_all(system, domain, budget=budget),
+             LIFTED: lambda: solve_all(lifted_system, lifted_domain, budget=budget)}
     settings = []
     if available:
         function = codac_fk.rpr_function()
@@ -117,11 +129,13 @@ def run(reps: int, quick: bool) -> dict:
     kc["profile"] = profile(system, domain, budget)
     payload["cases"].append({"tool": "kinecert", "setting": "solve_all, prec 53", **kc})
     ok = result.complete and result.count == EXPECTED_COUNT
+    ok = _lifted_case(payload, "3-RPR (benchmarks/systems.py)", last[LIFTED], times[LIFTED], roots, lifted_system,
+                      lifted_domain, budget, EXPECTED_COUNT) and ok
     if available:
-        for (eps, centred, form), key in zip(settings, [k for k in tools if k != "kinecert"]):
+        for (eps, centred, form), key in zip(settings, [k for k in tools if k not in ("kinecert", LIFTED)]):
             pr = last[key]
             meets = all(any(codac_fk.box_meets(b, r.enclosure.lo, r.enclosure.hi) for b in pr.boxes)
-                        for r in roots)
+                        for r in roots + last[LIFTED].distinct_roots)
             ok = ok and meets
             payload["cases"].append({
                 "tool": "codac", "system": "3-RPR (benchmarks/systems.py)", "setting": key,
@@ -167,7 +181,9 @@ def _example(payload: dict, path: str, expected: int, reps: int, available: bool
     first = solve_all(system, domain, budget=budget)
     roots = first.distinct_roots
     kc_width = max((float(r.enclosure.width()) for r in roots), default=1e-9)
-    tools = {"kinecert": lambda: solve_all(system, domain, budget=budget)}
+    lifted = forward_kinematics(robot, scale, formulation="lifted")
+    tools = {"kinecert": lambda: solve_all(system, domain, budget=budget),
+             LIFTED: lambda: solve_all(lifted.system, lifted.domain, budget=budget)}
     settings = []
     if available:
         inv = 1 / float(scale)
@@ -197,9 +213,13 @@ def _example(payload: dict, path: str, expected: int, reps: int, available: bool
         "max_enclosure_width": kc_width, "undecided_boxes": len(result.undecided),
         "profile": profile(system, domain, budget),
         "proves": {"existence": True, "uniqueness": True, "no_other_roots": bool(result.complete)}})
-    for (form, _, eps), key in zip(settings, [k for k in tools if k != "kinecert"]):
+    ok = _lifted_case(payload, name, last[LIFTED], times[LIFTED], roots, lifted.system, lifted.domain, budget,
+                      expected) and ok
+    for (form, _, eps), key in zip(settings, [k for k in tools if k not in ("kinecert", LIFTED)]):
         pr = last[key]
         meets = all(any(codac_fk.box_meets(b, r.enclosure.lo, r.enclosure.hi) for b in pr.boxes) for r in roots)
+        meets = meets and all(any(codac_fk.box_meets(b[:4], r.enclosure.lo[:4], r.enclosure.hi[:4]) for b in pr.boxes)
+                              for r in last[LIFTED].distinct_roots)
         ok = ok and meets
         payload["cases"].append({
             "tool": "codac", "system": name, "setting": key, **harness.summary_ms(times[key]), "eps": eps,
@@ -208,6 +228,42 @@ def _example(payload: dict, path: str, expected: int, reps: int, available: bool
             "meets_every_kinecert_enclosure": meets,
             "proves": {"existence": False, "uniqueness": False, "no_other_roots": True}})
     return ok
+
+
+LIFTED = "kinecert lifted"
+
+
+def _check_lifted_3rpr(lifted_system, bs) -> None:
+    """The lifted equations of systems.py vanish exactly where the expanded ones do: at a rational pose,
+    its lifted point (the leg vectors) zeroes the linear equations and gives the expanded residuals."""
+    from fractions import Fraction
+    pose = (Fraction(7, 3), Fraction(-5, 2), Fraction(3, 5), Fraction(4, 5))
+    got = [Fraction(int(v.p), int(v.q)) for v in lifted_system.evaluate_exact(list(systems.rpr_lifted_point(*pose)))]
+    want = [systems.poly_eval(p, pose) for p in bs.polys]
+    assert got[1:3] == [0, 0] and got[4:6] == [0, 0], "lifted 3-RPR: a leg vector equation fails"
+    assert [got[0], got[3], got[6], got[7]] == want, "lifted 3-RPR: the leg equations differ from the expanded ones"
+
+
+def _lifted_case(payload, name, result, timings, expanded_roots, system, domain, budget, expected) -> bool:
+    """The lifted formulation's case; True when it is complete with the expected count and every root
+    projects into (meets) exactly one root enclosure of the expanded formulation, bijectively."""
+    roots = result.distinct_roots
+    matches = [[k for k, e in enumerate(expanded_roots)
+                if all(a <= d and c <= b for a, b, c, d in zip(r.enclosure.lo[:4], r.enclosure.hi[:4],
+                                                               e.enclosure.lo[:4], e.enclosure.hi[:4]))]
+               for r in roots]
+    bijective = (len(roots) == len(expanded_roots) and all(len(m) == 1 for m in matches)
+                 and len({m[0] for m in matches}) == len(roots))
+    payload["cases"].append({
+        "tool": "kinecert", "system": name, "setting": "solve_all, lifted formulation, prec 53",
+        "formulation": "lifted", "unknowns": list(system.variables), **harness.summary_ms(timings),
+        "complete": result.complete, "count": result.count, "expected_count": expected, "reason": result.reason,
+        "boxes_processed": result.boxes, "certified_boxes": len(roots), "stats": result.stats,
+        "max_enclosure_width": max((float(r.enclosure.width()) for r in roots), default=1e-9),
+        "undecided_boxes": len(result.undecided), "poses_match_expanded": bijective,
+        "profile": profile(system, domain, budget),
+        "proves": {"existence": True, "uniqueness": True, "no_other_roots": bool(result.complete)}})
+    return bool(result.complete and result.count == expected and bijective)
 
 
 PROFILE_REPS = 5
@@ -301,7 +357,8 @@ def table(payload: dict) -> str:
         if c.get("system") not in systems_seen and "skipped" not in c:
             systems_seen.append(c.get("system"))
     for system in systems_seen:
-        kc = next(c for c in payload["cases"] if c.get("system") == system and c["tool"] == "kinecert")
+        kc = next(c for c in payload["cases"] if c.get("system") == system and c["tool"] == "kinecert"
+                  and c.get("formulation") != "lifted")
         lines.append(f"- {system}: kinecert count = {kc['count']}, complete = {kc['complete']} "
                      f"(expected count == {kc.get('expected_count', EXPECTED_COUNT)}, complete == True: "
                      f"{'OK' if kc['complete'] and kc['count'] == kc.get('expected_count', EXPECTED_COUNT) else 'FAILED'}).")
@@ -315,6 +372,17 @@ def table(payload: dict) -> str:
                          f"{'met' if ratio <= 1 else 'done (<= 3x)' if ratio <= 3 else 'NOT met'}. "
                          "Every kinecert root enclosure meets a codac box: "
                          f"{'yes' if all(c['meets_every_kinecert_enclosure'] for c in codac_rows) else 'NO'}.")
+            lifted = next((c for c in payload["cases"] if c.get("system") == system and c.get("formulation") == "lifted"),
+                          None)
+            if lifted:
+                factored = [c for c in codac_rows if c.get("equations") == "factored"] or codac_rows
+                best = min(factored, key=lambda c: c["median_ms"])
+                lines.append(f"  Lifted formulation ({len(lifted['unknowns'])} unknowns): kinecert {lifted['median_ms']:.4g} ms, "
+                             f"{lifted['boxes_processed']} boxes, {lifted['stats'].get('levels')} levels, count "
+                             f"{lifted['count']} (poses match the expanded formulation's: "
+                             f"{'yes' if lifted['poses_match_expanded'] else 'NO'}); "
+                             f"{kc['median_ms'] / lifted['median_ms']:.3g}x faster than expanded; ratio to codac "
+                             f"{best['median_ms']:.4g} ms ({best['setting']}): {lifted['median_ms'] / best['median_ms']:.3g}.")
             same = [c for c in codac_rows if c.get("equations") == "expanded"]
             if same:
                 like = min(same, key=lambda c: c["median_ms"])

@@ -211,6 +211,26 @@ def three_rpr() -> BenchSystem:
                        description="planar 3-RPR forward kinematics (4 unknowns, 2 real poses)")
 
 
+# the same 3-RPR, lifted (as verify/robots/model.py forward_kinematics(formulation="lifted") writes it):
+# the leg vectors e_2, e_3 as unknowns with linear equations and |e_i|^2 - l_i^2 = 0; leg 1, at platform
+# point (0, 0), keeps x^2 + y^2 - 50 (its leg vector is (x, y))
+RPR_LIFTED_VARIABLES = ("x", "y", "c", "s", "e2x", "e2y", "e3x", "e3y")
+RPR_LIFTED_EQUATIONS = (
+    "x^2 + y^2 - 50",
+    "e2x - (x + 4*c - 10)", "e2y - (y + 4*s)", "e2x^2 + e2y^2 - 26",
+    "e3x - (x + 2*c - 2*s - 3)", "e3y - (y + 2*s + 2*c - 10)", "e3x^2 + e3y^2 - 25",
+    "c^2 + s^2 - 1",
+)
+# |e_i| = l_i at every root: each component over [-u_i, u_i] with u_i > l_i (sqrt 26 < 26/5, 5 < 26/5),
+# so every root is interior
+RPR_LIFTED_DOMAIN = RPR_DOMAIN + ((Fraction(-26, 5), Fraction(26, 5)),) * 4
+
+
+def rpr_lifted_point(x, y, c, s) -> tuple:
+    """The lifted unknowns of a pose (x, y, c, s): the pose and the leg vectors e_2, e_3."""
+    return (x, y, c, s, x + 4 * c - 10, y + 4 * s, x + 2 * c - 2 * s - 3, y + 2 * s + 2 * c - 10)
+
+
 # the planted quadratic family ---------------------------------------------------------------------
 def _det_is_nonzero(matrix: list[list[Fraction]]) -> bool:
     """Exact Gaussian elimination over the rationals."""

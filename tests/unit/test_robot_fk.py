@@ -292,3 +292,61 @@ def test_a_leg_length_with_two_radicals_is_modelled_and_its_certificate_checks(t
     assert result.certificate is not None, result.reason
     report = check_document(seal(result.certificate))
     assert report.valid, report.reasons
+
+
+# the lifted formulation (forward_kinematics(..., formulation="lifted")) ----------------------------
+def _robot(name: str):
+    return parse_robot(tomllib.loads((ROBOTS / name).read_text()), name)[1]
+
+
+def test_lifted_system_is_the_expanded_one_with_the_leg_vectors_as_unknowns():
+    """Exact: at a rational point (x, y, c, s) with the leg vectors e_i given by their linear equations,
+    every linear equation vanishes and every leg quadratic equals the expanded leg equation."""
+    robot = _robot("3rpr-six-poses.toml")
+    scale = normalising_scale(robot)
+    expanded = forward_kinematics(robot, scale)
+    lifted = forward_kinematics(robot, scale, formulation="lifted")
+    assert lifted.system.variables == ("x", "y", "c", "s", "e2x", "e2y", "e3x", "e3y")  # leg 1 at (0, 0)
+    inv = 1 / scale
+    pose = [Fraction(1, 3), Fraction(-2, 7), Fraction(3, 5), Fraction(4, 5)]
+    point = list(pose)
+    for (px, py), leg in list(zip(robot.platform, robot.legs))[1:]:
+        px, py, bx, by = (v.as_rational() for v in (px, py, *leg.base))  # rational design data
+        point += [pose[0] + pose[2] * px * inv - pose[3] * py * inv - bx * inv,
+                  pose[1] + pose[3] * px * inv + pose[2] * py * inv - by * inv]
+    got = [Fraction(int(v.p), int(v.q)) for v in lifted.system.evaluate_exact(point)]
+    want = [Fraction(int(v.p), int(v.q)) for v in expanded.system.evaluate_exact(pose)]
+    assert got[1:3] == [0, 0] and got[4:6] == [0, 0]
+    assert [got[0], got[3], got[6], got[7]] == want
+
+
+@pytest.mark.parametrize("name", ["3rpr-fk.toml", "3rpr-six-poses.toml"])
+def test_lifted_roots_project_bijectively_onto_the_expanded_roots(name):
+    from kinecert.verify.solve.branch_and_prune import solve_all
+    robot = _robot(name)
+    scale = normalising_scale(robot)
+    expanded = forward_kinematics(robot, scale)
+    lifted = forward_kinematics(robot, scale, formulation="lifted")
+    a = solve_all(expanded.system, expanded.domain)
+    b = solve_all(lifted.system, lifted.domain)
+    assert a.complete and b.complete and a.count == b.count
+    matches = [[k for k, e in enumerate(a.distinct_roots)
+                if all(lo <= eh and el <= hi for lo, hi, el, eh in zip(r.enclosure.lo[:4], r.enclosure.hi[:4],
+                                                                       e.enclosure.lo[:4], e.enclosure.hi[:4]))]
+               for r in b.distinct_roots]
+    assert sorted(m[0] for m in matches if len(m) == 1) == list(range(a.count))
+
+
+def test_lifted_domain_holds_every_leg_vector_strictly_inside():
+    from kinecert.verify.robots.model import leg_vector_bound
+    robot = _robot("3rpr-fk.toml")
+    scale = normalising_scale(robot)
+    lifted = forward_kinematics(robot, scale, formulation="lifted")
+    assert lifted.radicals == {}  # the lengths sqrt(50), sqrt(26) only enter squared
+    for leg, (lo, hi) in zip(robot.legs[1:], lifted.domain.intervals()[4::2]):
+        u = leg_vector_bound(leg.length, 1 / scale)
+        assert (Fraction(int(hi.p), int(hi.q)), -Fraction(int(lo.p), int(lo.q))) == (u, u)
+        l2 = (leg.length * leg.length).as_rational() / (scale * scale)   # (l/L)^2 < u^2 <= (l/L + 1/32)^2
+        assert u * u > l2 and (u - Fraction(1, 32)) ** 2 <= l2
+    with pytest.raises(ValueError, match="formulation"):
+        forward_kinematics(robot, scale, formulation="factored")

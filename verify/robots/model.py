@@ -251,35 +251,77 @@ def normalising_scale(robot: Robot) -> Fraction:
     return Fraction(2) ** exponent
 
 
-def forward_kinematics(robot: Robot, scale: Fraction | int = 1) -> ForwardKinematics:
+FORMULATIONS = ("expanded", "lifted")
+
+
+def lifted_radicands(robot: Robot) -> list[int]:
+    """The square roots the lifted system needs: those of the platform and base coordinates (a 3-RRR's
+    base is its elbow) and of the squared lengths."""
+    return radicands([v for p in robot.platform for v in p] + [v for leg in robot.legs for v in leg.base]
+                     + [leg.length * leg.length for leg in robot.legs])
+
+
+def leg_vector_bound(length: Surd, inv: Fraction) -> Fraction:
+    """u = a multiple of 1/64 with l·inv < u < l·inv + 1/32 + 2^-60 (l > 0 the leg length): |e_i| = l·inv
+    at every root, so [-u, u] for each component of e_i holds every root in its interior. Rigorous: the
+    upper end of an Arb enclosure of l·inv (64 bits), rounded up to the grid, plus one step."""
+    man, exp = (length * Surd.rational(inv)).to_arb(64).upper().mid().man_exp()
+    upper = Fraction(int(man)) * Fraction(2) ** int(exp)
+    grid = Fraction(1, 64)
+    return (-(-upper // grid) + 1) * grid
+
+
+def forward_kinematics(robot: Robot, scale: Fraction | int = 1, formulation: str = "expanded") -> ForwardKinematics:
     """The exact FK system in unknowns (x, y, c, s, r_m...) of the robot divided by ``scale``.
 
     Every coordinate and length is divided by L = ``scale`` (exact), so x, y are pose/L; c, s range
     over [-9/8, 9/8] (the whole circle, also for a θ range: see :func:`arc_placement`), x, y over the
     workspace / L, each r_m over radical_interval(m). The radicals are those of the coordinates and
     lengths (an r_m of a length whose square is rational only has its own equation r_m² - m).
+
+    ``formulation`` "expanded" (the default): the three leg equations |e_i|² - l_i² expanded in
+    (x, y, c, s, r_m). "lifted": the leg vector e_i = (e{i}x, e{i}y) of every leg whose platform point
+    is not (0, 0) becomes two more unknowns (after the radicals), with the linear equations
+    e{i}x - (x + c p_ix - s p_iy - b_ix) = 0, e{i}y - (y + s p_ix + c p_iy - b_iy) = 0 and the quadratic
+    e{i}x² + e{i}y² - l_i² = 0, each e{i}x, e{i}y over [-u_i, u_i] with u_i > l_i/L
+    (:func:`leg_vector_bound`); a leg at platform point (0, 0) keeps its expanded equation (already
+    sparse in x, y), and the radicals are only those of the coordinates and of the l_i² (the lifted
+    system never uses l_i itself). The linear equations give e_i as a function of (x, y, c, s, r_m), so
+    the roots of the two systems are in bijection (the lifted roots project onto the expanded ones);
+    projection on the short sparse equations is as tight as a contractor on the factored |e_i|².
     """
+    if formulation not in FORMULATIONS:
+        raise ValueError(f"formulation must be one of {FORMULATIONS}, got {formulation!r}")
     scale = Fraction(scale)
     if scale <= 0:
         raise ValueError(f"the scale must be positive, got {scale}")
     inv = Fraction(1) / scale
-    rads = robot.radicands()
+    lifted = formulation == "lifted"
+    rads = lifted_radicands(robot) if lifted else robot.radicands()
     rad_names = [radical_name(m) for m in rads]
-    variables = ["x", "y", "c", "s"] + rad_names
+    lifted_legs = [lifted and not (px.is_zero() and py.is_zero()) for px, py in robot.platform]
+    aux_names = [f"e{i + 1}{axis}" for i, on in enumerate(lifted_legs) if on for axis in ("x", "y")]
+    variables = ["x", "y", "c", "s"] + rad_names + aux_names
     ctx = PolySystem.make_context(variables)
     gens = ctx.gens()
     x, y, c, s = gens[:4]
     root_of = {m: gens[4 + k] for k, m in enumerate(rads)}
+    aux = iter(gens[4 + len(rads):])
 
     def lift(v: Surd) -> fmpq_mpoly:
         return lift_surd(v * inv, ctx, root_of)
 
     equations = []
-    for (px, py), leg in zip(robot.platform, robot.legs):
+    for i, ((px, py), leg) in enumerate(zip(robot.platform, robot.legs)):
         bx, by = leg.base
         ex = x + c * lift(px) - s * lift(py) - lift(bx)
         ey = y + s * lift(px) + c * lift(py) - lift(by)
-        equations.append(ex * ex + ey * ey - lift_surd(leg.length * leg.length * inv * inv, ctx, root_of))
+        length_sq = lift_surd(leg.length * leg.length * inv * inv, ctx, root_of)
+        if lifted_legs[i]:
+            ax, ay = next(aux), next(aux)
+            equations += [ax - ex, ay - ey, ax * ax + ay * ay - length_sq]
+        else:
+            equations.append(ex * ex + ey * ey - length_sq)
     equations = [_reduce_radicals(eq, rads) for eq in equations]
     equations.append(c * c + s * s - 1)
     for m in rads:
@@ -289,6 +331,11 @@ def forward_kinematics(robot: Robot, scale: Fraction | int = 1) -> ForwardKinema
     intervals = [(robot.x_range[0] * inv, robot.x_range[1] * inv), (robot.y_range[0] * inv, robot.y_range[1] * inv),
                  (-b, b), (-b, b)]
     intervals += [radical_interval(m) for m in rads]
+    for leg, on in zip(robot.legs, lifted_legs):
+        if not on:
+            continue
+        u = leg_vector_bound(leg.length, inv)
+        intervals += [(-u, u), (-u, u)]
     domain = Box.from_intervals(intervals)
     return ForwardKinematics(system, domain, dict(zip(rad_names, rads)), robot.theta, scale)
 
