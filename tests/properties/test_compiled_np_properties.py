@@ -199,7 +199,7 @@ def _arb_samples_inside(system, y, rho, Y, lo_f, hi_f, ts) -> bool:
 @FEW
 @given(st.integers(1, 4).flatmap(kst.square_systems_with_planted_roots), st.data())
 def test_chunked_images_are_the_whole_batch_bit_for_bit_and_contain_arb_256(planted, data):
-    """Krawczyk images of a batch computed in chunks of 4 boxes equal the whole batch's bits, and each
+    """Krawczyk images of a batch computed box by box (chunks of one) equal the whole batch's bits, and each
     contains Arb's 256-bit image of the same operator (near the root, far, near-singular preconditioner)."""
     system, (root,), _ = planted
     cs = C.compiled(system)
@@ -214,7 +214,7 @@ def test_chunked_images_are_the_whole_batch_bit_for_bit_and_contain_arb_256(plan
         Y[0] = np.outer(Y[0, :, 0], Y[0, 0, :]) + 1e-12 * np.eye(n)
     whole = cs._krawczyk(y, rho, Y, None, None)
     saved = C.CompiledSystem._CHUNK_ELEMENTS
-    C.CompiledSystem._CHUNK_ELEMENTS = 1     # chunks of 4 boxes
+    C.CompiledSystem._CHUNK_ELEMENTS = 1     # chunks of one box
     try:
         chunked = cs.krawczyk(y, rho, Y)
     finally:

@@ -335,3 +335,29 @@ def test_krawczyk_image_over_a_parameter_box_contains_every_parameter_value():
         t = F(float(pm[0])) + F(float(pr[0])) * F(int(rng.integers(-4, 5)), 4)
         for i, v in enumerate(sampled_krawczyk(PARAM, y, rho, Y, rng, params=[t])):
             assert F(float(K.lo[0, i])) <= v <= F(float(K.hi[0, i]))
+
+
+def test_the_inexact_coefficients_columns_alone_give_the_same_bits_and_contain_the_exact_value():
+    """(B5) with few inexact coefficients among many terms takes their extra terms on those columns
+    only: the same bits as over every column, and the exact F(y) inside."""
+    n = 6
+    names = [f"x{i}" for i in range(n)]
+    eqs = [" + ".join(f"{(i + j + k) % 5 - 2}/4*x{j}*x{k}" for j in range(n) for k in range(j, n))
+           + f" + {i + 1}/3*x{i} - {2 * i + 1}/7" for i in range(n)]
+    system = PolySystem.from_strings(eqs, names)
+    cs = C.compiled(system)
+    assert cs.f.sub is not None and not cs.f.exact
+    rng = np.random.default_rng(5)
+    y = rng.uniform(-2, 2, size=(4, n))
+    with np.errstate(all="ignore"):
+        m, r = cs.f.apply_exact_point(*cs.monomials_exact_point(y))
+        sub, cs.f.sub = cs.f.sub, None
+        try:
+            m_all, r_all = cs.f.apply_exact_point(*cs.monomials_exact_point(y))
+        finally:
+            cs.f.sub = sub
+    assert m.tobytes() == m_all.tobytes() and r.tobytes() == r_all.tobytes()
+    for b in range(4):
+        exact = system.evaluate_exact([F(float(v)) for v in y[b]])
+        for i, v in enumerate(exact):
+            assert contains(m[b, i], r[b, i], F(int(v.p), int(v.q)))

@@ -255,6 +255,12 @@ class _Coefficients:
         self.abslow = np.abs(self.low)
         self.rad2 = np.array(rads2, dtype=np.float64)
         self.mid_split = _split(self.mid) if self.finite else None
+        # few inexact coefficients among many terms (a dense system's constants): (B5)'s extra terms
+        # for them are computed on those columns only -- for an exact coefficient they add zeros
+        inexact = np.flatnonzero(self.rad)
+        self.sub = inexact if 0 < 8 * inexact.size <= self.cols.size else None
+        if self.sub is not None:
+            self.low_sub, self.abslow_sub, self.rad2_sub = self.low[inexact], self.abslow[inexact], self.rad2[inexact]
         self.terms = max(count, default=0)   # K of (B3): the most terms of one polynomial
         self.g = (self.terms + 1) * U
         self._index: dict = {}
@@ -317,13 +323,25 @@ class _Coefficients:
         low = np.add(e, x)
         # each term's error: the rounding of low, the inputs' error, the coefficient's bracket
         w = np.add(np.abs(e), np.abs(x))
-        if not self.exact:   # c = mid + low +- rad2: the product with low, the dropped low * bl
+        sub = self.sub
+        if sub is not None:  # the same operations on the inexact columns only (zeros elsewhere)
+            bhs, bls, bes = (np.take(v, sub, axis=1) for v in (bh, bl, be))
+            x2 = np.multiply(bhs, self.low_sub)
+            low[:, sub] = np.add(np.take(low, sub, axis=1), x2)
+            w[:, sub] = np.add(np.take(w, sub, axis=1), np.abs(x2))
+        elif not self.exact:   # c = mid + low +- rad2: the product with low, the dropped low * bl
             x2 = np.multiply(bh, self.low)
             np.add(low, x2, out=low)
             np.add(w, np.abs(x2), out=w)
         np.multiply(w, 3 * U, out=w)
         np.add(w, np.multiply(be, self.absmid), out=w)
-        if not self.exact:
+        if sub is not None:
+            ws = np.take(w, sub, axis=1)
+            m = np.add(np.add(np.abs(bhs), np.abs(bls)), bes)
+            np.add(ws, np.multiply(m, self.rad2_sub), out=ws)
+            np.add(ws, np.multiply(np.add(np.abs(bls), bes), self.abslow_sub), out=ws)
+            w[:, sub] = ws
+        elif not self.exact:
             m = np.add(np.add(np.abs(bh), np.abs(bl)), be)
             np.add(w, np.multiply(m, self.rad2), out=w)
             np.add(w, np.multiply(np.add(np.abs(bl), be), self.abslow), out=w)
@@ -554,15 +572,17 @@ class CompiledSystem:
         with round_to_nearest(), np.errstate(all="ignore"):
             return self._krawczyk_chunked(y, rho, yy, pmid, prad)
 
-    _CHUNK_ELEMENTS = 1 << 18   # terms x boxes per chunk: the temporaries stay in cache (and off mmap)
+    _CHUNK_ELEMENTS = 1 << 16   # the largest term array of a chunk (boxes x terms), 512 KB: measured
+                                # the fastest per box here (larger arrays leave the cache, smaller
+                                # ones pay numpy's per-call overhead more often)
 
     def _krawczyk_chunked(self, y, rho, yy, pmid=None, prad=None) -> "KrawczykBatch":
         """:meth:`_krawczyk` over a large batch in chunks of boxes (each box's image is computed by
         the same operations whatever the chunk, so the bits do not change): a dense system's term
         arrays for 64 boxes would otherwise be megabytes of fresh memory per operation."""
         nb = y.shape[0]
-        per_box = self.f.cols.size + self.j.cols.size + self.nvars * (self.nvars + len(self._pattern_nz()))
-        chunk = max(4, self._CHUNK_ELEMENTS // max(per_box, 1))
+        per_box = max(self.f.cols.size, self.j.cols.size, self.nvars * max(self.nvars, len(self._pattern_nz())))
+        chunk = max(1, self._CHUNK_ELEMENTS // max(per_box, 1))
         if nb <= chunk:
             return self._krawczyk(y, rho, yy, pmid, prad)
         npar = self.nnames - self.nvars
