@@ -286,8 +286,13 @@ class _Coefficients:
         return idx
 
     def apply(self, mono_mid, mono_rad):
-        """(B3): <m, r> (nb, nrows) of every polynomial from the monomial vectors (nb, nmonomials)."""
+        """(B3): <m, r> (nb, nrows) of every polynomial from the monomial vectors (nb, nmonomials)
+        (a large batch in chunks of boxes: each box's enclosure does not depend on the others)."""
         nb = mono_mid.shape[0]
+        chunk = max(1, CompiledSystem._CHUNK_ELEMENTS // max(self.cols.size, 1))
+        if nb > chunk:
+            parts = [self.apply(mono_mid[a:a + chunk], mono_rad[a:a + chunk]) for a in range(0, nb, chunk)]
+            return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
         idx = self.index(nb)
         size = nb * self.nrows
         bm = np.take(mono_mid, self.cols, axis=1)   # C order (x[:, idx] is not)
@@ -369,8 +374,12 @@ class _Coefficients:
         return mid.reshape(nb, self.nrows), rad.reshape(nb, self.nrows)
 
     def apply_point(self, mono):
-        """The float values (nb, nrows) at points (a hint: no error bound), same term order."""
+        """The float values (nb, nrows) at points (a hint: no error bound), same term order (a large
+        batch in chunks of points: each point's values do not depend on the others)."""
         nb = mono.shape[0]
+        chunk = max(1, CompiledSystem._CHUNK_ELEMENTS // max(self.cols.size, 1))
+        if nb > chunk:
+            return np.concatenate([self.apply_point(mono[a:a + chunk]) for a in range(0, nb, chunk)])
         out = np.bincount(self.index(nb), weights=np.multiply(np.take(mono, self.cols, axis=1), self.mid).reshape(-1),
                           minlength=nb * self.nrows)
         return out.reshape(nb, self.nrows)
