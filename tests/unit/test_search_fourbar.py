@@ -77,10 +77,10 @@ TRIPLE = [{0j, 4 + 0j}, {0j, C0}, {4 + 0j, C0}]                 # ground pivots 
 
 @pytest.fixture(scope="module")
 def random_search(problem):
-    """LM with deflation from 128 random starts inside the bounds: chunk 3 of a campaign on the example
-    file in chunks of 128 (its seed, the campaign's sampler). About one random start in 170 reaches the
-    planted triple: of the first eight such chunks, numbers 1, 3, 4 and 5 do (measured)."""
-    X0 = problem.sample(np.random.default_rng([problem.spec.seed, 3]), 128)
+    """LM with deflation from 128 random starts inside the bounds: chunk 0 of a campaign on the example
+    file in chunks of 128 (its seed, the campaign's sampler). About one random start in 130 reaches the
+    planted triple: of the first eight such chunks, numbers 0, 1, 4, 5, 6 and 7 do (measured)."""
+    X0 = problem.sample(np.random.default_rng([problem.spec.seed, 0]), 128)
     found, counts = deflated_search(problem.lm_system, X0, LMOptions(batch=128), scale=problem.scale,
                                     accept=problem.accept, images=problem.images)
     return X0, found
