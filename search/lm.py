@@ -4,7 +4,8 @@ Untrusted floats: a returned point is a candidate for verify/ to certify or refu
 
 Every start is one row of an (S, n) array; residuals F (S, m) and Jacobians of all rows come from one
 call, the damped normal equations (JᵀJ + λ·diag(JᵀJ)) δ = −JᵀF of all rows are one batched solve, and
-each row keeps its own damping λ (Levenberg 1944; Marquardt 1963). No Python loop runs over the starts.
+each row keeps its own damping λ (Levenberg 1944; Marquardt 1963), divided by ``down`` after an accepted
+step and multiplied by ``up`` after a rejected one. No Python loop runs over the starts in an iteration.
 
 Two layouts of J. Dense: J (S, m, n), normal matrices (S, n, n). Block-arrow (:class:`ArrowSystem`, the
 synthesis systems: K precision points, each with its own unknowns and equations, sharing the structural
