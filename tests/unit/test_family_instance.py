@@ -165,3 +165,13 @@ def test_random_instances_inside_the_region_are_proved_without_the_pin(r4, d4):
     assert claim.verdict == "PROVED" and claim.certificate["kind"] == "family-instance"
     assert claim.figures["per_instance_pin"] is False
     assert check_document(seal(claim.certificate)).valid
+
+
+def test_the_certificate_conforms_to_the_schema(peaucellier_instance):
+    """schema.json's family-instance entry (the subset validator of test_certificates_schema.py)."""
+    from test_certificates_schema import SCHEMA, errors
+
+    assert errors(seal(peaucellier_instance.certificate), SCHEMA) == []
+    bad = copy.deepcopy(peaucellier_instance.certificate)
+    bad["data"]["pin"]["signs"] = [2]
+    assert errors(seal(bad), SCHEMA) != []
