@@ -112,3 +112,31 @@ def test_input_errors():
         decide_connectivity(blobs("1/2"), DOMAIN, SEEDS, Box.from_intervals([(0, 1)]))
     with pytest.raises(InputError):
         ConnectivityBudget(max_leaves=0)
+
+
+def test_along_paths_with_an_exclusion_and_a_focus():
+    """decide_along_paths' ``exclude`` (a leaf no single g_j excludes, shown empty another way, written
+    ("combined", k)) and ``focus`` (graded refinement toward a point). S = {y <= 1/2 - x^2, y >= x^2 - 1/2,
+    x^2 >= 1/16} over [-1, 1]^2: two components. Where |x| > 1/sqrt(2) the sum of the first two is 2x^2 - 1 > 0,
+    though neither alone is > 0 on [3/4, 1] x [-1, 1]: the exclusion (exact, |x| >= 3/4) makes those leaves
+    combined; the decision is SEPARATED either way."""
+    from fractions import Fraction
+
+    from kinecert.verify.solve.connectivity import decide_along_paths
+
+    system = PolySystem.from_strings(["y - 1/2 + x^2", "-y - 1/2 + x^2", "1/16 - x^2"], ["x", "y"])
+    domain = Box.from_intervals([(-1, 1), (-1, 1)])
+    seeds = [(Fraction(-1, 2), 0), (Fraction(1, 2), 0)]
+    cuts = [(0, fmpq(3, 4)), (0, fmpq(-3, 4))]
+
+    def outside(box):
+        lo, hi = Fraction(int(box.lo[0].p), int(box.lo[0].q)), Fraction(int(box.hi[0].p), int(box.hi[0].q))
+        return 0 if lo >= Fraction(3, 4) or hi <= -Fraction(3, 4) else None
+
+    plain = decide_along_paths(system, domain, seeds, first_splits=cuts)
+    aimed = decide_along_paths(system, domain, seeds, first_splits=cuts, exclude=outside,
+                               focus=((fmpq(0), fmpq(0)), fmpq(1, 64), fmpq(1, 4)))
+    assert plain.outcome == aimed.outcome == SEPARATED
+    assert not any(node[0] == "combined" for node in plain.tree)
+    combined = [node for node in aimed.tree if node[0] == "combined"]
+    assert len(combined) == 2 and all(node == ("combined", 0) for node in combined)

@@ -8,6 +8,10 @@ over leaf x P:
 * ``in``: every g_j <= 0 on it (the whole leaf lies in S);
 * ``maybe``: neither (undecided).
 
+(:func:`decide_along_paths` may add a domain's own exclusion of a leaf no single g_j excludes -- for a
+clearance space Σ μ_j g_j > 0 with μ >= 0 by a centred form -- written ``("combined", k)``; its checker
+re-verifies it.)
+
 Two certificates can come out, and only these (a known pitfall: an outer paving can show
 separation, never merging):
 
