@@ -234,3 +234,25 @@ def test_the_polyline_crosses_theta_pi_when_the_neck_is_there():
     doc = seal(merge_certificate(D, Claim(0, "clearance-merge", Verdict.PROVED, {}), model, result, tuple(seeds)))
     report = check_document(doc)
     assert report.valid, report.reasons
+
+
+def test_never_both_at_one_clearance(robot, saddle):
+    """At Δ_c·(1 - 1/100) (SEPARATED by the fixture) no polyline is built; at Δ_c·(1 + 10^-6) (MERGED by the
+    fixture) the multiplier-exclusion paving, with the same multipliers and focus, is not SEPARATED."""
+    from kinecert.verify.robots.clearance import clearance_model, combined_evaluator, leg_evaluator
+    from kinecert.verify.robots.clearance_check import ANGLE, _f, _saddle_paved
+    from kinecert.verify.robots.neck import neck_path
+    from kinecert.verify.solve.connectivity import ConnectivityBudget, decide_along_paths
+    from flint import fmpq
+
+    scale = normalising_scale(robot)
+    low = clearance_model(robot, saddle.value[0] * Fraction(99, 100), scale)
+    assert neck_path(low, saddle, SEEDS, prec=53, seconds=5)[0] is None
+    high = clearance_model(robot, saddle.value[1] * (1 + Fraction(1, 10 ** 6)), scale)
+    mu = inequality_multipliers(high, saddle.active, saddle.signs, saddle.multipliers)
+    x, y, u = _saddle_paved(saddle)
+    result = decide_along_paths(high.system, high.domain, SEEDS, high.parameters, angle=ANGLE,
+                                evaluate=leg_evaluator(high, 53), exclude=combined_evaluator(high, 53, [mu]),
+                                focus=((_f(x), _f(y), _f(u)), fmpq(1, 2 ** 20), fmpq(1, 4)),
+                                budget=ConnectivityBudget(max_leaves=20_000, seconds=1.5))
+    assert result.outcome != SEPARATED

@@ -203,6 +203,8 @@ class _Walker:
                 return None
             vals = self.legs.values(q)
             f = max(v[0] for v in vals)
+            if not f < D:
+                return None                  # the walk stands outside S_Δ (Δ not above the saddle's value)
             shift = 2 * round((float(seed[2]) - q[2]) / 2)
             goal = (seed[0], seed[1], seed[2] - shift)
             gap = [float(goal[k]) - q[k] for k in range(3)]
