@@ -115,10 +115,10 @@ def _named(claim: Claim, robot: Robot, solutions: list) -> tuple:
 
 def decide_merge(robot: Robot, scale: Fraction, delta: Fraction, seeds, *, seconds: float, max_leaves: int,
                  prec: int = 53, saddle=None):
-    """One decision at Δ: (model, ConnectivityResult). With a certified ``saddle`` below Δ: first the polyline
-    through its neck (verify/robots/neck.py; a MERGED with ``result.path``); above Δ (or when the walk
-    fails): the path-refined paving aimed at the saddle (graded toward it) with the multiplier exclusion
-    of the saddle's KKT multipliers (``result.multipliers``)."""
+    """One decision at Δ: (model, result). With a certified ``saddle``: when Δ is above its value, first the
+    polyline through its neck (verify/robots/neck.py; a MERGED with ``result.path``); otherwise, or when the
+    walk fails, the path-refined paving graded toward the saddle with the multiplier exclusion of its KKT
+    multipliers (``result.multipliers`` when the tree uses it). Without: the plain paving."""
     model = clearance_model(robot, delta, scale)
     began = time.monotonic()
     multipliers, focus = None, None
@@ -175,8 +175,7 @@ def _saddle_paved(saddle) -> tuple:
 
 def _path_certificate(result, claimed, verdict, prov) -> dict:
     """Kind merge with data.path / data.pieces (the polyline of verify/robots/neck.py)."""
-    from ..solve.proofs import _document
-    from ..solve.proofs import _box, _point
+    from ..solve.proofs import _box, _document, _point
 
     model = result.model
     data = {"prec": result.prec, "domain": _box(model.domain), "parameters": _box(model.parameters),
