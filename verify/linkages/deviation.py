@@ -38,7 +38,7 @@ predicted from the float root and tangent at its centre (x(c) ± (3/5|x'(c)|h + 
 certified by one Krawczyk test, its centre box (x(c) ± 2^-46) by one more, with the float inverse Jacobian
 at x(c) for both (_fast_leaf); contraction from the parent's box (_leaf) is the fallback. Near a maximum
 the widths grow geometrically away from it (the mean-value form's κ — about 20 for Hoekens, against
-|q''| ≈ 0.16 — fixes the ratio). Measured (Hoekens' stroke, 1e-9 relative): 103 leaves for 127 tries with
+|q''| ≈ 0.16 — fixes the ratio). Measured (Hoekens' stroke, 1e-9 relative): 108 leaves for 133 tries with
 the Taylor form, against 680 leaves for 945 tries with the mean-value form alone.
 
 Lower bound. A witness t* (an exact rational; the sampled argmax polished by golden-section search in
