@@ -41,7 +41,7 @@ from math import gcd, isqrt, lcm
 from kinecert.certificates import canonical
 
 from . import tower
-from .family import _Point, _Sparse, _Work, run
+from .family import _Point, _Work, run
 from .reading import LimitExceeded, _Invalid, _int, _list, _object, _show, _str
 from .sentences import _line_text
 
@@ -49,14 +49,111 @@ SQRT_BITS = 200   # the pin's square roots are enclosed to 2^-200 (relative to t
 
 
 # ---------------------------------------------------------------- univariate polynomials over Q (exact)
+class QPoly:
+    """A polynomial in τ with rational coefficients as integers over one positive denominator: Σ c_e τ^e / d
+    (exact; the denominator is reduced by the content after each product)."""
+
+    __slots__ = ("c", "d")
+
+    def __init__(self, c: dict, d: int = 1):
+        self.c, self.d = c, d
+
+    def __add__(self, o):
+        if not o.c:
+            return self
+        if not self.c:
+            return o
+        if self.d == o.d:
+            a, b, d = self.c, o.c, self.d
+            out = dict(a)
+            for e, v in b.items():
+                w = out.get(e, 0) + v
+                if w:
+                    out[e] = w
+                else:
+                    out.pop(e, None)
+            return QPoly(out, d)
+        d = lcm(self.d, o.d)
+        fa, fb = d // self.d, d // o.d
+        out = {e: v * fa for e, v in self.c.items()}
+        for e, v in o.c.items():
+            w = out.get(e, 0) + v * fb
+            if w:
+                out[e] = w
+            else:
+                out.pop(e, None)
+        return QPoly(out, d)
+
+    def __neg__(self):
+        return QPoly({e: -v for e, v in self.c.items()}, self.d)
+
+    def __sub__(self, o):
+        return self + (-o)
+
+    def __mul__(self, o):
+        if not self.c or not o.c:
+            return QPoly({})
+        out: dict = {}
+        if len(self.c) == 1:
+            (e1, v1), = self.c.items()
+            out = {e1 + e: v1 * v for e, v in o.c.items()}
+        elif len(o.c) == 1:
+            (e2, v2), = o.c.items()
+            out = {e + e2: v * v2 for e, v in self.c.items()}
+        else:
+            other = list(o.c.items())
+            for e1, v1 in self.c.items():
+                for e2, v2 in other:
+                    k = e1 + e2
+                    out[k] = out.get(k, 0) + v1 * v2
+            out = {e: v for e, v in out.items() if v}
+        d = self.d * o.d
+        if d > 1 and out:
+            g = gcd(d, *out.values())
+            if g > 1:
+                out, d = {e: v // g for e, v in out.items()}, d // g
+        return QPoly(out, d)
+
+
+class _Univariate:
+    """The domain Q[τ] with every family parameter set to its value (QPoly elements), for tower.Tower."""
+
+    def __init__(self, values: tuple):
+        self.values = values
+        self.zero, self.one, self.tau = QPoly({}), QPoly({0: 1}), QPoly({1: 1})
+
+    @staticmethod
+    def const(q):
+        q = Fraction(q)
+        return QPoly({0: q.numerator}, q.denominator) if q else QPoly({})
+
+    @staticmethod
+    def tau_power(e: int):
+        return QPoly({e: 1})
+
+    def poly(self, p: dict):
+        total = Fraction(0)
+        for exps, c in p.items():
+            term = Fraction(c)
+            for v, e in zip(self.values, exps):
+                if e:
+                    term *= Fraction(v) ** e
+            total += term
+        return self.const(total)
+
+    @staticmethod
+    def is_zero(c) -> bool:
+        return not c.c
+
+
 def _univariate(vec: list) -> list:
-    """A base-ring element (an SPoly in τ alone) as coefficients [c_0, c_1, ...] (Fractions)."""
-    t = vec[0].t if vec else {}
-    if not t:
+    """A base-ring element (a QPoly) as coefficients [c_0, c_1, ...] (Fractions)."""
+    q = vec[0] if vec else QPoly({})
+    if not q.c:
         return []
-    out = [Fraction(0)] * (max(t) + 1)
-    for e, c in t.items():
-        out[e] = Fraction(c)
+    out = [Fraction(0)] * (max(q.c) + 1)
+    for e, c in q.c.items():
+        out[e] = Fraction(c, q.d)
     return out
 
 
@@ -224,8 +321,7 @@ class FamilyInstanceKind:
             return
         # the construction at the values, τ symbolic (univariate: every exponent is τ's)
         work = _Work(self.limits.max_family_work)
-        dom = _Sparse(n, 1 << 16, work, {i + 1: v for i, v in enumerate(values)})
-        T = tower.Tower(dom)
+        T = tower.Tower(_Univariate(values), self.limits.max_family_work)
         try:
             pts = run(steps, T)
         except tower.WorkExceeded:
@@ -244,7 +340,7 @@ class FamilyInstanceKind:
             assign.append((point, 0 if coord == "x" else 1))
         tau_index = self.names.index("tau")
         hom = tower.HomEvaluator(T, pts)
-        zero = lambda vec: all(not c.t for c in vec)   # noqa: E731
+        zero = lambda vec: all(not c.c for c in vec)   # noqa: E731
 
         def expand(what, fn):
             try:

@@ -99,6 +99,61 @@ def test_the_other_conjugate_is_not_the_assembly(peaucellier_instance):
     assert not report.valid and any("strictly inside" in r for r in report.reasons)
 
 
+SYLVESTER_KEMPE_RATIONAL = """# A rational Sylvester-Kempe inversor (plate ratio z = 3/10 + 2/5 i, |z| = 1/2), for the family path (issue 16).
+format = "kinecert.linkage/1"
+name = "Sylvester-Kempe, z = 3/10 + 2/5 i"
+
+[joints]
+O = { fixed = [0, 0] }
+M = { fixed = [4, 0] }
+W = { near = [1.489714673, 6.326985870] }
+Y = { near = [-13.438128673, -6.983141592] }
+X = { near = [-7.835844547, -18.714058545] }
+
+[bars]
+"O-W" = "13/2"
+"W-Y" = "20"
+"Y-X" = "13"
+"X-Z" = "20"
+"M-P" = "4"
+
+[attached]
+Z = { on = "O-W", u = "-1/5", v = "8/5" }
+P = { on = "W-Y", u = "3/10", v = "2/5" }
+R = { on = "X-Z", u = "3/10", v = "2/5" }
+
+[driver]
+crank = "M-P"
+range = ["-2", "2"]
+
+[[claims]]
+kind = "straight-line"
+tracer = "R"
+line = ["2/5", "-16/5", "-3003/80"]
+expect = "PROVED"
+"""
+
+
+@pytest.mark.slow
+def test_a_rational_sylvester_kempe_instance_is_proved_without_the_pin(monkeypatch):
+    """Plate ratio z = 3/10 + 2/5 i (|z| = 1/2, every dimension rational): al and be solved from the attached
+    plate points, PROVED by the family path."""
+    _no_per_instance_pin(monkeypatch)
+    claim = _check(SYLVESTER_KEMPE_RATIONAL)
+    assert claim.verdict == "PROVED" and claim.figures["family"] == "sylvester-kempe"
+    assert check_document(seal(claim.certificate)).valid
+
+
+def test_qpoly_is_exact():
+    from kinecert.certificates.check.family_instance import QPoly, _univariate
+
+    a, b = QPoly({0: 1, 2: 3}, 4), QPoly({1: -2, 3: 5}, 6)   # (1 + 3τ²)/4, (−2τ + 5τ³)/6
+    prod = _univariate([a * b])
+    assert prod == [0, Fraction(-2, 24), 0, Fraction(5 - 6, 24), 0, Fraction(15, 24)]
+    assert _univariate([a + b - a]) == [0, Fraction(-1, 3), 0, Fraction(5, 6)]
+    assert not (a - a).c
+
+
 def test_sturm_decisions():
     F = Fraction
     cubic = [F(6), F(-7), F(0), F(1)]   # (x - 1)(x - 2)(x + 3)
@@ -155,7 +210,12 @@ expect = "PROVED"
 def test_random_instances_inside_the_region_are_proved_without_the_pin(r4, d4):
     """Random Peaucellier inversors (q = 1, 1 <= r <= 2, r + 1/2 <= L <= r + 3/2: inside the family's region,
     assembled over θ in [-1/2, 1/2]): PROVED by the family path, the per-instance branch, norm and pin never run,
-    and the independent checker accepts the certificate."""
+    and the independent checker accepts the certificate. Left out: L² − r² = 4 q², where the cell folds flat
+    (P = C) at θ = 0 — a singular configuration inside the range, UNDECIDED by both paths (the family path's
+    Sturm condition on the Jacobian finds it)."""
+    from hypothesis import assume
+
+    assume((r4 + d4) ** 2 - r4 ** 2 != 64)
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(family_instance, "ENABLED", True)
         _no_per_instance_pin(mp)
@@ -175,3 +235,12 @@ def test_the_certificate_conforms_to_the_schema(peaucellier_instance):
     bad = copy.deepcopy(peaucellier_instance.certificate)
     bad["data"]["pin"]["signs"] = [2]
     assert errors(seal(bad), SCHEMA) != []
+
+
+@pytest.mark.slow
+def test_a_singular_instance_is_not_proved(monkeypatch):
+    """L = 5/2, r = 3/2, q = 1: the cell folds flat at θ = 0 (L² − r² = 4q²). The family path's Jacobian
+    condition has a root there, so it declines; the per-instance proof stops at the singularity: UNDECIDED."""
+    monkeypatch.setattr(family_instance, "ENABLED", True)
+    claim = _check(_peaucellier(Fraction(5, 2), Fraction(3, 2)))
+    assert claim.verdict == "UNDECIDED" and claim.figures.get("exact_method") != "family-instance"

@@ -128,6 +128,12 @@ def recognise(linkage, family_name: str):
                 if {pa, pb} == {a, b}:
                     length = Fraction(str(bar.length.as_rational()))
                     equations.append((parse_polynomial(rho, params), length * length))
+        for point in linkage.attached.values():   # a plate point U + (u + i v)(V − U): an affine step with den 1
+            step = steps.get(names.get(point.name))
+            if step and "affine" in step and step["affine"]["den"] == "1" and \
+                    [names.get(point.on[0]), names.get(point.on[1])] == step["affine"]["from"]:
+                for text, v in zip(step["affine"]["coef"], (point.u, point.v)):
+                    equations.append((parse_polynomial(text, params), Fraction(str(v.as_rational()))))
     except (AttributeError, ValueError, TypeError):
         return None
     values = _solve(equations, params)
