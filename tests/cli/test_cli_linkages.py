@@ -36,7 +36,8 @@ def test_verdicts_figures_and_certificates(checked):
     work, proc, records = checked
     assert proc.returncode == 0, proc.stderr
     exact = records["peaucellier.toml"]["claims"][0]
-    assert exact["verdict"] == "PROVED" and exact["figures"]["exact_method"] == "tower-norm"
+    assert exact["verdict"] == "PROVED" and exact["figures"]["exact_method"] == "family-instance"
+    assert exact["figures"]["family"] == "peaucellier" and exact["figures"]["per_instance_pin"] is False
     assert exact["figures"]["line"] == {"a": "1", "b": "0", "c": "-27/8"}
     assert exact["figures"]["max_deviation"] == {"lo": "0", "hi": "0"}
     assert exact["figures"]["branch_range_covered"]["complete"] and exact["figures"]["singularities"] == []

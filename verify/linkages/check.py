@@ -194,8 +194,8 @@ class _Decision:
 
     def family_instance(self) -> ClaimResult | None:
         """An exact claim on an instance of a proved family whose line holds in every conjugate: PROVED from the
-        family certificate (verify/linkages/family_instance.py; checked by the independent checker before it is
-        returned), without the per-instance branch, norm and pin; None otherwise."""
+        family certificate (verify/linkages/family_instance.py, which makes the checker's exact checks with its own
+        flint arithmetic), without the per-instance branch, norm and pin; None otherwise."""
         from .family_instance import prove_instance
 
         found = prove_instance(self)

@@ -34,9 +34,9 @@ from ..arith.polynomial import poly_text
 from ..solve.proofs import _document, branch_certificate
 from .model import branch, certificate_design
 
-# Off by default until the catalog and the tests that expect tower-norm for these examples are updated (the lead):
-# KINECERT_FAMILY_INSTANCES=1 in the environment, or ENABLED = True, turns the family path on.
-ENABLED = os.environ.get("KINECERT_FAMILY_INSTANCES") == "1"
+# On by default; KINECERT_FAMILY_INSTANCES=0 in the environment turns the family path off (the per-instance
+# branch, norm and pin then decide every exact claim, as for designs that are no family's instance).
+ENABLED = os.environ.get("KINECERT_FAMILY_INSTANCES", "1") != "0"
 START_WIDTH = Fraction(1, 10 ** 6)   # the τ width of the start branch (the assembly's piece)
 EVERY_CONJUGATE = ("peaucellier", "hart-inversor", "sylvester-kempe")   # level = radicals, radicands in Q[τ, p]
 _FAMILY_DOCS: dict = {}
