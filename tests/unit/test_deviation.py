@@ -309,12 +309,21 @@ def test_predicted_width_keeps_the_mean_value_bound_below_the_target():
 
 
 # the Taylor form of order 2 ----------------------------------------------------------------------
-def test_taylor_leaves_are_certified_and_their_forgeries_rejected(chebyshev):
+def test_taylor_leaves_are_certified_and_their_forgeries_rejected(chebyshev, monkeypatch):
     """Leaves bounded by the Taylor form of order 2 (centre.order 2) pass the checker; marking them order 1
     (the mean-value form, looser), an unknown order, a centre box that no longer holds x(c), or an upper
-    bound below the leaves' own, resealed, are rejected."""
+    bound below the leaves' own, resealed, are rejected. (Here the maximum is at the range's start, where
+    the leaf is expanded about that end and both forms are tight — _edge_centre; the forgeries are made on
+    leaves expanded about their midpoints.)"""
+    from kinecert.verify.linkages import deviation
+
     linkage, br, P = chebyshev
-    result = max_deviation(linkage.model.system, TAU, br, P, (0, 1, fmpq(-7, 2)))
+    edge = max_deviation(linkage.model.system, TAU, br, P, (0, 1, fmpq(-7, 2)))
+    assert edge.leaves[0].centre.t == br.t0 and edge.leaves[0].upper == max(leaf.upper for leaf in edge.leaves)
+    assert check_document(_certificate(edge)).valid
+    monkeypatch.setattr(deviation, "_edge_centre", lambda *args: None)
+    # (another rtol: not the refinement cached for the same data)
+    result = max_deviation(linkage.model.system, TAU, br, P, (0, 1, fmpq(-7, 2)), rtol=fmpq(1, 10 ** 9 + 1))
     assert result.converged and any(leaf.order == 2 for leaf in result.leaves)
     doc = _certificate(result)
     assert check_document(doc).valid

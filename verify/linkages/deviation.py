@@ -36,7 +36,9 @@ leaf, the width solving κh²/2 + max(s, 0)·h = target − |q| (_predict), time
 MARCH_TRIES times at the width its own data predict, then kept (and re-marched later). A leaf's box is
 predicted from the float root and tangent at its centre (x(c) ± (3/5|x'(c)|h + h/20·max|x'(c)|)) and
 certified by one Krawczyk test, its centre box (x(c) ± 2^-46) by one more, with the float inverse Jacobian
-at x(c) for both (_fast_leaf); contraction from the parent's box (_leaf) is the fallback. Near a maximum
+at x(c) for both (_fast_leaf); a leaf at an end of the range where |q| is the larger is expanded about that
+end instead (_edge_centre: a maximum at the range's end is then bounded by |q(end)| over a wide leaf —
+Watt's linkage, 43 -> 21 leaves); contraction from the parent's box (_leaf) is the fallback. Near a maximum
 the widths grow geometrically away from it (the mean-value form's κ — about 20 for Hoekens, against
 |q''| ≈ 0.16 — fixes the ratio). Measured (Hoekens' stroke, 1e-9 relative): 108 leaves for 133 tries with
 the Taylor form, against 680 leaves for 945 tries with the mean-value form alone.
@@ -187,6 +189,7 @@ class _Model:
         if any(not isinstance(p, fmpq_mpoly) or p.context() is not ctx for p in (X, Y, W)):
             raise InputError("the tracer polynomials must be over the system's context", field="tracer")
         self.line = None if line is None else _line(line)
+        self.ends = None   # (t0, t1) of the range being bounded (max_deviation sets it; _edge_centre)
         names = len(system.names)
         self.xyw = ArbProgram([TermList.of(p) for p in (X, Y, W)], names)
         self.xyw_float = FloatProgram([TermList.of(p) for p in (X, Y, W)], names)
@@ -537,10 +540,17 @@ def _fast_leaf(model: _Model, piece: int, outer: Box, t_lo: fmpq, t_hi: fmpq, gu
         box = box.hull(K).inflate(fmpq(1, 4)).round_out(prec + 8).intersection(outer)
         if box is None or not box.contains_point(y):
             return None
-    tight = _tight(model, box, xc, y, Y, tc, prec) if prec <= 53 else None
-    centre = None if tight is None else _centre_config(model, tight[0], piece, tc, y, Y, prec)
+    ct, cx, cy = tc, xc, y
+    edge = _edge_centre(model, t_lo, t_hi, xc, dx)
+    if edge is not None:   # the leaf ends the range where |q| is the larger: expand about that end
+        ct, cx = edge
+        cy = tuple(float_to_fmpq(float(v)) for v in cx)
+        if not box.contains_point(cy):
+            ct, cx, cy = tc, xc, y
+    tight = _tight(model, box, cx, cy, Y, ct, prec) if prec <= 53 else None
+    centre = None if tight is None else _centre_config(model, tight[0], piece, ct, cy, Y, prec)
     if centre is None:
-        centre = _configuration(model, box, piece, tc, prec, precond=Y)
+        centre = _configuration(model, box, piece, ct, prec, precond=Y)
     parts: list = []
     with workprec(prec):
         natural, centred, order = _bound(model, box, t_lo, t_hi, Y, centre, parts)
@@ -548,7 +558,7 @@ def _fast_leaf(model: _Model, piece: int, outer: Box, t_lo: fmpq, t_hi: fmpq, gu
     if parts and centre is not None and centre.lower is not None:
         qc, qp, qpc, qpp = parts
         sign = -1.0 if float(qc.mid()) < 0 else 1.0
-        half = float(t_hi - tc)
+        half = float(t_hi - centre.t)
         if order == 2:   # |q| ≈ |q(c)| + s (t - c) + κ (t - c)² ... with κ h²/2 the bound's Q⁺ h²/8
             slope = sign * (float(qpc.mid()) + float(qpp.mid()) * half)
             ends = arb_endpoints(qpp)
@@ -557,10 +567,33 @@ def _fast_leaf(model: _Model, piece: int, outer: Box, t_lo: fmpq, t_hi: fmpq, gu
             slope = sign * float(qp.mid())
             kappa = float(qp.rad()) / h
         q_end = float(centre.lower) + slope * half
-        trend = _Trend(q_end, slope, kappa, xc + dx * half, dx, h, order == 2)
+        trend = _Trend(q_end, slope, kappa, xc + dx * float(t_hi - tc), dx, h, order == 2)
     if centred is not None and (natural is None or centred < natural):
         return Leaf(piece, t_lo, t_hi, box, y, Y, centre, centred, trend, order)
     return Leaf(piece, t_lo, t_hi, box, y, Y, None, natural, trend)
+
+
+def _edge_centre(model: _Model, t_lo: fmpq, t_hi: fmpq, xc, dx):
+    """(t, float root) of the leaf's end that is also an end of the bounded range, when the float |q| is
+    larger there than at the leaf's other end (a maximum at the range's end: the Taylor form about that end
+    bounds |q| by |q(end)| over a wide leaf, its linear term pointing down into the leaf); else None. A
+    hint: any centre inside the leaf is valid."""
+    ends = model.ends
+    if ends is None or model.line is None or not (t_lo == ends[0] or t_hi == ends[1]):
+        return None
+    h = float(t_hi - t_lo)
+    found = []
+    for t, x0 in ((t_lo, xc - dx * (h / 2)), (t_hi, xc + dx * (h / 2))):
+        x, ok = model.solve_float(x0, float(t))
+        if not ok:
+            return None
+        found.append((t, x, model.q_float(x, float(t))))
+    (ta, xa, qa), (tb, xb, qb) = found
+    if t_lo == ends[0] and qa > qb:
+        return ta, xa
+    if t_hi == ends[1] and qb > qa:
+        return tb, xb
+    return None
 
 
 def _newton_inverse(model: _Model, guess, t: float, iterations: int = 8):
@@ -819,6 +852,7 @@ def max_deviation(system: PolySystem, parameter: str, branch: BranchResult, trac
 
 def _max_deviation(model: _Model, branch: BranchResult, rtol: fmpq, atol: fmpq, prec: int, seconds: float,
                    stop: fmpq | None) -> DeviationResult:
+    model.ends = (branch.t0, branch.reached)
     began = time.monotonic()
     result = DeviationResult(branch, model.tracer, model.line, fmpq(0), None, prec=prec)
     best = _best_witness(model, branch, prec)
