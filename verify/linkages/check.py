@@ -207,6 +207,7 @@ class _Decision:
         self.figures["max_deviation"] = {"lo": "0", "hi": "0"}
         self.figures["branch_range_covered"] = {"lo": str(self.sl.range[0]), "hi": str(self.sl.range[1]),
                                                 "unit": self.unit, "complete": True}
+        self.figures["singularities"] = []   # the Jacobian's norm has no root over the τ range (Sturm, certified)
         return ClaimResult(self.claim.index, self.claim.kind, Verdict.PROVED, self.claim.expect,
                            figures=self.figures, certificate=doc)
 
