@@ -150,3 +150,67 @@ def test_design_block_rebuilds_the_system_of_random_robots(robot, k):
     x_lo, x_hi = fk.domain.intervals()[0]
     assert (Fraction(int(x_lo.p), int(x_lo.q)), Fraction(int(x_hi.p), int(x_hi.q))) == \
         (robot.x_range[0] / scale, robot.x_range[1] / scale)
+
+
+def _named_terms(poly, variables, radicals: dict) -> dict:
+    """``poly`` modulo r_m² = m (``radicals`` {name: m}), as {((name, exponent), ...): coefficient}
+    (comparable across contexts)."""
+    index = {variables.index(name): m for name, m in radicals.items()}
+    out: dict = {}
+    for exps, coeff in poly.terms():
+        exps = list(exps)
+        for k, m in index.items():
+            coeff *= fmpq(m) ** (exps[k] // 2)
+            exps[k] %= 2
+        key = tuple((variables[k], int(e)) for k, e in enumerate(exps) if e)
+        out[key] = out.get(key, fmpq(0)) + coeff
+    return {k: v for k, v in out.items() if v != 0}
+
+
+@settings(max_examples=max(10, settings.default.max_examples // 4), deadline=None)
+@given(robots(), st.integers(-40, 40))
+def test_lifted_system_substituted_is_the_expanded_system_of_random_robots(robot, k):
+    """forward_kinematics(formulation="lifted"): every leg off platform point (0, 0) has exactly two linear
+    equations e - g(x, y, c, s, r) and a quadratic which, with e := g substituted and r_m² = m, is the
+    expanded leg equation; the other equations are the expanded ones; the leg vectors' box is
+    [-u, u] with u² > (l/L)²."""
+    scale = Fraction(2) ** k
+    expanded = forward_kinematics(robot, scale)
+    lifted = forward_kinematics(robot, scale, formulation="lifted")
+    ev, lv = list(expanded.system.variables), list(lifted.system.variables)
+    assert lv[:4] == ev[:4] and set(lifted.radicals.items()) <= set(expanded.radicals.items())
+    aux = lv[4 + len(lifted.radicals):]
+    legs_on = [i for i, (px, py) in enumerate(robot.platform) if not (px.is_zero() and py.is_zero())]
+    assert aux == [f"e{i + 1}{a}" for i in legs_on for a in "xy"]
+    polys = list(lifted.system.equations)
+    gens = polys[0].context().gens()
+    substitution = list(gens)
+    quadratics = {}
+    at = 0
+    for i in range(3):
+        if i in legs_on:
+            ex, ey, quad = polys[at:at + 3]
+            for eq, name in ((ex, f"e{i + 1}x"), (ey, f"e{i + 1}y")):
+                e = gens[lv.index(name)]
+                g = e - eq
+                assert all(int(exps[lv.index(name)]) == 0 for exps, _ in g.terms())  # e occurs once, linearly
+                substitution[lv.index(name)] = g
+            quadratics[i] = quad.compose(*substitution)
+            at += 3
+        else:
+            quadratics[i] = polys[at]
+            at += 1
+    rest = polys[at:]
+    want = [_named_terms(p, ev, expanded.radicals) for p in expanded.system.equations[:4]] + \
+        [_named_terms(p, ev, {}) for p in expanded.system.equations[4:]]
+    got = [_named_terms(quadratics[i], lv, lifted.radicals) for i in range(3)] + \
+        [_named_terms(rest[0], lv, lifted.radicals)] + [_named_terms(p, lv, {}) for p in rest[1:]]
+    assert got[:4] == want[:4]
+    extra = {m for m in expanded.radicals.values()} - {m for m in lifted.radicals.values()}
+    assert len(want) - 4 == len(rest) - 1 + len(extra)  # the unused radicals' r_m² - m only
+    assert all(g in want[4:] for g in got[4:])
+    for leg, name in zip([robot.legs[i] for i in legs_on], aux[::2]):
+        lo, hi = lifted.domain.intervals()[lv.index(name)]
+        u = Fraction(int(hi.p), int(hi.q))
+        assert -Fraction(int(lo.p), int(lo.q)) == u
+        assert leg.length * leg.length * Surd.rational(1 / (scale * scale)) < Surd.rational(u * u)
