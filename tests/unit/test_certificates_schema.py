@@ -152,9 +152,16 @@ def test_catalog_certificates_of_every_domain_conform():
     """One catalog certificate per design format (linkage, robot, mechanism, morphing) conforms."""
     catalog = ROOT / "certificates" / "catalog"
     names = ["peaucellier.0.straight-line.json", "3rpr-fk.0.forward-kinematics.json", "3rps.0.rank.json",
-             "murray2006.0.approximation-error.json"]
+             "murray2006.0.approximation-error.json", "hoekens-full-turn.1.straight-line.json"]  # last: a chain
     for name in names:
         assert errors(json.loads((catalog / name).read_text(encoding="utf-8")), SCHEMA) == [], name
+
+
+@pytest.mark.slow
+def test_every_catalog_certificate_conforms():
+    """All of certificates/catalog (about 14 s: the validator is plain Python)."""
+    for path in sorted((ROOT / "certificates" / "catalog").glob("*.json")):
+        assert errors(json.loads(path.read_text(encoding="utf-8")), SCHEMA) == [], path.name
 
 
 def test_a_family_certificate_conforms():
