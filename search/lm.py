@@ -72,8 +72,9 @@ class LMOptions:
     stationary: float = 1e-13    # a stationary point: relative step below this
     lam0: float = 1e-3
     down: float = 10.0           # λ divided by this after an accepted step,
-    up: float = 2.0              # multiplied by this after a rejected one (measured on the four-bar and
-                                 # Watt-I2: 22% / 90% of random starts at a root, against 15% / 83% with 3, 4)
+    up: float = 2.0              # multiplied by this after a rejected one. Measured (random starts at a root):
+                                 # planted four-bar 22% (15% with 3, 4), Watt-I2 90% (83%), the benchmark's
+                                 # random four-bar 12% (14%); the Watt-I2 campaign 1.5x faster (fewer maxiter)
     blowup: float = 1e8          # |x| beyond this: diverged
     batch: int = 256             # rows per deflation round
     power: float = 2.0           # deflation exponent p
