@@ -22,7 +22,7 @@ from kinecert.search.campaign import dedup
 from kinecert.search.lm import LMOptions, deflated_search
 from kinecert.search.problems import make_problem
 from kinecert.search.spec import load_spec
-from kinecert.search.triage import CERTIFIED_DESIGN, REFUTED_NEAR_MISS, UNDECIDED, triage
+from kinecert.search.triage import CERTIFIED_DESIGN, REFUTED_NEAR_MISS, triage
 
 ROOT = Path(__file__).resolve().parents[2]
 PLANTED = ROOT / "examples" / "synthesis" / "planted-fourbar.synthesis"

@@ -6,7 +6,6 @@ through ten points of its line is not isolated (the whole family passes) and sta
 from __future__ import annotations
 
 import math
-import time
 from fractions import Fraction
 
 import numpy as np
