@@ -28,9 +28,8 @@ def test_every_example_has_catalog_certificates():
     assert decided <= stems
 
 
-# re-checked under `make test-slow` (and by benchmarks/bench_checker.py): the separation just below the
-# critical clearance, 39k leaves, about 16 s of the default run on its own
-SLOW_TO_RECHECK = {"3prr-clearance.1.clearance-merge.json"}
+# certificates re-checked only under `make test-slow` (none today: each re-checks in a few seconds at most)
+SLOW_TO_RECHECK: set = set()
 
 
 @pytest.mark.parametrize("path", [pytest.param(p, marks=pytest.mark.slow) if p.name in SLOW_TO_RECHECK else p
