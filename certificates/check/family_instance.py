@@ -48,6 +48,11 @@ from .sentences import _line_text
 SQRT_BITS = 200   # the pin's square roots are enclosed to 2^-200 (relative to the denominator)
 
 
+def _short(text: str, limit: int = 120) -> str:
+    """A family's title for a sentence: whole up to ``limit`` characters, else cut with an ellipsis."""
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
 # ---------------------------------------------------------------- univariate polynomials over Q (exact)
 class QPoly:
     """A polynomial in τ with rational coefficients as integers over one positive denominator: Σ c_e τ^e / d
@@ -424,7 +429,7 @@ class FamilyInstanceKind:
         self.conclude(claim, {"PROVED"} if covered else set(),
                       f"the tracer {setting['tracer']} of the linkage {setting['name']} lies on {_line_text(a, b, c)} "
                       f"for every θ in {setting['range_text']} along the branch {setting['through']}: the design is the "
-                      f"family {fdata['family'][:60]!r} at {', '.join(f'{p} = {_show(v)}' for p, v in zip(self._family_params, values))} "
+                      f"family {_short(fdata['family'])!r} at {', '.join(f'{p} = {_show(v)}' for p, v in zip(self._family_params, values))} "
                       f"(inside its region), every conjugate of its construction solves the design's system, is real, "
                       f"finite and regular for τ in [{_show(ta)}, {_show(tb)}] (Sturm sequences), and the branch is the "
                       f"conjugate {signs} there (the family statement: every conjugate's tracer on the line): the claim "
