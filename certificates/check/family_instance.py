@@ -290,7 +290,7 @@ class FamilyInstanceKind:
         data = _object(data, "data", ("family", "values", "assign", "tracer", "line", "range", "start", "pin"))
         if self.model is None or self.model.format != "kinecert.linkage/1":
             raise _Invalid("design", "a family-instance certificate carries its kinecert.linkage/1 design")
-        if getattr(self.model, "radicals", None):
+        if self.model.radicals:   # a linkage model always has them (check/models.py)
             raise _Invalid("design", "designs with irrational dimensions (radical unknowns) are not supported")
         if self.parameters != ["tau"]:
             raise _Invalid("problem.parameters", "a family instance has exactly one parameter, tau")

@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 from kinecert.certificates.canonical import seal
 from kinecert.certificates.check import check_document
 from kinecert.certificates.check import family as checker
+from kinecert.certificates.check import family_arith as arith
 from kinecert.verify.linkages import family_catalog as catalog
 from kinecert.verify.linkages import family_spec as spec
 
@@ -68,10 +69,10 @@ def test_packed_product_is_the_schoolbook_product(data):
     if not a or not b:
         return
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(checker, "PACK_MIN_GAIN", 0)
-        packed = checker.packed_product(a, b, BITS, NV)
+        mp.setattr(arith, "PACK_MIN_GAIN", 0)
+        packed = arith.packed_product(a, b, BITS, NV)
     reference = _reference(a, b)
-    assert checker.schoolbook_product(a, b) == reference
+    assert arith.schoolbook_product(a, b) == reference
     if packed is not None:   # None only when every variable has a single exponent (nothing to pack)
         assert packed == reference
     else:
@@ -80,9 +81,9 @@ def test_packed_product_is_the_schoolbook_product(data):
 
 def test_packed_product_declines_fractions_and_monomials():
     a = {_pack((0, 1, 0, 0)): Fraction(1, 2), _pack((0, 2, 0, 0)): 1}
-    assert checker.packed_product(a, a, BITS, NV) is None
+    assert arith.packed_product(a, a, BITS, NV) is None
     one = {_pack((1, 1, 1, 1)): 3}
-    assert checker.packed_product(one, one, BITS, NV) is None
+    assert arith.packed_product(one, one, BITS, NV) is None
 
 
 def test_packed_product_reads_back_every_sign_and_size():
@@ -91,17 +92,17 @@ def test_packed_product_reads_back_every_sign_and_size():
     a = {_pack((0, 0, e, 10 - e)): (-1) ** e * (big if e % 3 else 1) for e in range(11)}
     b = {_pack((0, 0, e, 4 - e)): (-big if e == 2 else e + 1) for e in range(5)}
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(checker, "PACK_MIN_GAIN", 0)
-        assert checker.packed_product(a, b, BITS, NV) == _reference(a, b)
-        assert checker.packed_product(a, a, BITS, NV) == _reference(a, a)
+        mp.setattr(arith, "PACK_MIN_GAIN", 0)
+        assert arith.packed_product(a, b, BITS, NV) == _reference(a, b)
+        assert arith.packed_product(a, a, BITS, NV) == _reference(a, a)
 
 
 @pytest.mark.parametrize("name, symbolic_try", [("peaucellier", checker.SYMBOLIC_TRY), ("hart-a-frame", 10)])
 def test_certificates_decide_the_same_with_packing_everywhere(monkeypatch, name, symbolic_try):
     """Every product packed that can be (thresholds 0), τ symbolic (Peaucellier) and at integers (Hart's A-frame):
     the valid certificate stays valid and a forged line is still rejected."""
-    monkeypatch.setattr(checker, "PACK_MIN_PAIRS", 0)
-    monkeypatch.setattr(checker, "PACK_MIN_GAIN", 0)
+    monkeypatch.setattr(arith, "PACK_MIN_PAIRS", 0)
+    monkeypatch.setattr(arith, "PACK_MIN_GAIN", 0)
     family = catalog.FAMILIES[name]
     doc = spec.certificate(family, spec.prove(family))
     forged = copy.deepcopy(doc)

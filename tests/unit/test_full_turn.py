@@ -518,9 +518,15 @@ def test_an_exact_proof_across_chart_junctions():
 @lru_cache(maxsize=None)
 def _single_chart_with_pi():
     """Peaucellier over [-π/8, π/8]: the single τ chart, the range written with π (texts "-1/8*pi", "1/8*pi")."""
+    from kinecert.verify.linkages import family_instance
+
     doc = _doc("peaucellier")
     doc["driver"]["range"] = ["-pi/8", "pi/8"]
-    return _decide(doc)[0]
+    saved, family_instance.ENABLED = family_instance.ENABLED, False   # the per-instance chart, not the family path
+    try:
+        return _decide(doc)[0]
+    finally:
+        family_instance.ENABLED = saved
 
 
 def test_a_single_chart_certificate_takes_angles_written_with_pi():

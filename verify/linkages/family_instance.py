@@ -23,7 +23,6 @@ the per-instance proof).
 from __future__ import annotations
 
 import os
-import time
 from fractions import Fraction
 from math import isqrt
 from math import prod as _prod
@@ -151,7 +150,6 @@ def prove_instance(decision):
     if linkage.model.radicals or linkage.assembly is None:
         return None
     line = [v.as_rational() for v in sl.line]
-    start = time.perf_counter()
     system = linkage.model.system
     for name in EVERY_CONJUGATE:
         found = recognise(linkage, name)
@@ -175,8 +173,7 @@ def prove_instance(decision):
             doc = _certificate(decision, fam, values, assign, line, br, t_pin, signs, (lo, hi))
             figures = {"exact_method": "family-instance", "family": name,
                        "family_values": dict(zip(fam["data"]["parameters"], (rational_text(v) for v in values))),
-                       "per_instance_pin": False, "start_pieces": len(br.pieces),
-                       "family_instance_seconds": round(time.perf_counter() - start, 3)}
+                       "per_instance_pin": False, "start_pieces": len(br.pieces)}
             return doc, figures
     return None
 
