@@ -70,7 +70,13 @@ def _case(name: str, reps: int, ok: list) -> dict:
     t_inst, inst_ok, t_inst_re = None, None, None
     if instance:
         path = REPO / "examples" / "linkages" / f"{instance}.toml"
-        t, last = harness.interleaved({"instance": lambda: check(str(path))}, 1 if name in HEAVY else reps, warmup=0)
+        saved = family_instance.ENABLED
+        family_instance.ENABLED = False   # the per-instance branch, norm and pin (the family path is timed below)
+        try:
+            t, last = harness.interleaved({"instance": lambda: check(str(path))}, 1 if name in HEAVY else reps,
+                                          warmup=0)
+        finally:
+            family_instance.ENABLED = saved
         t_inst = harness.summary_ms(t["instance"])
         inst_ok = all(c.verdict == "PROVED" for c in last["instance"].claims)
         per_doc = last["instance"].claims[0].certificate
