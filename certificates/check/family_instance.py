@@ -270,21 +270,7 @@ class FamilyInstanceKind:
     def _hom_terms(self, poly: dict, assign: list, tau_index: int, d: dict | None = None) -> list:
         """compile_hom's terms of ``poly`` with the clearing degrees ``d`` (point -> degree, at least poly's own;
         default: poly's own): hom(f) = f(construction) Π_J Z_J^{d_J}."""
-        own: dict = {}
-        rows = []
-        for exps, coef in poly.items():
-            per: dict = {}
-            for i, e in enumerate(exps):
-                if e and i != tau_index:
-                    point, coord = assign[i]
-                    ax, ay = per.get(point, (0, 0))
-                    per[point] = (ax + e, ay) if coord == 0 else (ax, ay + e)
-            for point, (ax, ay) in per.items():
-                own[point] = max(own.get(point, 0), ax + ay)
-            rows.append((coef, exps[tau_index], per))
-        d = own if d is None else d
-        return [(coef, te, tuple((J, *per.get(J, (0, 0)), d[J] - sum(per.get(J, (0, 0)))) for J in sorted(d)))
-                for coef, te, per in rows]
+        return tower.compile_hom(poly, assign, tau_index, d)
 
     def _kind_family_instance(self, data) -> None:
         data = _object(data, "data", ("family", "values", "assign", "tracer", "line", "range", "start", "pin"))

@@ -392,13 +392,14 @@ class Construction:
         return pts
 
 
-def compile_hom(poly: dict, assign: list, tau_index: int) -> list:
+def compile_hom(poly: dict, assign: list, tau_index: int, degrees: dict | None = None) -> list:
     """The terms of hom(f) for ``poly`` = {exponent tuple over names: Fraction}.
 
     ``assign[i]`` = (point, 0 for x / 1 for y) for each problem variable i (the first names);
     ``tau_index`` is the index of tau in the names. d_J = the largest total degree over the terms of f
-    in the variables assigned to J. Returns [(coefficient, tau exponent, ((point, ax, ay, z), ...)), ...]
-    with z = d_J - ax - ay >= 0 for every point J occurring in f.
+    in the variables assigned to J, or ``degrees`` (point -> d_J, each at least f's own, given by the
+    caller: hom(f) = f(construction) Π_J Z_J^{d_J} over those points). Returns [(coefficient, tau exponent,
+    ((point, ax, ay, z), ...)), ...] with z = d_J - ax - ay >= 0 for every point J of d.
     """
     d: dict = {}
     rows = []
@@ -412,6 +413,7 @@ def compile_hom(poly: dict, assign: list, tau_index: int) -> list:
         for point, (ax, ay) in per.items():
             d[point] = max(d.get(point, 0), ax + ay)
         rows.append((coef, exps[tau_index] if tau_index is not None else 0, per))
+    d = d if degrees is None else degrees
     out = []
     for coef, te, per in rows:
         factors = tuple((J, *per.get(J, (0, 0)), d[J] - sum(per.get(J, (0, 0)))) for J in sorted(d))

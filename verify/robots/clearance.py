@@ -180,16 +180,10 @@ def angle_text_pi(u: Fraction) -> str:
 
 
 # the leg form: a tight rigorous enclosure of the inequalities over a paved box --------------------------
-def leg_evaluator(model: ClearanceModel, prec: int):
-    """evaluate(box) -> [g_j enclosures] over a paved box (x, y, u), in the *leg form* of the same functions:
-    e = (x, y) + R(c, s) p_i - b_i with c, s enclosures of cos(πu), sin(πu) (connectivity.cos_sin_pi),
-    d² = e_x·e_x + e_y·e_y with each square taken of one interval, and the bounds (l_i ± k_i Δ)²/L² as balls
-    of the exact numbers. Same functions as ``model.system`` (its expanded polynomials), much tighter on
-    wide boxes; the checker evaluates this same form (certificates/check/regions.py)."""
-    from flint import arb
-
+def _leg_balls(model: ClearanceModel, prec: int) -> list:
+    """Per leg, Arb balls of p_x, p_y, b_x, b_y over L and of the bounds (l_i + k_i Δ)²/L², (l_i - k_i Δ)²/L²
+    (each ball holds the exact number)."""
     from ..arith.precision import workprec
-    from ..solve.connectivity import cos_sin_pi
 
     inv = Fraction(1) / model.scale
     d = Surd.rational(model.delta)
@@ -201,6 +195,20 @@ def leg_evaluator(model: ClearanceModel, prec: int):
             inner = (leg.length - leg.clearance_factor * d) * Surd.rational(inv)
             legs.append((num(px), num(py), num(leg.base[0]), num(leg.base[1]),
                          (outer * outer).to_arb(prec), (inner * inner).to_arb(prec)))
+    return legs
+
+
+def leg_evaluator(model: ClearanceModel, prec: int):
+    """evaluate(box) -> [g_j enclosures] over a paved box (x, y, u), in the *leg form* of the same functions:
+    e = (x, y) + R(c, s) p_i - b_i with c, s enclosures of cos(πu), sin(πu) (connectivity.cos_sin_pi),
+    d² = e_x·e_x + e_y·e_y with each square taken of one interval, and the bounds (l_i ± k_i Δ)²/L² as balls
+    of the exact numbers. Same functions as ``model.system`` (its expanded polynomials), much tighter on
+    wide boxes; the checker evaluates this same form (certificates/check/regions.py)."""
+    from flint import arb
+
+    from ..solve.connectivity import cos_sin_pi
+
+    legs = _leg_balls(model, prec)
     sides = model.constraints
 
     def square(v):
@@ -267,17 +275,9 @@ def combined_evaluator(model: ClearanceModel, prec: int, vectors):
     from ..arith.precision import workprec
     from ..solve.connectivity import cos_sin_pi
 
-    inv = Fraction(1) / model.scale
-    d = Surd.rational(model.delta)
     sides = model.constraints
+    legs = _leg_balls(model, prec)
     with workprec(prec):
-        legs = []
-        for (px, py), leg in zip(model.robot.platform, model.robot.legs):
-            num = lambda v: (v * Surd.rational(inv)).to_arb(prec)  # noqa: E731
-            outer = (leg.length + leg.clearance_factor * d) * Surd.rational(inv)
-            inner = (leg.length - leg.clearance_factor * d) * Surd.rational(inv)
-            legs.append((num(px), num(py), num(leg.base[0]), num(leg.base[1]),
-                         (outer * outer).to_arb(prec), (inner * inner).to_arb(prec)))
         forms = []
         for mu in vectors:
             a = [Fraction(0)] * len(legs)
