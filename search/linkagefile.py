@@ -47,48 +47,178 @@ def collinear_line(points) -> tuple[Fraction, Fraction, Fraction] | None:
     return (a, b, c) if all(a * x + b * y + c == 0 for x, y in points) else None
 
 
-def _claim(problem, tracer: str) -> list[str]:
+def _normal(line):
+    """The line a x + b y + c = 0 scaled so that its first nonzero of (b, a) is 1 (the same line)."""
+    a, b, c = line
+    s = b if b != 0 else a
+    return (a / s, b / s, c / s)
+
+
+def _claim(problem, tracer: str, exact: bool = False) -> list[str]:
     line = collinear_line(problem.points_exact)
     tol = problem.spec.tolerance
     claim = ['[[claims]]', 'kind = "straight-line"', f'tracer = "{tracer}"']
     if line is not None:
-        claim.append(f"line = [{', '.join(_q(c) for c in line)}]")
-        claim += [f"tolerance = {_q(tol)}", 'expect = "PROVED"'] if tol is not None else ['expect = "REFUTED"']
+        claim.append(f"line = [{', '.join(_q(c) for c in _normal(line))}]")
+        if exact:
+            claim.append('expect = "PROVED"')
+        else:
+            claim += [f"tolerance = {_q(tol)}", 'expect = "PROVED"'] if tol is not None else ['expect = "REFUTED"']
     else:
         claim.append('expect = "REFUTED"')
     return claim
 
 
-def _header(problem, name: str, what: str) -> list[str]:
+def _header(problem, name: str, what: str, numbers: str = "the certified candidate to 15 significant digits "
+            "(a design within ~1e-14 of an exact one)") -> list[str]:
     safe = name.replace("\\", "\\\\").replace('"', '\\"')
     return [f"# A {what} synthesised by `kinecert search` through the precision points of "
             f"{Path(problem.spec.path).name if problem.spec.path else 'a synthesis file'}.",
-            "# Numbers: the certified candidate to 15 significant digits (a design within ~1e-14 of an exact one).",
+            f"# Numbers: {numbers}.",
             'format = "kinecert.linkage/1"', f'name = "{safe}"', ""]
 
 
+SNAP = 1e-6     # relative distance of a float design from Dijksman's conditions below which it is snapped
+
+
+def dijksman_member(problem, x: np.ndarray) -> dict[str, Fraction] | None:
+    """The exact Dijksman linkage (Luo & Dai case (e), Appendix) next to float design ``x``, or None.
+
+    When the precision points lie on a horizontal line y = y0 and ``x`` satisfies Dijksman's conditions
+    to ``SNAP`` relative (x_D = 0; e = ab²/k, h = cb²/k, |f| = |cdb/k|, |g| = |adb/k| with d = y_D − y_A,
+    k = d² − b²; the traced line y_A + d/2 + d(a² − c²)/(2k) = y0): a, b, c, d rounded to 10⁻¹², e, f, g, h
+    from the formulas, x_D = 0 and y_A solved from the line, all exact rationals. That linkage traces
+    y = y0 exactly (Dijksman 1975), so it passes through every precision point; it is the design written,
+    and the straight-line decider proves its exact claim. None when any condition fails (a float is a hint
+    here: the snapped design is decided as written, never assumed)."""
+    line = collinear_line(problem.points_exact)
+    if line is None or line[0] != 0:
+        return None
+    y0 = -line[2] / line[1]
+    a, b, c, e, f, g, h, yA, xD, yD = (float(v) for v in x[:10])
+    d = yD - yA
+    k = d * d - b * b
+    scale = 1 + max(abs(v) for v in x[:10])
+    if k == 0 or not abs(xD) <= SNAP * scale:
+        return None
+    want = (a * b * b / k, c * b * b / k, abs(c * d * b / k), abs(a * d * b / k),
+            yA + d / 2 + d * (a * a - c * c) / (2 * k))
+    have = (e, h, abs(f), abs(g), float(y0))
+    if not all(abs(u - v) <= SNAP * scale for u, v in zip(want, have)):
+        return None
+    r = {n: Fraction(round(Fraction(v) * 10 ** 12), 10 ** 12) for n, v in (("a", a), ("b", b), ("c", c), ("d", d))}
+    qa, qb, qc, qd = r["a"], r["b"], r["c"], r["d"]
+    qk = qd * qd - qb * qb
+    if qa == 0 or qb == 0 or qc == 0 or qd == 0 or qk == 0:
+        return None
+    qyA = y0 - qd / 2 - qd * (qa * qa - qc * qc) / (2 * qk)
+    return {"a": qa, "b": qb, "c": qc, "e": qa * qb * qb / qk, "h": qc * qb * qb / qk,
+            "f": abs(qc * qd * qb / qk), "g": abs(qa * qd * qb / qk), "yA": qyA, "xD": Fraction(0),
+            "yD": qyA + qd}
+
+
 def stephenson_text(problem, x: np.ndarray, name: str) -> str:
-    """A Stephenson-I of ``stephenson.py`` (Luo & Dai, Fig. 2(b)): crank A-B, E on A-B, F on D-C, dyad E-Q-F."""
+    """A Stephenson-I of ``stephenson.py`` (Luo & Dai, Fig. 2(b)): crank A-B, E on A-B, F on D-C, dyad E-Q-F.
+    A float design within ``SNAP`` of the Dijksman family on the points' line is written as the exact
+    member next to it (``dijksman_member``) with an exact straight-line claim."""
     from . import stephenson as st
 
+    member = dijksman_member(problem, x)
+    if member is not None:
+        return _stephenson_lines(problem, x, name, {k: _q(abs(v) if k in "abcfg" else v) for k, v in member.items()},
+                                 (member["a"] + member["e"]) / member["a"],
+                                 (member["c"] + member["h"]) / member["c"], True)
     a, b, c, e, f, g, h, yA, xD, yD = (float(v) for v in x[:10])
+    nums = {"a": _dec(abs(a)), "b": _dec(abs(b)), "c": _dec(abs(c)), "f": _dec(abs(f)), "g": _dec(abs(g)),
+            "yA": _dec(yA), "xD": _dec(xD), "yD": _dec(yD)}
+    return _stephenson_lines(problem, x, name, nums, (a + e) / a, (c + h) / c, False)
+
+
+def _one_branch(rel: list[float], links: list[bool]) -> tuple[int, int]:
+    """The longest run lo..hi of consecutive precision points that one continuous motion passes in order
+    (``links[k]``: the float continuation from point k reaches point k + 1). A float solution solves each
+    point's loop equations on its own, so it may pass different points in different assembly modes or
+    beyond a dead point; the driver range is then that run's only (the decider proves or refutes the
+    claim over the range written)."""
+    best, start = (0, 0), 0
+    for k in range(1, len(rel) + 1):
+        if k == len(rel) or not links[k - 1]:
+            if k - 1 - start > best[1] - best[0]:
+                best = (start, k - 1)
+            start = k
+    return best
+
+
+def _meet(P: complex, r: float, R: complex, s: float, near: complex) -> complex | None:
+    """The intersection of the circles (P, r) and (R, s) nearer to ``near``; None when they do not meet."""
+    d = abs(R - P)
+    if d == 0:
+        return None
+    along = (r * r - s * s + d * d) / (2 * d)
+    h2 = r * r - along * along
+    if h2 < 0:
+        return None
+    u = (R - P) / d
+    two = [P + u * (along + t * 1j * math.sqrt(h2)) for t in (1, -1)]
+    return min(two, key=lambda z: abs(z - near))
+
+
+def _moves_on(x: np.ndarray, confs: list[dict], k: int, rel: list[float], steps: int = 200) -> bool:
+    """Float continuation: the linkage moved by its crank from precision point k to k + 1 (``steps``
+    steps, each circle intersection the one nearest the last) meets no dead point and arrives at
+    point k + 1's configuration (a hint for the driver range, never evidence)."""
+    a, b, c, e, f, g, h = (abs(float(v)) if i in (0, 1, 2, 4, 5) else float(v) for i, v in enumerate(x[:7]))
+    cf = confs[k]
+    A, D = cf["A"], cf["D"]
+    C, Q = cf["C"], cf["Q"]
+    uE, uF = (float(x[0]) + float(x[3])) / float(x[0]), (float(x[2]) + float(x[6])) / float(x[2])
+    base = cmath.phase(cf["B"] - A)
+    for j in range(1, steps + 1):
+        t = base + (rel[k + 1] - rel[k]) * j / steps
+        B = A + a * cmath.exp(1j * t)
+        C = _meet(B, b, D, c, C)
+        if C is None:
+            return False
+        E, F = A + uE * (B - A), D + uF * (C - D)
+        Q = _meet(E, f, F, g, Q)
+        if Q is None:
+            return False
+    nxt = confs[k + 1]
+    size = 1 + max(abs(float(v)) for v in x[:10])
+    return abs(C - nxt["C"]) <= 1e-6 * size and abs(Q - nxt["Q"]) <= 1e-6 * size
+
+
+def _stephenson_lines(problem, x, name, nums, uE, uF, exact) -> str:
+    from . import stephenson as st
+
+    fmt = _q if exact else _dec
     confs = [st.configuration(x, k) for k in range(problem.npoints)]
     A = confs[0]["A"]
     r0 = confs[0]["B"] - A
     rel = [cmath.phase(r0) + cmath.phase((cf["B"] - A) / r0) for cf in confs]
-    first = confs[int(np.argmin(rel))]
+    for k in range(1, len(rel)):    # unwrapped along the precision points (as for Watt-I2 below)
+        while rel[k] - rel[k - 1] > math.pi:
+            rel[k] -= 2 * math.pi
+        while rel[k] - rel[k - 1] < -math.pi:
+            rel[k] += 2 * math.pi
+    lo, hi = _one_branch(rel, [_moves_on(x, confs, k, rel) for k in range(len(rel) - 1)])
+    run = [k for k in range(lo, hi + 1)]
+    first = confs[min(run, key=lambda k: rel[k])]
+    rel = [rel[k] for k in run]
     return "\n".join([
-        *_header(problem, name, "Stephenson-I six-bar"),
+        *(_header(problem, name, "Stephenson-I six-bar") if not exact else _header(
+            problem, name, "Stephenson-I six-bar", "the exact Dijksman linkage (Luo & Dai case (e)) next to the "
+            "float candidate: a, b, c, d rounded to 1e-12, the rest from Dijksman's formulas")),
         "[joints]",
-        f"A = {{ fixed = [\"0\", {_dec(yA)}] }}", f"D = {{ fixed = [{_dec(xD)}, {_dec(yD)}] }}",
+        f"A = {{ fixed = [\"0\", {nums['yA']}] }}", f"D = {{ fixed = [{nums['xD']}, {nums['yD']}] }}",
         *[f"{j} = {{ near = [{_dec(first[j].real)}, {_dec(first[j].imag)}] }}" for j in ("B", "C", "Q")], "",
         "[bars]",
-        f'"A-B" = {_dec(abs(a))}', f'"B-C" = {_dec(abs(b))}', f'"D-C" = {_dec(abs(c))}',
-        f'"E-Q" = {_dec(abs(f))}', f'"F-Q" = {_dec(abs(g))}', "",
+        f'"A-B" = {nums["a"]}', f'"B-C" = {nums["b"]}', f'"D-C" = {nums["c"]}',
+        f'"E-Q" = {nums["f"]}', f'"F-Q" = {nums["g"]}', "",
         "[attached]",
-        f'E = {{ on = "A-B", u = {_dec((a + e) / a)}, v = "0" }}', f'F = {{ on = "D-C", u = {_dec((c + h) / c)}, v = "0" }}', "",
+        f'E = {{ on = "A-B", u = {fmt(uE)}, v = "0" }}', f'F = {{ on = "D-C", u = {fmt(uF)}, v = "0" }}', "",
         "[driver]", 'crank = "A-B"', f"range = [{_angle(min(rel), False)}, {_angle(max(rel), True)}]", "",
-        *_claim(problem, "Q"), ""])
+        *_claim(problem, "Q", exact), ""])
 
 
 def watt_text(problem, x: np.ndarray, name: str) -> str:

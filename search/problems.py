@@ -228,6 +228,30 @@ class StephensonProblem(_Problem):
     def __init__(self, spec: SynthesisSpec):
         super().__init__(spec, st.stephenson_system(spec.points))
 
+    def _barrier(self, X):
+        """m(x) = (1 + (L/a)²)(1 + (L/b)²)(1 + (L/c)²)(1 + (L/|D − A|)²), L = bounds.min_length, and ∇log m
+        (S, 10). The degenerate solution sets that attract random starts through points of a line
+        (measured, 10 Dijksman points: 124 of 140 roots a = 0, where A-E-Q is a free dyad; with a
+        barrier on a, c only, all 46 roots b = 0, A = D, a = c: E = F on one crank) are repelled; the
+        roots elsewhere stay."""
+        L2 = self.min_length ** 2
+        m = np.ones(X.shape[0])
+        grad = np.zeros((X.shape[0], 10))
+        for i in (0, 1, 2):
+            q = np.maximum(X[:, i] * X[:, i], 1e-300)
+            f = 1 + L2 / q
+            m *= f
+            grad[:, i] = -2 * L2 / (q * X[:, i]) / f
+        dx, dy = X[:, 8], X[:, 9] - X[:, 7]
+        q = np.maximum(dx * dx + dy * dy, 1e-300)
+        f = 1 + L2 / q
+        m *= f
+        g = -2 * L2 / (q * q) / f
+        grad[:, 8] += g * dx
+        grad[:, 9] += g * dy
+        grad[:, 7] -= g * dy
+        return m, grad
+
     def sample(self, rng: np.random.Generator, count: int) -> np.ndarray:
         x0, x1, y0, y1 = self.region
         L = self.max_length / 2

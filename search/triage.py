@@ -13,6 +13,9 @@
   (Section 2.2). Certificate kind ``exclusion``.
 - UNDECIDED — with the reason (Krawczyk failed up to the precision cap: a singular or ill-conditioned
   solution; the certified box may hold a degenerate linkage; the residual is too small to exclude).
+  A Stephenson-I candidate that satisfies Dijksman's straight-line conditions (``linkagefile.
+  dijksman_member``) lies on a positive-dimensional solution set, which no isolating test can certify;
+  its reason says so, and the straight-line decider proves its linkage file's line claim instead.
 
 Determinism (verify/README.md): the float candidate is a hint only. Before it reaches verify/ it is
 rounded to a dyadic grid (2^-40 relative) and fixed unknowns to 2^-20, so that hints differing in
@@ -63,9 +66,14 @@ def triage(problem, x: np.ndarray, prec: int = 53, max_prec: int = 212) -> dict:
     x = np.asarray(x, dtype=np.float64)
     if not np.all(np.isfinite(x)):
         return {"verdict": UNDECIDED, "reason": "the candidate is not finite"}
-    if problem.shape == "over":
-        return _refute(problem, x, prec)
-    return _certify(problem, x, prec, max_prec)
+    out = _refute(problem, x, prec) if problem.shape == "over" else _certify(problem, x, prec, max_prec)
+    if out["verdict"] == UNDECIDED and getattr(problem, "kind", "") == "stephenson-i":
+        from .linkagefile import dijksman_member
+        if dijksman_member(problem, x) is not None:
+            out["reason"] += ("; the candidate satisfies Dijksman's conditions (Luo & Dai case (e)) to float "
+                              "precision: on a positive-dimensional solution set, not an isolated design; "
+                              "handed to the straight-line checker (the linkage file's exact claim)")
+    return out
 
 
 def _certify(problem, x, prec, max_prec) -> dict:
