@@ -121,11 +121,10 @@ def stephenson_text(problem, x: np.ndarray, name: str) -> str:
     """A Stephenson-I of ``stephenson.py`` (Luo & Dai, Fig. 2(b)): crank A-B, E on A-B, F on D-C, dyad E-Q-F.
     A float design within ``SNAP`` of the Dijksman family on the points' line is written as the exact
     member next to it (``dijksman_member``) with an exact straight-line claim."""
-    from . import stephenson as st
-
     member = dijksman_member(problem, x)
     if member is not None:
-        return _stephenson_lines(problem, x, name, {k: _q(abs(v) if k in "abcfg" else v) for k, v in member.items()},
+        return _stephenson_lines(problem, x, name, {k: _q(abs(v) if k in ("a", "b", "c", "f", "g") else v)
+                                                         for k, v in member.items()},
                                  (member["a"] + member["e"]) / member["a"],
                                  (member["c"] + member["h"]) / member["c"], True)
     a, b, c, e, f, g, h, yA, xD, yD = (float(v) for v in x[:10])
@@ -149,6 +148,11 @@ def _one_branch(rel: list[float], links: list[bool]) -> tuple[int, int]:
     return best
 
 
+def _turn(p: complex, q: complex, r: complex) -> int:
+    """The assembly mode at q of the dyad p-q-r: the sign of the turn p → q → r."""
+    return 1 if ((q - p).conjugate() * (r - q)).imag > 0 else -1
+
+
 def _meet(P: complex, r: float, R: complex, s: float, near: complex) -> complex | None:
     """The intersection of the circles (P, r) and (R, s) nearer to ``near``; None when they do not meet."""
     d = abs(R - P)
@@ -165,14 +169,16 @@ def _meet(P: complex, r: float, R: complex, s: float, near: complex) -> complex 
 
 def _moves_on(x: np.ndarray, confs: list[dict], k: int, rel: list[float], steps: int = 200) -> bool:
     """Float continuation: the linkage moved by its crank from precision point k to k + 1 (``steps``
-    steps, each circle intersection the one nearest the last) meets no dead point and arrives at
-    point k + 1's configuration (a hint for the driver range, never evidence)."""
+    steps, each circle intersection the one nearest the last) meets no dead point (the dyads B-C-D and
+    E-Q-F keep their assembly modes) and arrives at point k + 1's configuration (a hint for the driver
+    range, never evidence)."""
     a, b, c, e, f, g, h = (abs(float(v)) if i in (0, 1, 2, 4, 5) else float(v) for i, v in enumerate(x[:7]))
     cf = confs[k]
     A, D = cf["A"], cf["D"]
     C, Q = cf["C"], cf["Q"]
     uE, uF = (float(x[0]) + float(x[3])) / float(x[0]), (float(x[2]) + float(x[6])) / float(x[2])
     base = cmath.phase(cf["B"] - A)
+    modes = (_turn(cf["B"], C, D), _turn(cf["E"], Q, cf["F"]))
     for j in range(1, steps + 1):
         t = base + (rel[k + 1] - rel[k]) * j / steps
         B = A + a * cmath.exp(1j * t)
@@ -181,7 +187,7 @@ def _moves_on(x: np.ndarray, confs: list[dict], k: int, rel: list[float], steps:
             return False
         E, F = A + uE * (B - A), D + uF * (C - D)
         Q = _meet(E, f, F, g, Q)
-        if Q is None:
+        if Q is None or (_turn(B, C, D), _turn(E, Q, F)) != modes:   # a dead point on the way
             return False
     nxt = confs[k + 1]
     size = 1 + max(abs(float(v)) for v in x[:10])

@@ -14,8 +14,10 @@
 - UNDECIDED — with the reason (Krawczyk failed up to the precision cap: a singular or ill-conditioned
   solution; the certified box may hold a degenerate linkage; the residual is too small to exclude).
   A Stephenson-I candidate that satisfies Dijksman's straight-line conditions (``linkagefile.
-  dijksman_member``) lies on a positive-dimensional solution set, which no isolating test can certify;
-  its reason says so, and the straight-line decider proves its linkage file's line claim instead.
+  dijksman_member``) lies next to a positive-dimensional solution set, which no isolating test can
+  certify; its record's ``note`` (and an UNDECIDED reason) says so, and the straight-line decider proves
+  its linkage file's line claim instead. (An over-determined system's exclusion may still refute the
+  float candidate's own small box: the exact family members lie outside it, ~1e-10 away.)
 
 Determinism (verify/README.md): the float candidate is a hint only. Before it reaches verify/ it is
 rounded to a dyadic grid (2^-40 relative) and fixed unknowns to 2^-20, so that hints differing in
@@ -67,12 +69,16 @@ def triage(problem, x: np.ndarray, prec: int = 53, max_prec: int = 212) -> dict:
     if not np.all(np.isfinite(x)):
         return {"verdict": UNDECIDED, "reason": "the candidate is not finite"}
     out = _refute(problem, x, prec) if problem.shape == "over" else _certify(problem, x, prec, max_prec)
-    if out["verdict"] == UNDECIDED and getattr(problem, "kind", "") == "stephenson-i":
+    if getattr(problem, "kind", "") == "stephenson-i":
         from .linkagefile import dijksman_member
         if dijksman_member(problem, x) is not None:
-            out["reason"] += ("; the candidate satisfies Dijksman's conditions (Luo & Dai case (e)) to float "
-                              "precision: on a positive-dimensional solution set, not an isolated design; "
-                              "handed to the straight-line checker (the linkage file's exact claim)")
+            note = ("the candidate satisfies Dijksman's conditions (Luo & Dai case (e)) to float precision: "
+                    "next to a positive-dimensional solution set (Dijksman's straight-line family), not an "
+                    "isolated design; handed to the straight-line checker (the linkage file holds the exact "
+                    "member next to it, with an exact line claim)")
+            out["note"] = note
+            if out["verdict"] == UNDECIDED:
+                out["reason"] += "; " + note
     return out
 
 
