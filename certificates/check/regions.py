@@ -17,7 +17,7 @@ import math
 from fractions import Fraction
 
 from . import trig
-from .models import ClearanceModel, number_bounds
+from .models import ClearanceModel
 from .primitives import _F, _box_inside, _box_separated, _lower, _overlapping_pairs, _point_in, _Undecided, _upper
 from .reading import _Invalid, _int, _list, _object, _show
 from .sentences import _box_text, _quote

@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 import kinecert
 from kinecert.verify.robots.clearance_check import ANGLE, _fk, _saddle_between, decide_merge
 from kinecert.verify.robots.clearance import clearance_model, leg_evaluator
-from kinecert.verify.robots.model import normalising_scale, parse_robot
+from kinecert.verify.robots.model import parse_robot
 from kinecert.verify.solve.connectivity import CONNECTED, SEPARATED, ConnectivityBudget, decide_along_paths
 from kinecert.verify.verdicts import Options
 

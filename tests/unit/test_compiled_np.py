@@ -12,7 +12,7 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
-from flint import arb, arb_mat, fmpq
+from flint import arb, fmpq
 
 from kinecert.verify.arith import compiled_np as C
 from kinecert.verify.arith.fpmode import _LIBM, is_round_to_nearest

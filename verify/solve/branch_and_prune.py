@@ -169,7 +169,6 @@ class _Solver:
         self.budget = budget
         self.batch = batch
         n = system.nvars
-        names = len(system.names)
         self.f_eval, self.projector, self.j_eval = _compiled(system)
         if parameters is not None and parameters.dim:
             plo, phi = parameters.to_floats()
@@ -295,7 +294,6 @@ class _Solver:
         somewhere (a ``contract`` node whose box goes through the next round). What is left is
         decided per box (a known root's box, Arb Krawczyk, bisection).
         """
-        n = self.n
         out: list = [()] * len(ids)
         lo, hi = self._float_boxes(ids)
         cur, slots = list(ids), list(range(len(ids)))
