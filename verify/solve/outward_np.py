@@ -14,8 +14,8 @@ per element, ~6x faster from a few hundred elements on):
 - a NaN (an operation without a defined result, e.g. 0 * inf) becomes +inf, the weakest upper
   bound, before the step (``fmin(c, +inf)``: a NaN pattern stepped could land on a float), and
   +inf, which would step to a NaN pattern, is mapped back to +inf after it. The small-array path
-  (``nextafter`` then ``fmin``) does the same, so both give the same bits, and a NaN never survives a
-  step (``nextafter`` alone would keep it);
+  (``fmin`` then ``nextafter``) does the same, so both give the same bits, and a NaN never survives a
+  step (``nextafter`` alone would keep it, with a RuntimeWarning);
 - pred(c) = -succ(-c) (negation is exact).
 
 Only elementwise integer and IEEE operations: the same bits on every CPU (verify/README.md).
@@ -32,8 +32,8 @@ _INT_PATH_FROM = 384   # elements: below, one nextafter call is cheaper than the
 def up(x: np.ndarray) -> np.ndarray:
     """x <- succ(x) elementwise (NaN -> +inf), in place; returns x. ``x`` is a float64 array."""
     if x.size < _INT_PATH_FROM or not x.flags.c_contiguous:
-        np.nextafter(x, _INF, out=x)
-        return np.fmin(x, _INF, out=x)
+        np.fmin(x, _INF, out=x)    # NaN -> +inf first (nextafter of +inf is +inf; no NaN reaches nextafter)
+        return np.nextafter(x, _INF, out=x)
     np.fmin(x, _INF, out=x)    # NaN (any payload) -> +inf first: no NaN pattern is stepped
     np.add(x, 0.0, out=x)
     bits = x.view(np.int64)
@@ -44,8 +44,8 @@ def up(x: np.ndarray) -> np.ndarray:
 def down(x: np.ndarray) -> np.ndarray:
     """x <- pred(x) elementwise (NaN -> -inf), in place; returns x."""
     if x.size < _INT_PATH_FROM or not x.flags.c_contiguous:
-        np.nextafter(x, -_INF, out=x)
-        return np.fmax(x, -_INF, out=x)
+        np.fmax(x, -_INF, out=x)
+        return np.nextafter(x, -_INF, out=x)
     np.negative(x, out=x)
     up(x)
     return np.negative(x, out=x)
