@@ -19,7 +19,11 @@ Models (written independently of verify/, from the formats' specification):
   Bars between ground points must hold exactly; the crank bar's length must be the driver's.
 * robot (``kinecert.robot/1``, Bamberger, Shoham & Wolf eq. (1) at zero clearance): with every length
   divided by the certificate's ``scale`` L, |(x, y) + R(c, s) p_i/L - b_i/L|² - l_i²/L² = 0
-  (i = 1, 2, 3), R(c, s) = [[c, -s], [s, c]], and c² + s² - 1 = 0.
+  (i = 1, 2, 3), R(c, s) = [[c, -s], [s, c]], and c² + s² - 1 = 0. With ``formulation: "lifted"``
+  the leg vector e_i = (x, y) + R(c, s) p_i/L - b_i/L of every leg whose platform point is not (0, 0)
+  is two more unknowns e{i}x, e{i}y (after the radicals, legs in order) with the linear equations
+  e{i}x - e_ix(x, y, c, s) = 0, e{i}y - e_iy(x, y, c, s) = 0 and e{i}x² + e{i}y² - l_i²/L² = 0 in place
+  of leg i's equation (see :func:`robot_model` for why the count of roots is the same).
 Numbers in ``design`` are polynomial texts over the radical unknowns listed in ``design.radicals``.
 """
 
@@ -338,27 +342,51 @@ class RobotModel:
 
 def robot_model(design: dict, names: list, variables: list, number, rational, charge) -> RobotModel:
     """Rebuild a ``kinecert.robot/1`` forward-kinematics model (see the module docstring); a design with a
-    ``clearance`` is a clearance space (:func:`clearance_model`)."""
+    ``clearance`` is a clearance space (:func:`clearance_model`).
+
+    ``design.formulation`` "lifted" (absent: the expanded model): leg i with platform point p_i != (0, 0)
+    gets the unknowns e{i}x, e{i}y (``problem.variables`` = x, y, c, s, the radical unknowns, then these in
+    leg order) and the equations e{i}x - e_ix = 0, e{i}y - e_iy = 0, e{i}x² + e{i}y² - l_i²/L² = 0, e_i the
+    leg vector (x, y) + R(c, s) p_i/L - b_i/L; a leg at p_i = (0, 0) keeps its expanded equation. Why the
+    lifted system has exactly as many roots in its domain as the expanded one in (x, y, c, s, r): (1) the
+    two linear equations say e_i = e_i(x, y, c, s, r), so every lifted root projects onto an expanded root
+    (substitute e_i into e{i}x² + e{i}y² - l_i²/L²: leg i's expanded equation), and two lifted roots with
+    the same projection are equal; (2) conversely an expanded root lifts to the point with e_i = e_i(x, y,
+    c, s, r), where |e_i|² = l_i²/L², so each component satisfies e² <= l_i²/L² < u² — the paving checker
+    (``aux``, certificates/check/paving.py) requires every e component's domain [lo, hi] to have lo < 0 < hi
+    and lo², hi² > l_i²/L² strictly, by exact rational bounds of l_i²/L² — so no root is lost to the
+    e-box, and the lifted point lies inside the domain exactly when its projection does. Hence the root
+    counts, and the poses they stand for, are equal. ``aux`` maps each e unknown's index to l_i²/L²."""
     if isinstance(design, dict) and "clearance" in design:
         return clearance_model(design, names, variables, number, rational, charge)
     d = _obj(design, "design", ("format", "name", "architecture", "radicals", "platform", "legs", "workspace",
-                                "unit", "scale"))
+                                "unit", "scale"), ("formulation",))
     if d["architecture"] not in ("3-RPR", "3-PRR", "3-RRR"):
         raise ModelError("design.architecture", "expected '3-RPR', '3-PRR' or '3-RRR'")
     if d["unit"] != "rad":
         raise ModelError("design.unit", "expected 'rad'")
+    lifted = d.get("formulation", "expanded")
+    if lifted not in ("expanded", "lifted"):
+        raise ModelError("design.formulation", "expected 'expanded' or 'lifted'")
+    lifted = lifted == "lifted"
     P = Polys(len(names), charge)
     rd = _Reader(d, names, variables, number, P)
-    if variables[:4] != ["x", "y", "c", "s"] or set(variables[4:]) != {names[i] for i in rd.radicals}:
-        raise ModelError("problem.variables", "expected x, y, c, s, then the radical unknowns of design.radicals")
     scale = rational(d["scale"], "design.scale")
     if scale <= 0:
         raise ModelError("design.scale", "the scale is a positive rational")
-    x, y, c, s = (P.var(i) for i in range(4))
     inv = Fraction(1) / scale
     platform = [rd.pair(p, f"design.platform[{i}]") for i, p in enumerate(_list(d["platform"], "design.platform", 3))]
+    on = [lifted and bool(P.reduce(qx, rd.radicals) or P.reduce(qy, rd.radicals)) for qx, qy in platform]
+    aux_names = [f"e{i + 1}{axis}" for i in range(3) if on[i] for axis in ("x", "y")]
+    nr = len(rd.radicals)
+    if variables[:4] != ["x", "y", "c", "s"] or set(variables[4:4 + nr]) != {names[i] for i in rd.radicals} \
+            or variables[4 + nr:] != aux_names:
+        raise ModelError("problem.variables", "expected x, y, c, s, then the radical unknowns of design.radicals"
+                         + (", then the leg vectors e{i}x, e{i}y of the legs whose platform point is not (0, 0)"
+                            if lifted else ""))
+    x, y, c, s = (P.var(i) for i in range(4))
     legs = _list(d["legs"], "design.legs", 3)
-    equations = []
+    equations, aux = [], {}
     for i, ((qx, qy), leg) in enumerate(zip(platform, legs)):
         leg = _obj(leg, f"design.legs[{i}]", ("base", "length_squared"), ("crank",))
         bx, by = rd.pair(leg["base"], f"design.legs[{i}].base")
@@ -370,7 +398,13 @@ def robot_model(design: dict, names: list, variables: list, number, rational, ch
         qx, qy, bx, by = (P.scale(v, inv) for v in (qx, qy, bx, by))
         ex = P.sub(P.add(x, P.mul(c, qx), P.scale(P.mul(s, qy), -1)), bx)
         ey = P.sub(P.add(y, P.mul(s, qx), P.mul(c, qy)), by)
-        equations.append(P.sub(P.add(P.mul(ex, ex), P.mul(ey, ey)), l2))
+        if on[i]:
+            jx, jy = names.index(f"e{i + 1}x"), names.index(f"e{i + 1}y")
+            ax, ay = P.var(jx), P.var(jy)
+            aux[jx] = aux[jy] = l2
+            equations += [P.sub(ax, ex), P.sub(ay, ey), P.sub(P.add(P.mul(ax, ax), P.mul(ay, ay)), l2)]
+        else:
+            equations.append(P.sub(P.add(P.mul(ex, ex), P.mul(ey, ey)), l2))
     equations.append(P.sub(P.add(P.mul(c, c), P.mul(s, s)), P.const(1)))
     equations += rd.radical_equations()
     ws = _obj(d["workspace"], "design.workspace", ("x", "y", "theta"))
@@ -385,7 +419,7 @@ def robot_model(design: dict, names: list, variables: list, number, rational, ch
         if not theta[0] < theta[1]:
             raise ModelError("design.workspace.theta", "the θ range must be increasing")
     return RobotModel(equations=equations, radicals=rd.radicals, polys=P, scale=scale, name=d["name"],
-                      x=(xr[0] * inv, xr[1] * inv), y=(yr[0] * inv, yr[1] * inv), theta=theta)
+                      x=(xr[0] * inv, xr[1] * inv), y=(yr[0] * inv, yr[1] * inv), theta=theta, aux=aux)
 
 
 # ---------------------------------------------------------------- robot clearance spaces

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from . import trig
+from .models import RobotModel, number_bounds
 from .primitives import (
     _box_inside, _box_separated, _excludes_zero, _inside, _lower, _overlapping_pairs, _point_in, _upper,
 )
@@ -79,6 +80,9 @@ class PavingKind:
         model = self.model
         if model.format != "kinecert.robot/1":
             raise _Invalid("design.format", "a paving certificate's design is a kinecert.robot/1 design")
+        if not isinstance(model, RobotModel):
+            raise _Invalid("design.clearance", "a paving certificate's design is a forward-kinematics model "
+                                               "(no clearance)")
         claim = self.claim
         if claim.get("kind") != "forward-kinematics" or set(claim) != {"kind", "count"}:
             raise _Invalid("claim", "a robot design's paving claim is {kind: 'forward-kinematics', count}")
@@ -98,6 +102,15 @@ class PavingKind:
             if not (lo > 0 and lo * lo < m < hi * hi):
                 self.fail(f"data.domain[{i}]", f"the radical unknown {self.names[i]} must range over an interval "
                                                f"[lo, hi] with 0 < lo and lo^2 < {m} < hi^2")
+        for i, l2 in model.aux.items():
+            # a leg-vector unknown of the lifted formulation (models.robot_model): its domain [lo, hi] must hold
+            # [-l, l] in its interior, l² = l_i²/L² bounded exactly, so that no root is lost to the e-box
+            lo, hi = domain[i]
+            _, top = number_bounds(l2, model.radicals)
+            if not (lo < 0 < hi and lo * lo > top and hi * hi > top):
+                self.fail(f"data.domain[{i}]", f"the leg-vector unknown {self.names[i]} must range over [lo, hi] with "
+                                               f"lo < 0 < hi and lo^2, hi^2 > the leg's squared length / scale^2 "
+                                               f"(<= {_show(top)})")
         count, where = 0, "at every angle"
         if model.theta != "all":
             lo, hi = model.theta

@@ -14,7 +14,7 @@ import pytest
 from flint import arb, fmpq, fmpq_mpoly_ctx
 
 from kinecert.certificates.canonical import parse_polynomial, parse_rational
-from kinecert.verify.robots.check import decide_robot_claim
+from kinecert.verify.robots.check import FK_FORMULATION, decide_robot_claim
 from kinecert.verify.designfile import Design
 from kinecert.verify.errors import DesignError
 from kinecert.verify.arith.precision import workprec
@@ -156,18 +156,25 @@ def rebuilt_equations(design: dict, variables: list[str]) -> list:
     x, y, c, s = gens[:4]
     inv = 1 / parse_rational(design["scale"])
 
+    pad = (0,) * (len(variables) - 4 - len(names))   # the leg-vector unknowns of the lifted formulation
+
     def number(text: str):
         terms = parse_polynomial(text, names)
-        lifted = ctx.from_dict({(0, 0, 0, 0) + tuple(e): fmpq(q.numerator, q.denominator) for e, q in terms.items()})
+        lifted = ctx.from_dict({(0, 0, 0, 0) + tuple(e) + pad: fmpq(q.numerator, q.denominator)
+                                for e, q in terms.items()})
         return lifted * fmpq(inv.numerator, inv.denominator)
 
     equations = []
-    for (px, py), leg in zip(design["platform"], design["legs"]):
+    for i, ((px, py), leg) in enumerate(zip(design["platform"], design["legs"])):
         qx, qy, bx, by = (number(t) for t in (px, py, *leg["base"]))
         l2 = number(leg["length_squared"]) * fmpq(inv.numerator, inv.denominator)
         ex = x + c * qx - s * qy - bx
         ey = y + s * qx + c * qy - by
-        equations.append(ex * ex + ey * ey - l2)
+        if design.get("formulation") == "lifted" and (px, py) != ("0", "0"):
+            ax, ay = (gens[variables.index(f"e{i + 1}{axis}")] for axis in ("x", "y"))
+            equations += [ax - ex, ay - ey, ax * ax + ay * ay - l2]
+        else:
+            equations.append(ex * ex + ey * ey - l2)
     equations.append(c * c + s * s - 1)
     equations += [gens[variables.index(name)] ** 2 - m for name, m in radicals.items()]
     return [reduce_radicals(eq, variables, radicals) for eq in equations]
@@ -207,8 +214,9 @@ def problem_equations(doc: dict) -> list:
 def check_design_contract(doc: dict) -> None:
     """The spec's shape of ``design``, domain and claim, and rebuilt system == problem.equations."""
     design = doc["design"]
-    assert set(design) == {"format", "name", "architecture", "radicals", "platform", "legs", "workspace",
-                           "unit", "scale"}
+    assert set(design) - {"formulation"} == {"format", "name", "architecture", "radicals", "platform", "legs",
+                                             "workspace", "unit", "scale"}
+    lifted = design.get("formulation", "expanded") == "lifted"
     assert design["format"] == "kinecert.robot/1" and design["unit"] == "rad"
     assert design["architecture"] in ("3-RPR", "3-PRR")
     assert all(name == f"sqrt{m}" and isinstance(m, int) and m >= 2 for name, m in design["radicals"].items())
@@ -219,6 +227,9 @@ def check_design_contract(doc: dict) -> None:
     scale = parse_rational(design["scale"])
     assert scale > 0
     variables = ["x", "y", "c", "s"] + list(design["radicals"])
+    if lifted:
+        variables += [f"e{i + 1}{axis}" for i, p in enumerate(design["platform"]) if p != ["0", "0"]
+                      for axis in ("x", "y")]
     assert doc["problem"]["variables"] == variables
     assert Counter(problem_equations(doc)) == Counter(rebuilt_equations(design, variables))
     domain = [[parse_rational(t) for t in pair] for pair in doc["data"]["domain"]]
@@ -227,6 +238,11 @@ def check_design_contract(doc: dict) -> None:
     assert all(lo <= -1 and 1 <= hi for lo, hi in domain[2:4])
     for (lo, hi), m in zip(domain[4:], design["radicals"].values()):
         assert 0 < lo and lo * lo < m < hi * hi
+    for (lo, hi), name in zip(domain[4 + len(design["radicals"]):], variables[4 + len(design["radicals"]):]):
+        leg = design["legs"][int(name[1]) - 1]
+        if not design["radicals"]:   # |e_i| = l_i / L: each component's range holds it strictly inside
+            l2 = parse_rational(leg["length_squared"]) / scale ** 2
+            assert lo < 0 < hi and lo * lo > l2 and hi * hi > l2
     assert doc["claim"]["kind"] == "forward-kinematics" and set(doc["claim"]) == {"kind", "count"}
     assert doc["provenance"]["source"]["file"] and isinstance(doc["provenance"]["source"]["claim"], int)
 
@@ -240,7 +256,7 @@ def test_certificate_design_block_rebuilds_the_problem(name):
     assert doc["claim"]["count"] == design.claims[0].fields["count"]
     assert doc["verdict"] == ("PROVED" if result.figures["count"] == doc["claim"]["count"] else "REFUTED")
     assert doc["provenance"]["source"] == {"file": path, "claim": 0}
-    assert doc["design"] == certificate_design(design.model, normalising_scale(design.model))
+    assert doc["design"] == certificate_design(design.model, normalising_scale(design.model), FK_FORMULATION)
 
 
 def test_design_texts_are_exact():
@@ -265,7 +281,7 @@ def fk_certificate():
     lambda d: d["legs"][0].update(length="7"),
     lambda d: d["platform"][2].__setitem__(1, "3"),
     lambda d: d.update(scale="8"),
-    lambda d: d["legs"][1]["base"].__setitem__(0, "5*sqrt26"),
+    lambda d: d["legs"][1]["base"].__setitem__(0, "21/2"),   # (the lifted 3rpr-fk system has no radicals)
 ])
 def test_the_contract_comparison_notices_a_changed_design(fk_certificate, edit):
     doc = copy.deepcopy(fk_certificate)

@@ -23,6 +23,10 @@ from ..solve.proofs import paving_certificate, provenance
 from ..verdicts import ClaimResult, Options, Verdict
 from .model import Robot, arc_placement, certificate_design, forward_kinematics, normalising_scale
 
+# the formulation of the FK system a claim is decided (and certified) in: "lifted" (verify/robots/model.py:
+# the leg vectors as unknowns) paves the bundled examples in fewer boxes and less time than "expanded"
+FK_FORMULATION = "lifted"
+
 
 def decide_robot_claim(design: Design, claim: Claim, options: Options) -> ClaimResult:
     robot: Robot = design.model
@@ -39,7 +43,7 @@ def decide_robot_claim(design: Design, claim: Claim, options: Options) -> ClaimR
 def _forward_kinematics(design: Design, robot: Robot, claim: Claim, opts: Options) -> ClaimResult:
     claimed = claim.fields["count"]
     scale = normalising_scale(robot)
-    fk = forward_kinematics(robot, scale)
+    fk = forward_kinematics(robot, scale, formulation=FK_FORMULATION)
     result: SolveResult | None = None
     for prec in precision_ladder(opts.prec, opts.max_prec):
         budget = Budget(max_boxes=opts.max_boxes, seconds=opts.seconds)
@@ -70,7 +74,7 @@ def _forward_kinematics(design: Design, robot: Robot, claim: Claim, opts: Option
     prov = provenance({design.path: design.sha256}, assumptions)
     prov["source"] = {"file": design.path, "claim": claim.index}
     doc = paving_certificate(fk.system, result, {"kind": claim.kind, "count": claimed}, verdict.value, prov)
-    doc["design"] = certificate_design(robot, scale)
+    doc["design"] = certificate_design(robot, scale, FK_FORMULATION)
     return ClaimResult(claim.index, claim.kind, verdict, claim.expect, figures=figures, certificate=doc)
 
 

@@ -399,16 +399,21 @@ def _leg_design(leg: Leg, text) -> dict:
     return entry
 
 
-def certificate_design(robot: Robot, scale: Fraction | int) -> dict:
+def certificate_design(robot: Robot, scale: Fraction | int, formulation: str = "expanded") -> dict:
     """The certificate's ``design`` block (format kinecert.robot/1): the robot's exact model data.
 
-    The checker rebuilds the system of :func:`forward_kinematics` (robot, scale) from it: platform and
-    base coordinates and lengths as texts over ``radicals``, the workspace, θ range and scale L.
+    The checker rebuilds the system of :func:`forward_kinematics` (robot, scale, formulation) from it:
+    platform and base coordinates and lengths as texts over ``radicals`` (those of that formulation's
+    system), the workspace, θ range and scale L, and ``formulation: "lifted"`` for the lifted system (the
+    field is absent for the expanded one).
     """
-    rads = robot.radicands()
+    if formulation not in FORMULATIONS:
+        raise ValueError(f"formulation must be one of {FORMULATIONS}, got {formulation!r}")
+    rads = lifted_radicands(robot) if formulation == "lifted" else robot.radicands()
     text = lambda v: _surd_text(v, rads)  # noqa: E731
     theta = "all" if robot.theta is None else [rational_text(t) for t in robot.theta]
-    return {
+    extra = {"formulation": "lifted"} if formulation == "lifted" else {}
+    return {**extra,
         "format": "kinecert.robot/1", "name": robot.name, "architecture": robot.architecture,
         "radicals": {radical_name(m): m for m in rads},
         "platform": [[text(px), text(py)] for px, py in robot.platform],
