@@ -35,7 +35,7 @@ from kinecert.verify.errors import InputError
 
 from .lm import LMOptions, deflated_search
 from .problems import make_problem
-from .spec import SynthesisSpec
+from .spec import ITERATIONS, SynthesisSpec
 from .triage import CERTIFIED_DESIGN, REFUTED_NEAR_MISS, UNDECIDED, VERDICTS, triage
 
 RESULTS_FORMAT = "kinecert.search-results/1"
@@ -64,7 +64,7 @@ def run_chunk(spec_dict: dict, starts: int, k: int) -> dict:
     rng = np.random.default_rng([spec.seed, k])
     X0 = problem.sample(rng, hi - lo)
     keep = spec.near_miss if problem.shape == "over" else None
-    opts = LMOptions(batch=128)
+    opts = LMOptions(batch=128, iterations=spec.iterations)
     found, counts = deflated_search(problem.lm_system, X0, opts, scale=problem.scale, accept=problem.accept,
                                     images=problem.images, keep_stationary=keep)
     sols = [{"x": [float(v) for v in f.x], "residual": float(f.residual), "starts": [lo + s for s in f.starts],
@@ -136,6 +136,8 @@ class Campaign:
         self.report = report
         self.spec_dict = spec.to_dict()
         self.problem = make_problem(spec)
+        from .linkagefile import collinear_line
+        self.collinear = collinear_line(spec.points) is not None
         self.nchunks = -(-self.starts // spec.chunk)
         self.chunks: dict[int, dict] = {}
         self.designs: list[Design] = []
@@ -171,6 +173,7 @@ class Campaign:
                 raise InputError(f"the file is another search ({key} {head.get(key)!r}, this run {mine[key]!r})",
                                  field="--out", file=str(self.out))
         theirs = {k: v for k, v in head.get("spec", {}).items() if k != "path"}
+        theirs.setdefault("iterations", ITERATIONS)   # a results file from before the field: the default
         if theirs != {k: v for k, v in mine["spec"].items() if k != "path"}:
             raise InputError("the file is the search of another synthesis file (spec differs)", field="--out",
                              file=str(self.out))
@@ -222,7 +225,7 @@ class Campaign:
                "key": [float(v) for v in d.key], "residual": d.residual, "cognate_of": d.origin,
                "verdict": result["verdict"], "reason": result.get("reason"),
                "design": self.problem.describe(d.x)}
-        for k in ("fixed", "width", "box_radius_log2", "equation"):
+        for k in ("fixed", "width", "box_radius_log2", "equation", "note", "family"):
             if k in result:
                 rec[k] = result[k]
         cert = result.get("certificate")
@@ -231,19 +234,43 @@ class Campaign:
             path = self.certdir / f"{d.id}.{cert['kind']}.json"
             write_certificate(cert, path)
             rec["certificate"] = str(path)
-        if result["verdict"] == CERTIFIED_DESIGN and self.linkdir is not None:
-            from .linkagefile import decide_linkage_file, write_linkage_file
-
-            x = np.array(result.get("point") or d.x) if len(result.get("point") or []) == d.x.size else d.x
-            try:
-                path = write_linkage_file(self.problem, x, self.linkdir / f"{d.id}.toml",
-                                          name=f"{self.spec.name} {d.id}")
-            except ValueError as exc:        # a bar of length 0: no linkage to write (recorded, not a verdict)
-                rec["linkage"], rec["straight_line"] = None, {"verdict": UNDECIDED, "reason": str(exc)}
-            else:
-                rec["linkage"] = str(path)
-                rec["straight_line"] = decide_linkage_file(path)
+        if self._handed_over(result):
+            rec.update(self._straight_line(d, result))
         return rec
+
+    def _handed_over(self, result: dict) -> bool:
+        """Whether a design goes to the straight-line checker: a candidate next to a positive-dimensional
+        family (its verdict is the checker's on the exact member written) always; a CERTIFIED_DESIGN when
+        the precision points are collinear (a straight-line synthesis) or with ``--linkages``."""
+        if result.get("family"):
+            return True
+        return result["verdict"] == CERTIFIED_DESIGN and (self.linkdir is not None or self.collinear)
+
+    def _straight_line(self, d: Design, result: dict) -> dict:
+        """The ``linkage`` and ``straight_line`` fields: the design file written and the decider's verdict
+        on it (with its certificate), about the design IN THE FILE — never the float candidate."""
+        from .linkagefile import decide_linkage_file, write_linkage
+
+        point = result.get("point") or []
+        x = np.array(point) if len(point) == d.x.size else d.x
+        linkdir = self.linkdir if self.linkdir is not None else self.out.with_name(self.out.stem + ".linkages")
+        try:
+            path, about = write_linkage(self.problem, x, linkdir / f"{d.id}.toml", name=f"{self.spec.name} {d.id}")
+        except ValueError as exc:        # a bar of length 0: no linkage to write (recorded, not a verdict)
+            return {"linkage": None, "straight_line": {"verdict": UNDECIDED, "reason": str(exc), "certificate": None}}
+        decided = decide_linkage_file(path, certificate=self.certdir / f"{d.id}.straight-line.json")
+        proved = None
+        if decided["certificate"] is not None and decided["verdict"] == "PROVED":
+            from .passes import points_passed
+
+            proved = points_passed(json.loads(Path(decided["certificate"]).read_text()), self.spec.points)
+        sl = {"verdict": decided["verdict"], "reason": decided["reason"], "certificate": decided["certificate"],
+              "decided": f"the design written to {path} ({about['numbers']}) with its claim as written; the "
+                         "float candidate is not evidence",
+              "exact": about["exact"], "driver_range": about["driver_range"], "range_chosen": about["why"],
+              "points": self.spec.npoints, "points_passed_float": about["points_passed"],
+              "points_passed_proved": proved}
+        return {"linkage": str(path), "straight_line": sl}
 
     # the run -------------------------------------------------------------------------------------------
     def run(self, workers: int = 1, scheduler: str | None = None, client=None) -> dict:
@@ -296,12 +323,15 @@ class Campaign:
     def summary(self, progress: Progress | None = None) -> dict:
         """Counts by verdict over the canonical design list (by design and by Roberts-cognate class)."""
         verdicts = {v: 0 for v in VERDICTS}
+        straight = {"PROVED": 0, "REFUTED": 0, "UNDECIDED": 0}
         classes: list[np.ndarray] = []
         certified_classes: list[np.ndarray] = []
         for d in self.designs:
             rec = self.triaged.get(self._triaged_id(d))
             v = rec["verdict"] if rec else UNDECIDED
             verdicts[v] += 1
+            if rec and rec.get("straight_line"):
+                straight[rec["straight_line"]["verdict"]] += 1
             if not any(self._same(c, d.cognate_key) for c in classes):
                 classes.append(d.cognate_key)
             if v == CERTIFIED_DESIGN and not any(self._same(c, d.cognate_key) for c in certified_classes):
@@ -312,7 +342,8 @@ class Campaign:
                 counts[k] = counts.get(k, 0) + n
         out = {"type": "summary", "starts": sum(r["starts"] for r in self.chunks.values()),
                "designs": len(self.designs), "cognate_classes": len(classes),
-               "certified_cognate_classes": len(certified_classes), "verdicts": verdicts, "lm": counts}
+               "certified_cognate_classes": len(certified_classes), "verdicts": verdicts,
+               "straight_line": straight, "lm": counts}
         if progress is not None:
             out["seconds"] = round(time.perf_counter() - progress.began, 3)
         return out
@@ -419,6 +450,10 @@ def verdict_table(summary: dict) -> str:
             ("REFUTED_NEAR_MISS", v[REFUTED_NEAR_MISS], "no exact design in the candidate's box (exclusion)"),
             ("UNDECIDED", v[UNDECIDED], "see each design's reason")]
     lines = [f"{name:<18} {count:>6}  {what}" for name, count, what in rows]
+    sl = summary.get("straight_line") or {}
+    if any(sl.values()):
+        lines.append("straight-line checker on the design files written (the exact designs in them): "
+                     + ", ".join(f"{n} {v}" for v, n in sl.items() if n))
     lines.append(f"{summary['designs']} distinct designs in {summary['cognate_classes']} Roberts-cognate classes "
                  f"({summary['certified_cognate_classes']} certified) from {summary['starts']} starts")
     return "\n".join(lines)

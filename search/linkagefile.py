@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import cmath
 import math
+import textwrap
 from fractions import Fraction
 from pathlib import Path
 
@@ -121,16 +122,51 @@ def stephenson_text(problem, x: np.ndarray, name: str) -> str:
     """A Stephenson-I of ``stephenson.py`` (Luo & Dai, Fig. 2(b)): crank A-B, E on A-B, F on D-C, dyad E-Q-F.
     A float design within ``SNAP`` of the Dijksman family on the points' line is written as the exact
     member next to it (``dijksman_member``) with an exact straight-line claim."""
+    return _stephenson(problem, x, name)[0]
+
+
+def _stephenson(problem, x: np.ndarray, name: str) -> tuple[str, dict]:
+    """The file's text and what it holds (``about``: the numbers written, the driver range and the
+    precision points one motion over it passes, and why)."""
     member = dijksman_member(problem, x)
     if member is not None:
-        return _stephenson_lines(problem, x, name, {k: _q(abs(v) if k in ("a", "b", "c", "f", "g") else v)
-                                                         for k, v in member.items()},
-                                 (member["a"] + member["e"]) / member["a"],
-                                 (member["c"] + member["h"]) / member["c"], True)
+        nums = {k: _q(abs(v) if k in ("a", "b", "c", "f", "g") else v) for k, v in member.items()}
+        uE, uF = (member["a"] + member["e"]) / member["a"], (member["c"] + member["h"]) / member["c"]
+        motion = dijksman_motion(problem, member)
+        if motion is not None:
+            lo, hi = motion["range"]
+            covered = motion["covered"]
+            why = ("one continuous motion of the exact member (one assembly of A-B-C-D and of E-Q-F, no dead "
+                   "point inside; a float sweep of its crank circle) keeps Q on the points' line over this "
+                   "crank range and passes " + ("every precision point" if motion["all"] else
+                                               f"the precision points {_spans(covered)} (no motion of the member "
+                                               "passes all of them: its x-range on the line is shorter)") +
+                   "; the points passed are the sweep's float measurement (points_passed_float), the line claim "
+                   "over the range is the decider's")
+            about = {"numbers": "the exact Dijksman member (Luo & Dai case (e)) next to the float candidate: a, b, "
+                                "c, d rounded to 1e-12, the rest from Dijksman's formulas",
+                     "exact": True, "points_passed": covered, "why": why}
+            return _stephenson_lines(problem, name, nums, uE, uF, True, (lo, hi), motion["near"], about)
+        nums_exact = nums
+        text, about = _stephenson_float_motion(problem, x, name, nums_exact, uE, uF, True)
+        about["why"] += " (the sweep of the exact member found no stretch of one motion on the line)"
+        return text, about
     a, b, c, e, f, g, h, yA, xD, yD = (float(v) for v in x[:10])
     nums = {"a": _dec(abs(a)), "b": _dec(abs(b)), "c": _dec(abs(c)), "f": _dec(abs(f)), "g": _dec(abs(g)),
             "yA": _dec(yA), "xD": _dec(xD), "yD": _dec(yD)}
-    return _stephenson_lines(problem, x, name, nums, (a + e) / a, (c + h) / c, False)
+    return _stephenson_float_motion(problem, x, name, nums, (a + e) / a, (c + h) / c, False)
+
+
+def _spans(ks: list[int]) -> str:
+    """Point numbers as runs: [0, 1, 2, 5] -> "0-2, 5"."""
+    out, i = [], 0
+    while i < len(ks):
+        j = i
+        while j + 1 < len(ks) and ks[j + 1] == ks[j] + 1:
+            j += 1
+        out.append(str(ks[i]) if i == j else f"{ks[i]}-{ks[j]}")
+        i = j + 1
+    return ", ".join(out)
 
 
 def _one_branch(rel: list[float], links: list[bool]) -> tuple[int, int]:
@@ -194,10 +230,11 @@ def _moves_on(x: np.ndarray, confs: list[dict], k: int, rel: list[float], steps:
     return abs(C - nxt["C"]) <= 1e-6 * size and abs(Q - nxt["Q"]) <= 1e-6 * size
 
 
-def _stephenson_lines(problem, x, name, nums, uE, uF, exact) -> str:
+def _stephenson_float_motion(problem, x, name, nums, uE, uF, exact) -> tuple[str, dict]:
+    """The driver range from the float candidate's own configurations at the points: the longest run of
+    consecutive points that its float continuation passes in order (``_one_branch``)."""
     from . import stephenson as st
 
-    fmt = _q if exact else _dec
     confs = [st.configuration(x, k) for k in range(problem.npoints)]
     A = confs[0]["A"]
     r0 = confs[0]["B"] - A
@@ -211,20 +248,33 @@ def _stephenson_lines(problem, x, name, nums, uE, uF, exact) -> str:
     run = [k for k in range(lo, hi + 1)]
     first = confs[min(run, key=lambda k: rel[k])]
     rel = [rel[k] for k in run]
+    about = {"numbers": "the float candidate to 15 significant digits" if not exact else
+             "the exact Dijksman member next to the float candidate", "exact": exact, "points_passed": run,
+             "why": "the crank angles of the precision points " + _spans(run) + ", the longest run of consecutive "
+                    "points that the float candidate's continuation passes in order (one assembly, no dead point)"}
+    return _stephenson_lines(problem, name, nums, uE, uF, exact, (min(rel), max(rel)),
+                             {j: first[j] for j in ("B", "C", "Q")}, about)
+
+
+def _stephenson_lines(problem, name, nums, uE, uF, exact, crank, near, about) -> tuple[str, dict]:
+    fmt = _q if exact else _dec
+    rng = [_angle(crank[0], False), _angle(crank[1], True)]
+    about = dict(about, driver_range=[r.strip('"') for r in rng])
     return "\n".join([
         *(_header(problem, name, "Stephenson-I six-bar") if not exact else _header(
             problem, name, "Stephenson-I six-bar", "the exact Dijksman linkage (Luo & Dai case (e)) next to the "
             "float candidate: a, b, c, d rounded to 1e-12, the rest from Dijksman's formulas")),
+        *textwrap.wrap(f"Driver range: {about['why']}.", 108, initial_indent="# ", subsequent_indent="# "),
         "[joints]",
         f"A = {{ fixed = [\"0\", {nums['yA']}] }}", f"D = {{ fixed = [{nums['xD']}, {nums['yD']}] }}",
-        *[f"{j} = {{ near = [{_dec(first[j].real)}, {_dec(first[j].imag)}] }}" for j in ("B", "C", "Q")], "",
+        *[f"{j} = {{ near = [{_dec(near[j].real)}, {_dec(near[j].imag)}] }}" for j in ("B", "C", "Q")], "",
         "[bars]",
         f'"A-B" = {nums["a"]}', f'"B-C" = {nums["b"]}', f'"D-C" = {nums["c"]}',
         f'"E-Q" = {nums["f"]}', f'"F-Q" = {nums["g"]}', "",
         "[attached]",
         f'E = {{ on = "A-B", u = {fmt(uE)}, v = "0" }}', f'F = {{ on = "D-C", u = {fmt(uF)}, v = "0" }}', "",
-        "[driver]", 'crank = "A-B"', f"range = [{_angle(min(rel), False)}, {_angle(max(rel), True)}]", "",
-        *_claim(problem, "Q", exact), ""])
+        "[driver]", 'crank = "A-B"', f"range = [{rng[0]}, {rng[1]}]", "",
+        *_claim(problem, "Q", exact), ""]), about
 
 
 def watt_text(problem, x: np.ndarray, name: str) -> str:
@@ -287,6 +337,22 @@ def _watt_pose(x: np.ndarray, g: dict, k: int) -> dict[str, complex]:
     return {"J12": J12, "J23": J23, "J25": J23 + Z[4] * r[2], "J37": J37, "J75": J37 + Z[7] * r[7]}
 
 
+def linkage_design(problem, x: np.ndarray, name: str) -> tuple[str, dict]:
+    """The design file of solution ``x`` and what it holds: ``numbers`` (what was written: the exact
+    Dijksman member, or the float candidate to 15 digits), ``exact``, ``driver_range`` (as written),
+    ``points_passed`` (the precision points one motion over that range passes, as far as known) and
+    ``why`` (how the range was chosen). ValueError when a bar of it has length 0."""
+    if getattr(problem, "kind", "four-bar") == "stephenson-i":
+        return _stephenson(problem, x, name)
+    text = linkage_text(problem, x, name)
+    rng = next(line for line in text.splitlines() if line.startswith("range = ["))
+    lo, hi = (v.strip(' "') for v in rng[len("range = ["):-1].split(","))
+    return text, {"numbers": "the certified candidate to 15 significant digits (a design within ~1e-14 of the "
+                             "exact one)", "exact": False, "driver_range": [lo, hi], "points_passed": None,
+                  "why": "the smallest to the largest crank angle of the precision points (not checked to be "
+                         "one motion)"}
+
+
 def linkage_text(problem, x: np.ndarray, name: str) -> str:
     """The design file of solution ``x`` of ``problem`` (ValueError when a bar of it has length 0)."""
     if getattr(problem, "kind", "four-bar") == "stephenson-i":
@@ -322,16 +388,112 @@ def linkage_text(problem, x: np.ndarray, name: str) -> str:
 
 
 def write_linkage_file(problem, x: np.ndarray, path: str | Path, name: str) -> Path:
+    return write_linkage(problem, x, path, name)[0]
+
+
+def write_linkage(problem, x: np.ndarray, path: str | Path, name: str) -> tuple[Path, dict]:
+    """Write the design file of ``x`` atomically; its path and ``about`` (``linkage_design``)."""
     path = Path(path)
+    text, about = linkage_design(problem, x, name)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(linkage_text(problem, x, name), encoding="utf-8")
+    tmp.write_text(text, encoding="utf-8")
     tmp.replace(path)
-    return path
+    return path, about
 
 
-def decide_linkage_file(path: str | Path, seconds: float = 20.0) -> dict:
-    """The straight-line decider (verify/linkages/) on a written linkage file: its verdict and reason."""
+# one continuous motion of an exact Dijksman member through the precision points --------------------------
+MOTION_SAMPLES = 8192     # crank samples per turn of the float sweep (a hint for the driver range)
+MOTION_PAD = 16           # samples added at both ends of the shortest interval (so the ends pass the points)
+
+
+def _meet_all(P: np.ndarray, r: float, R: np.ndarray | complex, s: float, branch: int):
+    """Both circle intersections of (P, r) and (R, s) for arrays of centres: the one on side ``branch`` of
+    P → R, and the discriminant (> 0: two intersections; the side is continuous while it stays > 0)."""
+    d = np.abs(R - P)
+    along = (r * r - s * s + d * d) / (2 * d)
+    disc = r * r - along * along
+    u = (R - P) / d
+    return P + u * (along + branch * 1j * np.sqrt(np.maximum(disc, 0.0))), disc
+
+
+def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """The maximal runs lo..hi (inclusive) of True in ``mask``."""
+    edges = np.flatnonzero(np.diff(np.r_[0, mask.astype(np.int8), 0]))
+    return [(int(lo), int(hi) - 1) for lo, hi in zip(edges[::2], edges[1::2])]
+
+
+def _shortest_window(qx: np.ndarray, low: float, high: float) -> tuple[int, int] | None:
+    """The shortest index window i..j with min qx[i..j] <= low and max qx[i..j] >= high (a continuous
+    motion through those samples passes every x between low and high), or None."""
+    best, last_low, last_high = None, None, None
+    for i, v in enumerate(qx):
+        if v <= low:
+            last_low = i
+        if v >= high:
+            last_high = i
+        if last_low is not None and last_high is not None:
+            w = (min(last_low, last_high), i)
+            if best is None or w[1] - w[0] < best[1] - best[0]:
+                best = w
+    return best
+
+
+def dijksman_motion(problem, member: dict[str, Fraction]) -> dict | None:
+    """The crank interval of ONE continuous motion (one assembly of the four-bar A-B-C-D and of the dyad
+    E-Q-F, no dead point inside) of the exact Dijksman ``member`` on which its tracer Q stays on the
+    points' line and passes as many precision points as one motion can (all of them when it can), the
+    shortest such interval; and the joints B, C, Q at its first angle (the linkage file's ``near``
+    hints). A float sweep of the crank circle (``MOTION_SAMPLES`` per turn, two turns so that an interval
+    may cross θ = ±π): a hint for the driver range only. The decider then proves or refutes the line claim
+    over the range written; that the motion passes the points (the tracer's x at the range's ends beyond
+    the extreme points, by continuity) is this sweep's float measurement, recorded as such."""
+    line = collinear_line(problem.points_exact)
+    if line is None or line[0] != 0:
+        return None
+    y0 = float(-line[2] / line[1])
+    a, b, c, f, g = (abs(float(member[k])) for k in ("a", "b", "c", "f", "g"))
+    uE = float((member["a"] + member["e"]) / member["a"])
+    uF = float((member["c"] + member["h"]) / member["c"])
+    A, D = complex(0.0, float(member["yA"])), complex(float(member["xD"]), float(member["yD"]))
+    size = 1 + max(abs(float(v)) for v in member.values())
+    xs = np.array([float(x) for x, _ in problem.points_exact])
+    t = -math.pi + 2 * math.pi * np.arange(2 * MOTION_SAMPLES) / MOTION_SAMPLES
+    B = A + a * np.exp(1j * t)
+    best = None
+    for bc in (1, -1):
+        C, disc1 = _meet_all(B, b, D, c, bc)
+        E, F = A + uE * (B - A), D + uF * (C - D)
+        for bq in (1, -1):
+            Q, disc2 = _meet_all(E, f, F, g, bq)
+            ok = (disc1 > 0) & (disc2 > 0) & (np.abs(Q.imag - y0) <= 1e-9 * size)
+            for lo, hi in _runs(ok):
+                if hi - lo >= MOTION_SAMPLES:        # a whole turn: the motion is periodic, one turn is enough
+                    hi = lo + MOTION_SAMPLES - 1
+                qx = Q.real[lo:hi + 1]
+                inside = np.flatnonzero((xs >= qx.min()) & (xs <= qx.max()))
+                if inside.size == 0:
+                    continue
+                w = _shortest_window(qx, xs[inside].min(), xs[inside].max())
+                if w is None:
+                    continue
+                pad = max(MOTION_PAD, (w[1] - w[0]) // 50)   # beyond the extreme points, inside the stretch
+                i, j = max(lo, lo + w[0] - pad), min(hi, lo + w[1] + pad)
+                rank = (inside.size, -(j - i))
+                if best is None or rank > best[0]:
+                    best = (rank, inside, i, j, B[i], C[i], Q[i], bc, bq)
+    if best is None:
+        return None
+    _, inside, i, j, Bi, Ci, Qi, bc, bq = best
+    return {"range": (float(t[i]), float(t[j])), "near": {"B": complex(Bi), "C": complex(Ci), "Q": complex(Qi)},
+            "covered": [int(k) for k in inside], "all": inside.size == len(xs)}
+
+
+def decide_linkage_file(path: str | Path, seconds: float = 20.0, certificate: str | Path | None = None) -> dict:
+    """The straight-line decider (verify/linkages/) on a written linkage file: its verdict and reason; with
+    ``certificate`` (a path), the decider's certificate is written there (sealed) and its path recorded
+    (``certificate``: None when the decider gave none, e.g. UNDECIDED without a partial result)."""
+    from kinecert.certificates.canonical import write_certificate
     from kinecert.verify.designfile import load_design
     from kinecert.verify.errors import InputError
     from kinecert.verify.linkages.check import decide_linkage_claim
@@ -341,10 +503,17 @@ def decide_linkage_file(path: str | Path, seconds: float = 20.0) -> dict:
     try:
         design = load_design(path, {"kinecert.linkage/1": parse_linkage})
     except InputError as exc:
-        return {"verdict": "UNDECIDED", "reason": f"the linkage file does not load: {exc}"}
+        return {"verdict": "UNDECIDED", "reason": f"the linkage file does not load: {exc}", "certificate": None}
     try:
         result = decide_linkage_claim(design, design.claims[0], Options(seconds=seconds))
     except Exception as exc:   # a bug in the decider must not stop a campaign: recorded, never a verdict
-        return {"verdict": "UNDECIDED", "reason": f"internal error in the linkage decider ({type(exc).__name__}: {exc})"}
-    return {"verdict": str(result.verdict.value if hasattr(result.verdict, "value") else result.verdict),
-            "reason": result.reason}
+        return {"verdict": "UNDECIDED", "certificate": None,
+                "reason": f"internal error in the linkage decider ({type(exc).__name__}: {exc})"}
+    out = {"verdict": str(result.verdict.value if hasattr(result.verdict, "value") else result.verdict),
+           "reason": result.reason, "certificate": None}
+    if certificate is not None and result.certificate is not None:
+        certificate = Path(certificate)
+        certificate.parent.mkdir(parents=True, exist_ok=True)
+        write_certificate(result.certificate, certificate)
+        out["certificate"] = str(certificate)
+    return out

@@ -1,4 +1,5 @@
-"""``kinecert.synthesis/1`` files: what to synthesise (linkage type, precision points, bounds, seed, starts).
+"""``kinecert.synthesis/1`` files: what to synthesise (linkage type, precision points, bounds, seed, starts,
+Levenberg–Marquardt iterations per start).
 
 Parsing only; every error is an InputError naming the file, the field and the value (docs/formats.md,
 section *Synthesis files*). The spec is also a plain JSON-able dict (``to_dict``/``from_dict``) so that
@@ -19,6 +20,8 @@ FORMAT = "kinecert.synthesis/1"
 LINKAGES = ("four-bar", "stephenson-i", "watt-i2")
 MAX_POINTS = 40
 MAX_STARTS = 10 ** 9
+ITERATIONS = 160          # Levenberg–Marquardt iterations per start (LMOptions' default)
+MAX_ITERATIONS = 100_000
 
 
 def _show(q: Fraction) -> str:
@@ -42,6 +45,7 @@ class SynthesisSpec:
     chunk: int
     near_miss: float
     tolerance: Fraction | None
+    iterations: int = ITERATIONS
 
     @property
     def npoints(self) -> int:
@@ -61,7 +65,8 @@ class SynthesisSpec:
                    tuple((Fraction(x), Fraction(y)) for x, y in d["points"]),
                    tuple((Fraction(a), Fraction(b)) for a, b in d["region"]),
                    Fraction(d["max_length"]), Fraction(d["min_length"]), d["seed"], d["starts"], d["chunk"],
-                   d["near_miss"], None if d["tolerance"] is None else Fraction(d["tolerance"]))
+                   d["near_miss"], None if d["tolerance"] is None else Fraction(d["tolerance"]),
+                   d.get("iterations", ITERATIONS))
 
 
 def load_spec(path: str | Path) -> SynthesisSpec:
@@ -75,7 +80,7 @@ def load_spec(path: str | Path) -> SynthesisSpec:
 
 def parse_spec(doc: dict, path: str, sha256: str = "") -> SynthesisSpec:
     top = Fields(doc, "", ("format", "name", "linkage", "points", "bounds", "seed", "starts", "chunk",
-                           "near_miss", "tolerance"))
+                           "near_miss", "tolerance", "iterations"))
     fmt = top.raw("format")
     if fmt != FORMAT:
         raise DesignError(f"expected {FORMAT!r}, got {fmt!r}", field="format")
@@ -113,6 +118,10 @@ def parse_spec(doc: dict, path: str, sha256: str = "") -> SynthesisSpec:
     if starts > MAX_STARTS:
         raise DesignError(f"expected at most {MAX_STARTS} starts, got {starts}", field="starts")
     chunk = top.integer("chunk", 256, minimum=1)
+    iterations = top.integer("iterations", ITERATIONS, minimum=1)
+    if iterations > MAX_ITERATIONS:
+        raise DesignError(f"expected at most {MAX_ITERATIONS} iterations per start, got {iterations}",
+                          field="iterations")
     near_miss = float(top.rational("near_miss", Fraction(1, 10 ** 8)))
     if not 0 < near_miss < 1:
         raise DesignError(f"expected a residual in (0, 1), got {near_miss!r}", field="near_miss")
@@ -120,4 +129,4 @@ def parse_spec(doc: dict, path: str, sha256: str = "") -> SynthesisSpec:
     if tolerance is not None and tolerance <= 0:
         raise DesignError(f"expected a positive tolerance, got {_show(tolerance)}", field="tolerance")
     return SynthesisSpec(path, sha256, name, linkage, points, region, max_length, min_length, seed, starts,
-                         chunk, near_miss, tolerance)
+                         chunk, near_miss, tolerance, iterations)

@@ -77,6 +77,7 @@ def triage(problem, x: np.ndarray, prec: int = 53, max_prec: int = 212) -> dict:
                     "isolated design; handed to the straight-line checker (the linkage file holds the exact "
                     "member next to it, with an exact line claim)")
             out["note"] = note
+            out["family"] = "dijksman"
             if out["verdict"] == UNDECIDED:
                 out["reason"] += "; " + note
     return out

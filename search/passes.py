@@ -1,0 +1,82 @@
+"""Which precision points the motion of a PROVED exact straight-line certificate passes, exactly.
+
+A straight-line certificate (kind ``tower-norm``, verdict PROVED, exact claim: no tolerance) proves that
+the tracer lies on the line for every crank angle of the claim's range, along ONE continuous branch of
+configurations (its ``data.branch``: a chain of parametric Krawczyk pieces; x(t) is the only root in
+piece k's box X_k for t in T_k, and consecutive pieces share it). Let s be the coordinate along the line
+(s = b x − a y for the line a x + b y + c = 0). If one piece whose crank interval lies inside the claim's
+range has s < s_k over its whole box and another such piece has s > s_k over its whole box, then s(x(t))
+is continuous along the branch between them (intermediate value theorem), so some crank angle of the
+range puts the tracer at s = s_k on the line — exactly at precision point k, which lies on the line.
+
+The certificate is first accepted by the independent checker (certificates/check/); then every decision
+here is exact: rational box bounds, and Arb (flint) enclosures of θ = mπ + 2 atan(t) compared with the
+claim's rational range. Anything not of this shape (an attached tracer, a tolerance, another kind) gives
+None: nothing is concluded.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+
+def _q(text) -> Fraction:
+    return Fraction(str(text))
+
+
+def _theta_inside(half_turns: int, ta: Fraction, tb: Fraction, lo: Fraction, hi: Fraction) -> bool:
+    """Whether θ = mπ + 2 atan(t) for every t in [ta, tb] lies in [lo, hi] (rigorous: Arb at 128 bits)."""
+    from flint import arb, ctx, fmpq
+
+    old = ctx.prec
+    ctx.prec = 128
+    try:
+        def theta(t: Fraction):
+            return half_turns * arb.pi() + 2 * arb(fmpq(t.numerator, t.denominator)).atan()
+
+        def ball(q: Fraction):
+            return arb(fmpq(q.numerator, q.denominator))
+
+        return bool(theta(ta) >= ball(lo)) and bool(theta(tb) <= ball(hi))
+    finally:
+        ctx.prec = old
+
+
+def points_passed(doc: dict, points) -> list[int] | None:
+    """The precision points (indices into ``points``, exact rationals on the claim's line) that the
+    certified motion provably passes, or None when the certificate does not support the argument above
+    (not accepted by the checker, not PROVED, a tolerance, a tracer that is not a joint of the branch)."""
+    from kinecert.certificates.check import check_document
+
+    if doc.get("kind") != "tower-norm" or doc.get("verdict") != "PROVED":
+        return None
+    claim = doc.get("claim") or {}
+    if claim.get("tolerance") is not None or claim.get("unit") != "rad" or not claim.get("line"):
+        return None
+    if not check_document(doc).valid:
+        return None
+    a, b, c = (_q(v) for v in claim["line"])
+    lo, hi = (_q(v) for v in claim["range"])
+    if any(a * x + b * y + c != 0 for x, y in points):
+        return None
+    tracer = doc["data"].get("tracer")
+    if not (isinstance(tracer, list) and len(tracer) == 3 and tracer[2] == "1"):
+        return None
+    below, above = [], []      # per inner piece: the max and the min of s over its box
+    for seg in doc["data"]["branch"]["segments"]:
+        names = seg["problem"]["variables"]
+        if tracer[0] not in names or tracer[1] not in names:
+            return None
+        ix, iy = names.index(tracer[0]), names.index(tracer[1])
+        for piece in seg["branch"]["pieces"]:
+            ta, tb = (_q(v) for v in piece["t"])
+            if not _theta_inside(int(seg["half_turns"]), ta, tb, lo, hi):
+                continue
+            (xl, xh), (yl, yh) = ((_q(u), _q(v)) for u, v in (piece["box"][ix], piece["box"][iy]))
+            ends = [b * x - a * y for x in (xl, xh) for y in (yl, yh)]   # s is linear: extremes at corners
+            below.append(max(ends))
+            above.append(min(ends))
+    if not below:
+        return None
+    smin, smax = min(below), max(above)    # some piece has s < sk throughout iff min(max) < sk, etc.
+    return [k for k, (x, y) in enumerate(points) if smin < b * x - a * y < smax]
