@@ -107,6 +107,9 @@ GOOD = {"format": "kinecert.synthesis/1", "linkage": "four-bar", "points": [[0, 
     ({"bounds": {"max_length": "-2"}}, "bounds.max_length", "-2"),
     ({"bounds": {"colour": 1}}, "bounds.colour", "allowed"),
     ({"tolerance": 0}, "tolerance", "0"),
+    ({"iterations": 0}, "iterations", "0"),
+    ({"iterations": "many"}, "iterations", "many"),
+    ({"iterations": 10 ** 6}, "iterations", "1000000"),
     ({"format": "kinecert.linkage/1"}, "format", "kinecert.linkage/1"),
 ])
 def test_bad_synthesis_input_names_the_field_and_the_value(change, field, value):
@@ -119,3 +122,25 @@ def test_the_example_synthesis_file_loads():
     spec = load_spec(PLANTED)
     assert spec.npoints == 9 and spec.linkage == "four-bar" and spec.starts == 2000
     assert spec.to_dict() == type(spec).from_dict(spec.to_dict()).to_dict()
+
+
+def test_iterations_default_to_160_and_reach_the_workers_and_the_header(tmp_path):
+    spec = parse_spec(GOOD, "s.toml")
+    assert spec.iterations == 160
+    spec = parse_spec({**GOOD, "iterations": 300}, "s.toml")
+    assert spec.iterations == 300 and type(spec).from_dict(spec.to_dict()) == spec
+    c = Campaign(spec, tmp_path / "r.jsonl", starts=1)
+    assert c.header()["spec"]["iterations"] == 300
+
+
+def test_a_results_file_from_before_the_iterations_field_resumes(one_worker, tmp_path):
+    """Its header's spec has no "iterations": read as the default (160), the same search."""
+    _, _, out = one_worker
+    lines = out.read_text().splitlines()
+    head = json.loads(lines[0])
+    assert head["spec"].pop("iterations") == 160
+    old = tmp_path / "old.jsonl"
+    old.write_text("\n".join([json.dumps(head, sort_keys=True), *lines[1:]]) + "\n")
+    c = Campaign(small_spec(), old, starts=32)
+    c.run(workers=1)
+    assert old.read_text().splitlines()[1:] == lines[1:]        # nothing rerun

@@ -14,9 +14,11 @@ import numpy as np
 import pytest
 
 from kinecert.certificates.check import check_document
+from kinecert.search.campaign import Campaign, Design
 from kinecert.cli import main
 from kinecert.search.linkagefile import dijksman_member, write_linkage_file
 from kinecert.search.lm import LMOptions, deflated_search
+from kinecert.search.passes import points_passed
 from kinecert.search.problems import make_problem
 from kinecert.search.spec import load_spec
 from kinecert.search.triage import REFUTED_NEAR_MISS, UNDECIDED, triage
@@ -44,32 +46,82 @@ def assert_non_degenerate_through_the_points(problem, found):
 
 
 def check_proves_the_line(problem, x, tmp_path, capsys):
-    path = write_linkage_file(problem, x, tmp_path / "found.toml", name="searched Dijksman")
+    check_proves_the_line_file(write_linkage_file(problem, x, tmp_path / "found.toml", name="searched Dijksman"),
+                               tmp_path, capsys)
+
+
+def check_proves_the_line_file(path, tmp_path, capsys):
     text = path.read_text()
     assert 'line = ["0", "1", "-5/8"]' in text and "tolerance" not in text     # the exact claim
     out = tmp_path / "certs"
     main(["check", "--quiet", "--json", "--seconds", "60", "--out", str(out), str(path)])
     rows = [json.loads(line) for line in capsys.readouterr().out.splitlines() if line.startswith("{")]
     assert rows and "PROVED" in json.dumps(rows), rows
-    certs = sorted(out.glob("found.*.json"))
+    certs = sorted(out.glob(f"{path.stem}.*.json"))
     assert certs
     for cert in certs:
         report = check_document(json.loads(cert.read_text()))
         assert report.valid, report.reasons
 
 
-def test_eight_seeded_starts_reach_a_dijksman_linkage_and_check_proves_its_line(problem, tmp_path, capsys):
-    """Starts 48..55 of the spec's seeded draw (start 53 reaches the family; ~0.5 s search, ~1 s check)."""
+@pytest.fixture(scope="module")
+def reached(problem):
+    """Starts 48..55 of the spec's seeded draw (start 53 reaches the family; ~0.5 s search)."""
     found, counts = search(problem, slice(48, 56))
     assert found, counts
-    for f in found:
+    return found
+
+
+def test_eight_seeded_starts_reach_a_dijksman_linkage_and_triage_notes_the_family(problem, reached):
+    for f in reached:
         assert_non_degenerate_through_the_points(problem, f)
         assert dijksman_member(problem, f.x) is not None
-    out = triage(problem, found[0].x)     # the float's own box: no exact solution in it, or undecided
+    out = triage(problem, reached[0].x)     # the float's own box: no exact solution in it, or undecided
     assert out["verdict"] in (UNDECIDED, REFUTED_NEAR_MISS) and "positive-dimensional solution set" in out["note"]
+    assert out["family"] == "dijksman"
     if out["verdict"] == REFUTED_NEAR_MISS:
         assert check_document(out["certificate"]).valid
-    check_proves_the_line(problem, found[0].x, tmp_path, capsys)
+
+
+def test_the_design_record_carries_the_straight_line_verdict_of_the_exact_member_written(problem, reached, tmp_path):
+    """The campaign's record of the family candidate: the exact member's file, the decider's PROVED with a
+    certificate the independent checker accepts, the driver range of one motion through all twelve points
+    (the float sweep's), and the points that motion provably passes (from the certificate: all but point 0,
+    which lies 6.4e-4 from the tracer's turning point on the line, inside one of the branch pieces)."""
+    x = reached[0].x
+    c = Campaign(problem.spec, tmp_path / "r.jsonl", starts=1)
+    d = Design("c0-0", x, problem.design_key(x), problem.cognate_key(x), 0, reached[0].residual, None)
+    rec = c._design_record(d, triage(problem, x))
+    assert rec["family"] == "dijksman" and rec["linkage"].endswith("r.linkages/c0-0.toml")
+    sl = rec["straight_line"]
+    assert sl["verdict"] == "PROVED" and sl["exact"] is True and "not evidence" in sl["decided"]
+    text = Path(rec["linkage"]).read_text()
+    assert 'line = ["0", "1", "-5/8"]' in text and "tolerance" not in text          # the exact claim
+    assert f'range = ["{sl["driver_range"][0]}", "{sl["driver_range"][1]}"]' in text
+    assert sl["points_passed_float"] == list(range(12)) and sl["points"] == 12
+    assert set(range(1, 12)) <= set(sl["points_passed_proved"])
+    doc = json.loads(Path(sl["certificate"]).read_text())
+    assert check_document(doc).valid and doc["claim"]["tolerance"] is None
+    forged = dict(doc, claim=dict(doc["claim"], range=[doc["claim"]["range"][0], "3"]))   # a longer stroke
+    assert points_passed(forged, problem.spec.points) is None                            # rejected, nothing concluded
+
+
+@pytest.mark.slow
+def test_kinecert_search_on_the_example_finds_the_candidate_and_proves_its_line(tmp_path, capsys, monkeypatch):
+    """`kinecert search examples/synthesis/planted-dijksman.synthesis` as a user runs it (64 starts, 300
+    iterations; ~5 s): one design, on the Dijksman family, its exact member's line PROVED over one motion
+    through every precision point; every certificate rechecks."""
+    monkeypatch.chdir(tmp_path)
+    assert main(["search", str(SPEC), "--json", "--quiet", "--out", "r.jsonl"]) == 0
+    rows = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    summary, designs = rows[-1], rows[:-1]
+    assert summary["designs"] == len(designs) >= 1 and summary["straight_line"]["PROVED"] >= 1
+    rec = next(r for r in designs if r.get("family") == "dijksman")
+    assert rec["straight_line"]["verdict"] == "PROVED" and rec["straight_line"]["points_passed_float"] == list(range(12))
+    for cert in sorted(Path("r.certificates").glob("*.json")):
+        report = check_document(json.loads(cert.read_text()))
+        assert report.valid, (cert, report.reasons)
+    check_proves_the_line_file(Path(rec["linkage"]), tmp_path, capsys)
 
 
 @pytest.mark.slow
