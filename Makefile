@@ -2,6 +2,8 @@ PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+# pytest-xdist workers for the test targets: one per core; `make test JOBS=0` runs in one process
+JOBS ?= auto
 
 .PHONY: run test test-slow bench certificates clean
 
@@ -17,11 +19,11 @@ run: $(STAMP)
 	$(BIN)/kinecert check examples/
 
 test: $(STAMP)
-	HYPOTHESIS_PROFILE=ci $(BIN)/python -m pytest -q
+	HYPOTHESIS_PROFILE=ci $(BIN)/python -m pytest -q -n $(JOBS) --dist loadfile
 
 test-slow: $(STAMP)
-	HYPOTHESIS_PROFILE=thorough $(BIN)/python -m pytest -q -m "slow or not slow" tests/properties
-	HYPOTHESIS_PROFILE=ci $(BIN)/python -m pytest -q -m slow tests/unit tests/cli tests/golden tests/adversarial
+	HYPOTHESIS_PROFILE=thorough $(BIN)/python -m pytest -q -n $(JOBS) --dist loadfile -m "slow or not slow" tests/properties
+	HYPOTHESIS_PROFILE=ci $(BIN)/python -m pytest -q -n $(JOBS) --dist loadfile -m slow tests/unit tests/cli tests/golden tests/adversarial
 
 bench: $(STAMP)
 	$(BIN)/python -m pip install -q -e '.[test,bench]'
