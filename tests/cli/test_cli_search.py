@@ -61,6 +61,7 @@ def test_running_again_resumes_reruns_nothing_and_prints_the_verdict_table(searc
 @pytest.mark.parametrize("edit, field, value", [
     (('linkage = "four-bar"', 'linkage = "watt-ii"'), "linkage", "watt-ii"),
     (('["0.663356", "4.317165"]', '["0.663356", "four"]'), "points[1][1]", "four"),
+    (("seed = 0", "seed = 0\niterations = -5"), "iterations", "-5"),
 ])
 def test_bad_synthesis_input_exits_2_naming_file_field_value_and_writes_nothing(tmp_path, edit, field, value):
     (tmp_path / "bad.toml").write_text(PLANTED.read_text().replace(*edit))
