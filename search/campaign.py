@@ -263,7 +263,8 @@ class Campaign:
         if decided["certificate"] is not None and decided["verdict"] == "PROVED":
             from .passes import points_passed
 
-            proved = points_passed(json.loads(Path(decided["certificate"]).read_text()), self.spec.points)
+            proved = points_passed(json.loads(Path(decided["certificate"]).read_text()), self.spec.points,
+                                   about.get("witnesses", ()))
         sl = {"verdict": decided["verdict"], "reason": decided["reason"], "certificate": decided["certificate"],
               "decided": f"the design written to {path} ({about['numbers']}) with its claim as written; the "
                          "float candidate is not evidence",

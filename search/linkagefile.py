@@ -31,6 +31,11 @@ def _dec(v: float) -> str:
     return f'"{float(f"{v:.15g}")!r}"'
 
 
+def _hint(v: float) -> str:
+    """A float position rounded to 6 decimals (an exact decimal): a ``near`` hint only."""
+    return f'"{round(v, 6):.6f}"'
+
+
 def _angle(v: float, up: bool) -> str:
     q = Fraction(math.floor(v * 10 ** 6) if not up else math.ceil(v * 10 ** 6), 10 ** 6)
     return f'"{q.numerator}/{q.denominator}"' if q.denominator != 1 else f'"{q.numerator}"'
@@ -145,7 +150,7 @@ def _stephenson(problem, x: np.ndarray, name: str) -> tuple[str, dict]:
                    "over the range is the decider's")
             about = {"numbers": "the exact Dijksman member (Luo & Dai case (e)) next to the float candidate: a, b, "
                                 "c, d rounded to 1e-12, the rest from Dijksman's formulas",
-                     "exact": True, "points_passed": covered, "why": why}
+                     "exact": True, "points_passed": covered, "why": why, "witnesses": motion["witnesses"]}
             return _stephenson_lines(problem, name, nums, uE, uF, True, (lo, hi), motion["near"], about)
         nums_exact = nums
         text, about = _stephenson_float_motion(problem, x, name, nums_exact, uE, uF, True)
@@ -258,6 +263,7 @@ def _stephenson_float_motion(problem, x, name, nums, uE, uF, exact) -> tuple[str
 
 def _stephenson_lines(problem, name, nums, uE, uF, exact, crank, near, about) -> tuple[str, dict]:
     fmt = _q if exact else _dec
+    hint = _hint if exact else _dec      # the exact member's near positions: 6 decimals (float sweep, libm)
     rng = [_angle(crank[0], False), _angle(crank[1], True)]
     about = dict(about, driver_range=[r.strip('"') for r in rng])
     return "\n".join([
@@ -267,7 +273,7 @@ def _stephenson_lines(problem, name, nums, uE, uF, exact, crank, near, about) ->
         *textwrap.wrap(f"Driver range: {about['why']}.", 108, initial_indent="# ", subsequent_indent="# "),
         "[joints]",
         f"A = {{ fixed = [\"0\", {nums['yA']}] }}", f"D = {{ fixed = [{nums['xD']}, {nums['yD']}] }}",
-        *[f"{j} = {{ near = [{_dec(near[j].real)}, {_dec(near[j].imag)}] }}" for j in ("B", "C", "Q")], "",
+        *[f"{j} = {{ near = [{hint(near[j].real)}, {hint(near[j].imag)}] }}" for j in ("B", "C", "Q")], "",
         "[bars]",
         f'"A-B" = {nums["a"]}', f'"B-C" = {nums["b"]}', f'"D-C" = {nums["c"]}',
         f'"E-Q" = {nums["f"]}', f'"F-Q" = {nums["g"]}', "",
@@ -481,12 +487,14 @@ def dijksman_motion(problem, member: dict[str, Fraction]) -> dict | None:
                 i, j = max(lo, lo + w[0] - pad), min(hi, lo + w[1] + pad)
                 rank = (inside.size, -(j - i))
                 if best is None or rank > best[0]:
-                    best = (rank, inside, i, j, B[i], C[i], Q[i], bc, bq)
+                    span = Q.real[i + 1:j]          # the extremes along the line strictly inside
+                    far = [float(t[i + 1 + int(np.argmin(span))]), float(t[i + 1 + int(np.argmax(span))])]
+                    best = (rank, inside, i, j, B[i], C[i], Q[i], far)
     if best is None:
         return None
-    _, inside, i, j, Bi, Ci, Qi, bc, bq = best
+    _, inside, i, j, Bi, Ci, Qi, far = best
     return {"range": (float(t[i]), float(t[j])), "near": {"B": complex(Bi), "C": complex(Ci), "Q": complex(Qi)},
-            "covered": [int(k) for k in inside], "all": inside.size == len(xs)}
+            "covered": [int(k) for k in inside], "all": inside.size == len(xs), "witnesses": far}
 
 
 def decide_linkage_file(path: str | Path, seconds: float = 20.0, certificate: str | Path | None = None) -> dict:

@@ -9,6 +9,13 @@ range has s < s_k over its whole box and another such piece has s > s_k over its
 is continuous along the branch between them (intermediate value theorem), so some crank angle of the
 range puts the tracer at s = s_k on the line — exactly at precision point k, which lies on the line.
 
+Witnesses sharpen this where the pieces' boxes are too wide (near a turning point of the tracer on the
+line): at a crank angle θ_w of the range (a float hint, e.g. where a float sweep puts the tracer
+farthest along the line), t_w = tan((θ_w − mπ)/2) rounded to a dyadic, inside piece k's T_k, the
+Krawczyk test (verify/solve/krawczyk.py) on the segment's own equations at t = t_w certifies a root in an
+enclosure inside the piece's box X_k: x(t_w) is the only root there, so the enclosure holds the branch's
+configuration at t_w, and its s-interval counts like a piece's.
+
 The certificate is first accepted by the independent checker (certificates/check/); then every decision
 here is exact: rational box bounds, and Arb (flint) enclosures of θ = mπ + 2 atan(t) compared with the
 claim's rational range. Anything not of this shape (an attached tracer, a tolerance, another kind) gives
@@ -17,6 +24,7 @@ None: nothing is concluded.
 
 from __future__ import annotations
 
+import math
 from fractions import Fraction
 
 
@@ -42,10 +50,34 @@ def _theta_inside(half_turns: int, ta: Fraction, tb: Fraction, lo: Fraction, hi:
         ctx.prec = old
 
 
-def points_passed(doc: dict, points) -> list[int] | None:
+def _witness(seg: dict, piece: dict, t: Fraction, ix: int, iy: int) -> tuple[tuple, tuple] | None:
+    """The certified (x, y) intervals of the tracer on the branch at parameter ``t`` of ``piece`` (whose
+    T holds t), or None when the Krawczyk enclosure at t is not certified inside the piece's box."""
+    from flint import fmpq
+
+    from kinecert.verify.arith.polynomial import PolySystem
+    from kinecert.verify.solve.krawczyk import certify_root
+
+    prob = seg["problem"]
+    (param,) = prob["parameters"]
+    system = PolySystem.from_strings(prob["equations"], prob["variables"], prob["parameters"])
+    system = system.with_parameters_fixed({param: fmpq(t.numerator, t.denominator)})
+    root = certify_root(system, [float(_q(v)) for v in piece["point"]])
+    if not root.certified:
+        return None
+    lo = [Fraction(int(v.p), int(v.q)) for v in root.enclosure.lo]
+    hi = [Fraction(int(v.p), int(v.q)) for v in root.enclosure.hi]
+    box = [(_q(u), _q(v)) for u, v in piece["box"]]
+    if not all(bl <= l and h <= bh for l, h, (bl, bh) in zip(lo, hi, box)):
+        return None
+    return (lo[ix], hi[ix]), (lo[iy], hi[iy])
+
+
+def points_passed(doc: dict, points, witnesses=()) -> list[int] | None:
     """The precision points (indices into ``points``, exact rationals on the claim's line) that the
     certified motion provably passes, or None when the certificate does not support the argument above
-    (not accepted by the checker, not PROVED, a tolerance, a tracer that is not a joint of the branch)."""
+    (not accepted by the checker, not PROVED, a tolerance, a tracer that is not a joint of the branch).
+    ``witnesses``: float crank angles (hints) where a certified configuration is tried too."""
     from kinecert.certificates.check import check_document
 
     if doc.get("kind") != "tower-norm" or doc.get("verdict") != "PROVED":
@@ -74,6 +106,19 @@ def points_passed(doc: dict, points) -> list[int] | None:
                 continue
             (xl, xh), (yl, yh) = ((_q(u), _q(v)) for u, v in (piece["box"][ix], piece["box"][iy]))
             ends = [b * x - a * y for x in (xl, xh) for y in (yl, yh)]   # s is linear: extremes at corners
+            below.append(max(ends))
+            above.append(min(ends))
+        for theta in witnesses:      # float crank angles (hints): certified configurations on the branch
+            m = int(seg["half_turns"])
+            tw = Fraction(math.tan((float(theta) - m * math.pi) / 2))
+            piece = next((pc for pc in seg["branch"]["pieces"] if _q(pc["t"][0]) <= tw <= _q(pc["t"][1])), None)
+            if piece is None or not _theta_inside(m, tw, tw, lo, hi):
+                continue
+            got = _witness(seg, piece, tw, ix, iy)
+            if got is None:
+                continue
+            (xl, xh), (yl, yh) = got
+            ends = [b * x - a * y for x in (xl, xh) for y in (yl, yh)]
             below.append(max(ends))
             above.append(min(ends))
     if not below:

@@ -86,8 +86,9 @@ def test_eight_seeded_starts_reach_a_dijksman_linkage_and_triage_notes_the_famil
 def test_the_design_record_carries_the_straight_line_verdict_of_the_exact_member_written(problem, reached, tmp_path):
     """The campaign's record of the family candidate: the exact member's file, the decider's PROVED with a
     certificate the independent checker accepts, the driver range of one motion through all twelve points
-    (the float sweep's), and the points that motion provably passes (from the certificate: all but point 0,
-    which lies 6.4e-4 from the tracer's turning point on the line, inside one of the branch pieces)."""
+    (the float sweep's), and the points that motion provably passes: all twelve (from the certificate's
+    branch pieces, and for point 0, 6.4e-4 from the tracer's turning point on the line, a Krawczyk witness
+    on the branch at the crank angle where the sweep puts the tracer farthest)."""
     x = reached[0].x
     c = Campaign(problem.spec, tmp_path / "r.jsonl", starts=1)
     d = Design("c0-0", x, problem.design_key(x), problem.cognate_key(x), 0, reached[0].residual, None)
@@ -99,9 +100,10 @@ def test_the_design_record_carries_the_straight_line_verdict_of_the_exact_member
     assert 'line = ["0", "1", "-5/8"]' in text and "tolerance" not in text          # the exact claim
     assert f'range = ["{sl["driver_range"][0]}", "{sl["driver_range"][1]}"]' in text
     assert sl["points_passed_float"] == list(range(12)) and sl["points"] == 12
-    assert set(range(1, 12)) <= set(sl["points_passed_proved"])
+    assert sl["points_passed_proved"] == list(range(12))
     doc = json.loads(Path(sl["certificate"]).read_text())
-    assert check_document(doc).valid and doc["claim"]["tolerance"] is None
+    assert doc["claim"]["tolerance"] is None       # points_passed ran the independent checker on it
+    assert points_passed(doc, problem.spec.points) == list(range(1, 12))   # the pieces alone: not point 0
     forged = dict(doc, claim=dict(doc["claim"], range=[doc["claim"]["range"][0], "3"]))   # a longer stroke
     assert points_passed(forged, problem.spec.points) is None                            # rejected, nothing concluded
 
