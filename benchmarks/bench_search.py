@@ -17,6 +17,10 @@ and scaling from 1 to 2 local workers.
    equations; points of a planted Watt-I2 rounded to 1e-4): batched LM starts/s against the scipy loop,
    and a whole campaign (LM, the degeneracy filter of their conditions (23)–(24), exclusion triage of
    every kept near miss) timed end to end, against their "couple of days".
+6. The planted Dijksman instance (examples/synthesis/planted-dijksman.synthesis: 12 points of a Dijksman
+   six-bar's line, Stephenson-I, over-determined): ``kinecert search`` on the file as it is (its seed,
+   starts and iterations), 1 worker, timed end to end: the family candidate, the straight-line checker's
+   verdict on the exact member written, and how many precision points its proved motion passes.
 
 Run ``python benchmarks/bench_search.py [--quick]``; writes benchmarks/results/search.json.
 
@@ -148,6 +152,26 @@ def stephenson_case(quick: bool, reps: int) -> dict:
             "lm": lm_speed(problem, 32 if quick else 128, 2 if quick else 8, reps)}
 
 
+def dijksman_case() -> dict:
+    """Case 6: the example file's campaign end to end (LM, triage, the straight-line checker)."""
+    from kinecert.search.campaign import Campaign
+    from kinecert.search.spec import load_spec
+
+    spec = load_spec(Path(__file__).resolve().parents[1] / "examples" / "synthesis" / "planted-dijksman.synthesis")
+    with tempfile.TemporaryDirectory() as tmp:
+        t = time.perf_counter()
+        c = Campaign(spec, Path(tmp) / "d.jsonl")
+        summ = c.run(workers=1)
+        seconds = time.perf_counter() - t
+        family = [r for r in c.triaged.values() if r.get("family") == "dijksman"]
+    sl = family[0]["straight_line"] if family else {}
+    return {"starts": summ["starts"], "iterations": spec.iterations, "seconds": round(seconds, 2),
+            "designs": summ["designs"], "family_candidates": len(family), "verdicts": summ["verdicts"],
+            "straight_line": sl.get("verdict"), "driver_range": sl.get("driver_range"), "points": spec.npoints,
+            "points_passed_float": len(sl.get("points_passed_float") or []),
+            "points_passed_proved": len(sl.get("points_passed_proved") or [])}
+
+
 def watt_campaign(starts: int, workers: int, chunk: int = 64) -> dict:
     """A Watt-I2 campaign of ``starts`` random starts (16 points of the planted Watt-I2 rounded to 1e-4,
     164 unknowns in 165 equations): LM with deflation, the degeneracy filter, dedup and exclusion triage of
@@ -217,8 +241,11 @@ def run(reps: int, quick: bool) -> dict:
                            "identical_results": one["results"] == two["results"]}
     payload["stephenson_i"] = stephenson_case(quick, reps)
     payload["watt_i2"] = watt_case(quick, reps)
+    payload["dijksman"] = dijksman_case()
+    dk = payload["dijksman"]
     payload["checks_passed"] = bool(payload["campaign"]["identical_results"] and one["undecided"] == 0
-                                    and payload["watt_i2"]["campaign"]["verdicts"]["CERTIFIED_DESIGN"] == 0)
+                                    and payload["watt_i2"]["campaign"]["verdicts"]["CERTIFIED_DESIGN"] == 0
+                                    and dk["straight_line"] == "PROVED" and dk["points_passed_proved"] == dk["points"])
     return payload
 
 
@@ -250,6 +277,13 @@ def table(payload: dict) -> str:
                  f"(**{wl['ratio']}x**); a campaign of {wc['starts']} starts on 2 workers with triage: "
                  f"{wc['seconds']} s end to end, {wc['designs']} kept near misses, verdicts {wc['verdicts']} "
                  f"(LM: {wc['lm']}).")
+    d = payload.get("dijksman")
+    if d:
+        body += (f"\n- Planted Dijksman (12 points of its line, Stephenson-I): `kinecert search` on the example "
+                 f"({d['starts']} starts, {d['iterations']} iterations, 1 worker) {d['seconds']} s end to end: "
+                 f"{d['family_candidates']} family candidate(s); the straight-line checker on the exact member "
+                 f"written: {d['straight_line']} over crank {d['driver_range']}, the proved motion passes "
+                 f"{d['points_passed_proved']} of {d['points']} precision points.")
     return body
 
 
