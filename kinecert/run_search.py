@@ -86,5 +86,7 @@ def _run_synthesis(args, path: str) -> int:
         emit_json({"file": path, "results": str(out), **summary})
     else:
         print(verdict_table(summary))
-        print(f"results: {out}; certificates: {campaign.certdir}")
+        folders = sorted({str(Path(r["linkage"]).parent) for r in campaign.triaged.values() if r.get("linkage")})
+        print(f"results: {out}; certificates: {campaign.certdir}"
+              + (f"; design files: {', '.join(folders)}" if folders else ""))
     return EXIT_OK
