@@ -340,6 +340,18 @@ def forward_kinematics(robot: Robot, scale: Fraction | int = 1, formulation: str
     return ForwardKinematics(system, domain, dict(zip(rad_names, rads)), robot.theta, scale)
 
 
+def gauss_seidel_order(fk: ForwardKinematics) -> ForwardKinematics:
+    """The same system with the equations that are not linear first (in their order), then the linear
+    ones (in theirs): two blocks for a Gauss-Seidel projection pass (solve_all(..., blocks=True)), the
+    leg circles, expanded legs and c² + s² = 1 contracted first and the leg vectors' linear equations on
+    their result in the same pass. The same equations, unknowns and domain: the same roots."""
+    equations = list(fk.system.equations)
+    linear = [eq for eq in equations if eq.total_degree() <= 1]
+    others = [eq for eq in equations if eq.total_degree() > 1]
+    system = PolySystem.from_polys(others + linear, fk.system.variables)
+    return ForwardKinematics(system, fk.domain, fk.radicals, fk.theta, fk.scale)
+
+
 def _reduce_radicals(poly: fmpq_mpoly, rads: list[int]) -> fmpq_mpoly:
     """``poly`` modulo r_m² = m (every r_m of degree <= 1): the same function where r_m = √m, tighter in Arb."""
     if not rads:

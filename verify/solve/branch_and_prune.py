@@ -14,7 +14,8 @@ Every box of a tree that starts at the domain ends in one of:
 
 How a batch (one level of the FIFO search) is screened, all boxes at once in float64 arrays:
 1. the projection, Jacobi passes over all equations, terms and unknowns, to a fixpoint (another pass
-   while some component still loses a tenth and a quarter of the boxes still do, at most 8); its first
+   while some component still loses a tenth and a quarter of the boxes still do, at most 8; at most 2
+   on a level of at most 4 boxes, where Krawczyk contracts better per call); its first
    pass also gives every equation's natural enclosure (``exclude``); an empty result or a box shrunk
    by a fifth somewhere is a ``project`` node recording the number of passes;
 2. on the contracted boxes: J(B), the float inverse Y of its midpoint, F at the centre c, and from
@@ -70,7 +71,7 @@ from .hints import (
 from .krawczyk import Status, certify_root, krawczyk_test, widen_within
 from .progress import tick
 from .krawczyk_batch import krawczyk_images, krawczyk_screen
-from .projection_np import ProjectionContractor
+from .projection_np import BlockProjection, ProjectionContractor, linear_runs
 
 FEW_BOXES = ((2, 4), (8, 3))  # (level size at most, components cut per box)
 ROUNDS = 1  # screening rounds per batch (a box contracted by Krawczyk in the last one is queued)
@@ -159,7 +160,7 @@ class SolveResult:
 
 class _Solver:
     def __init__(self, system: PolySystem, domain: Box, parameters: Box | None, prec: int, budget: Budget,
-                 batch: int, bisection: str):
+                 batch: int, bisection: str, blocks: bool = False):
         self.system = system
         self.bisection = bisection
         self.cuts = 2
@@ -169,7 +170,7 @@ class _Solver:
         self.budget = budget
         self.batch = batch
         n = system.nvars
-        self.f_eval, self.projector, self.j_eval = _compiled(system)
+        self.f_eval, self.projector, self.j_eval = _compiled(system, blocks)
         if parameters is not None and parameters.dim:
             plo, phi = parameters.to_floats()
         else:
@@ -778,19 +779,21 @@ class _Solver:
         return out
 
 
-_COMPILED: dict[int, tuple] = {}
+_COMPILED: dict[tuple, tuple] = {}
 
 
-def _compiled(system: PolySystem):
-    """The float evaluators of F and J and the projection contractor of ``system``, compiled once per
-    system object (kept while the system lives)."""
-    key = id(system)
+def _compiled(system: PolySystem, blocks: bool = False):
+    """The float evaluators of F and J and the projection contractor of ``system`` (by blocks of linear
+    and other equations when ``blocks``), compiled once per system object (kept while the system lives)."""
+    key = (id(system), blocks)
     hit = _COMPILED.get(key)
     if hit is not None and hit[0]() is system:
         return hit[1]
     names = len(system.names)
-    value = (FloatIntervalEvaluator([t.as_pair() for t in system.term_lists], names),
-             ProjectionContractor(system.term_lists, system.nvars, names),
+    runs = linear_runs(system.term_lists, system.nvars) if blocks else []
+    projector = (BlockProjection(system.term_lists, system.nvars, names, runs) if len(runs) > 1
+                 else ProjectionContractor(system.term_lists, system.nvars, names))
+    value = (FloatIntervalEvaluator([t.as_pair() for t in system.term_lists], names), projector,
              FloatIntervalEvaluator([t.as_pair() for t in system.jacobian_term_lists], names))
     _COMPILED[key] = (weakref.ref(system, lambda _, k=key: _COMPILED.pop(k, None)), value)
     return value
@@ -863,11 +866,16 @@ def _point_inside(box: Box, point: Sequence[fmpq]) -> bool:
 
 @in_round_to_nearest
 def solve_all(system: PolySystem, domain: Box, parameters: Box | None = None, prec: int = 53,
-              budget: Budget | None = None, batch: int = 1024, bisection: str = "smear") -> SolveResult:
+              budget: Budget | None = None, batch: int = 1024, bisection: str = "smear",
+              blocks: bool = False) -> SolveResult:
     """Find all roots of the square system in ``domain`` and prove there are no others (see module doc).
 
     ``bisection``: "smear" (the component j maximising max_i |dF_i/dx_j(B)| * width_j, the default)
     or "widest". ``parameters``: a box of parameter values; the result then holds for every value.
+    ``blocks``: each projection pass is a Gauss-Seidel sweep over the runs of consecutive linear equations
+    and of the others (verify/solve/projection_np.py BlockProjection; e.g. verify/robots/model.py
+    gauss_seidel_order: a lifted system's circles, then its linear equations, within one pass). Fewer
+    passes; each costs about 1.3 of a Jacobi pass (measured: benchmarks/bench_fk_paving.py).
     """
     system.require_square("solve_all")
     if bisection not in ("smear", "widest"):
@@ -884,4 +892,4 @@ def solve_all(system: PolySystem, domain: Box, parameters: Box | None = None, pr
     if not system.nparams and parameters is not None and parameters.dim:
         raise InputError(f"the system has no parameters, but a parameter box of {parameters.dim} "
                          "intervals was given", field="parameters")
-    return _Solver(system, domain, parameters, prec, budget or Budget(), batch, bisection).run()
+    return _Solver(system, domain, parameters, prec, budget or Budget(), batch, bisection, blocks).run()

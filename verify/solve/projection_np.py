@@ -23,9 +23,19 @@ equation (a Gauss-Seidel step). Its result lies in ours: a Gauss-Seidel pass of 
 Jacobi pass of the same box (each equation sees a sub-box of the pass's start box, and every step
 is inclusion-isotone), and by isotonicity k Gauss-Seidel passes lie in k Jacobi passes.
 
+:class:`BlockProjection` runs a pass as a Gauss-Seidel sweep over blocks of consecutive equations
+(a Jacobi step within each block, the box updated after each block), e.g. the linear equations of a
+lifted system, then its quadratic ones: a leg vector contracted by its linear equations reaches its
+circle within the same pass. The checker's pass still lies in it: blocks are runs of consecutive
+equations in the system's (and the certificate's) order, so each equation the checker processes sees
+a sub-box of the box the producer's block started from (induction over the blocks), and every step
+is inclusion-isotone; k such passes contain the checker's k.
+
 :meth:`ProjectionContractor.fixpoint` runs passes on each box while the previous pass still removed
-a tenth of some component (at most ``MAX_PASSES``, the checker's limit), and says how many passes
-each box used. Determinism: only elementwise ufuncs, exact maxima/minima and fancy indexing, in a
+a tenth of some component (at most ``MAX_PASSES``, the checker's limit; at most ``SMALL_PASSES`` on a
+call of at most ``SMALL_LEVEL`` boxes: a pass costs about the same for one box as for a hundred, and a
+level that small is typically the boxes near a root, which the Krawczyk image contracts faster), and
+says how many passes each box used. Determinism: only elementwise ufuncs, exact maxima/minima and fancy indexing, in a
 fixed order (verify/README.md).
 """
 
@@ -40,6 +50,8 @@ PASSES = 1          # the default of ``contract``
 MAX_PASSES = 8      # the most passes one certificate node may record (the checker's limit)
 PROGRESS = 0.9      # another pass while some component of the box shrank below this fraction
 STRAGGLERS = 4      # ... and while at least 1/STRAGGLERS of the boxes still do
+SMALL_LEVEL = 4     # a level of at most this many boxes (near a root, typically: Krawczyk contracts there)
+SMALL_PASSES = 2    # ... runs at most this many passes
 
 _INF = np.inf
 
@@ -170,7 +182,7 @@ class ProjectionContractor:
 
     evaluate = enclose  # the FloatIntervalEvaluator interface (natural enclosures of the equations)
 
-    def _pass(self, lo, hi):
+    def _pass(self, lo, hi, first: bool = True):
         """One Jacobi pass: contracted (lo, hi) of the unknowns (m, nvars), the empty mask, and the mask
         (m, neqs) of equations whose natural enclosure (the term sum) over the box misses 0."""
         m = lo.shape[0]
@@ -262,7 +274,7 @@ class ProjectionContractor:
         n = self.nvars
         with np.errstate(all="ignore"):
             for _ in range(passes):
-                new_lo, new_hi, gone, _ = self._pass(lo, hi)
+                new_lo, new_hi, gone, _ = self._pass(lo, hi, False)
                 empty |= gone
                 keep = ~empty
                 lo[keep, :n] = new_lo[keep]
@@ -287,11 +299,13 @@ class ProjectionContractor:
         n = self.nvars
         active = np.arange(m)
         calls = 0
+        if m <= SMALL_LEVEL:
+            max_passes = min(max_passes, SMALL_PASSES)
         natural = None
         with np.errstate(all="ignore"):
             for _ in range(max_passes):
                 alo, ahi = lo[active], hi[active]
-                new_lo, new_hi, gone, first = self._pass(alo, ahi)
+                new_lo, new_hi, gone, first = self._pass(alo, ahi, natural is None)
                 if natural is None:
                     natural = first
                 calls += len(active)
@@ -307,3 +321,149 @@ class ProjectionContractor:
                 if len(active) * STRAGGLERS < m:
                     break
         return lo, hi, empty, np.maximum(used, 1), calls, natural
+
+
+def _is_linear(poly) -> bool:
+    """Every term a constant or a coefficient times one name (unknown or parameter) to the power 1."""
+    return all(sum(int(e) for e in row) <= 1 for row in poly.exponents)
+
+
+def linear_runs(term_lists, nvars: int) -> list[tuple[int, int]]:
+    """The maximal runs [a, b) of consecutive equations that are all linear (every term a constant or a
+    coefficient times one unknown or parameter), or all not."""
+    kinds = [_is_linear(poly) for poly in term_lists]
+    runs: list[tuple[int, int]] = []
+    for i, kind in enumerate(kinds):
+        if runs and kinds[runs[-1][0]] == kind:
+            runs[-1] = (runs[-1][0], i + 1)
+        else:
+            runs.append((i, i + 1))
+    return runs
+
+
+class LinearProjection:
+    """The projection contraction of linear equations sum_k a_k v_k + a_0 = 0 (v_k unknowns or parameters),
+    one Jacobi step at a time: the same contraction as :class:`ProjectionContractor` (for each term with an
+    unknown v, v in -(sum of the other terms) / a_k, met with the box), in fewer array operations.
+
+    The term enclosures T_k = A_k V_k (A_k the outward float enclosure of a_k) are summed over each
+    equation in a fixed pairwise order, every sum rounded up in the stacked form (-lo, hi), giving S with
+    S_lo <= sum_k T_k,lo and S_hi >= sum_k T_k,hi (real sums of the computed ends). Then the sum of the
+    terms other than k has the ends sum_{l != k} T_l,lo >= S_lo - T_k,lo and sum_{l != k} T_l,hi
+    <= S_hi - T_k,hi (subtraction of the same end, not interval subtraction), rounded outward: an
+    enclosure of the other terms' sum, so each quotient encloses the exact projection. Only elementwise
+    ufuncs and exact minima/maxima in a fixed order (the same bits everywhere)."""
+
+    def __init__(self, term_lists, nvars: int, nnames: int):
+        self.nvars, self.nnames = nvars, nnames
+        self.neqs = len(term_lists)
+        width = nnames + 1                                   # the names, then the constant 1
+        alo = np.zeros((self.neqs, width))
+        ahi = np.zeros((self.neqs, width))
+        present = np.zeros((self.neqs, width), dtype=bool)
+        for i, poly in enumerate(term_lists):
+            if not _is_linear(poly):
+                raise ValueError(f"equation {i} is not linear")
+            for row, c in zip(poly.exponents, poly.coefficients):
+                k = next((v for v, e in enumerate(row) if int(e)), nnames)
+                alo[i, k], ahi[i, k] = outward_float_bounds(c, c)
+                present[i, k] = True
+        self.width = 1 << (width - 1).bit_length()            # padded to a power of two for the sums
+        self.coef = np.zeros((2, self.neqs, self.width))
+        self.coef[0, :, :width] = -alo
+        self.coef[1, :, :width] = ahi
+        # a term with an unknown whose coefficient enclosure excludes 0 (always: a_k != 0), in an equation
+        # of two terms or more, projects onto that unknown
+        self.usable = present[:, :nvars] & ((alo[:, :nvars] > 0) | (ahi[:, :nvars] < 0)) \
+            & (present.sum(axis=1) >= 2)[:, None]
+        self.npairs = int(self.usable.sum())
+        r = self.coef[:, :, :nvars]
+        self.r0 = np.where(self.usable, r[0], -1.0)            # -lo of the coefficient
+        self.r1 = np.where(self.usable, r[1], 1.0)             # hi
+
+    def _terms(self, lo, hi):
+        """Stacked term enclosures (2, m, neqs, width) and their sums (2, m, neqs)."""
+        m = lo.shape[0]
+        x = np.zeros((2, m, 1, self.width))
+        x[0, :, 0, :self.nnames] = -lo
+        x[1, :, 0, :self.nnames] = hi
+        x[0, :, 0, self.nnames] = -1.0
+        x[1, :, 0, self.nnames] = 1.0
+        terms = _mul(self.coef[:, None], x)      # absent terms: [0, 0] times a finite end is [0, 0]
+        total = terms
+        h = self.width
+        while h > 1:
+            h //= 2
+            total = _up(total[..., :h] + total[..., h:2 * h])
+        return terms, total[..., 0]
+
+    def enclose(self, lo, hi):
+        """Natural enclosures (flo, fhi), shape (m, neqs)."""
+        with np.errstate(all="ignore"):
+            _, total = self._terms(lo, hi)
+            out_lo = np.where(np.isnan(total[0]), -_INF, -total[0])
+            out_hi = np.where(np.isnan(total[1]), _INF, total[1])
+        return out_lo, out_hi
+
+    evaluate = enclose
+
+    def _pass(self, lo, hi, first: bool = True):
+        n = self.nvars
+        terms, total = self._terms(lo, hi)
+        t = terms[..., :n]
+        others = _up(total[..., None] - t)                    # (-lo, hi) of the sum of the other terms
+        usable = self.usable & np.isfinite(others[0]) & np.isfinite(others[1])
+        n0, n1 = others[1], others[0]                         # -(others) stacked: (hi_o, -lo_o)
+        r0, r1 = self.r0, self.r1
+        a, b, c, d = n0 / r0, n0 / r1, n1 / r0, n1 / r1
+        q_neg_lo = _up(np.fmax(np.fmax(-a, b), np.fmax(c, -d)))
+        q_hi = _up(np.fmax(np.fmax(a, -b), np.fmax(-c, d)))
+        q_neg_lo = np.where(usable, q_neg_lo, _INF)
+        q_hi = np.where(usable, q_hi, _INF)
+        new_lo = np.fmax(lo[:, :n], -np.fmin.reduce(q_neg_lo, axis=1))
+        new_hi = np.fmin(hi[:, :n], np.fmin.reduce(q_hi, axis=1))
+        empty = (new_lo > new_hi).any(axis=1)
+        natural = (total[0] < 0) | (total[1] < 0)             # (m, neqs): the term sum misses 0
+        return new_lo, new_hi, empty, natural
+
+
+class BlockProjection(ProjectionContractor):
+    """The projection contraction with a pass that is a Gauss-Seidel sweep over ``blocks`` (runs [a, b) of
+    consecutive equations covering them in order; module docstring): one Jacobi step per block, the box
+    updated after each. The natural enclosures of a first pass are all over the box given (the blocks
+    after the first are evaluated on it once more), so an ``exclude`` node is checked on that box."""
+
+    def __init__(self, term_lists, nvars: int, nnames: int, blocks):
+        super().__init__(term_lists, nvars, nnames)
+        term_lists = list(term_lists)
+        if [a for a, _ in blocks] != [0] + [b for _, b in blocks[:-1]] or blocks[-1][1] != len(term_lists):
+            raise ValueError(f"the blocks {blocks} are not consecutive runs covering the {len(term_lists)} equations")
+        self.blocks = [(a, b, (LinearProjection if all(map(_is_linear, term_lists[a:b])) else ProjectionContractor)(
+            term_lists[a:b], nvars, nnames)) for a, b in blocks]
+
+    def _pass(self, lo, hi, first: bool = True):
+        n = self.nvars
+        m = lo.shape[0]
+        cur_lo, cur_hi = lo.copy(), hi.copy()
+        empty = np.zeros(m, dtype=bool)
+        natural = np.zeros((m, self.neqs), dtype=bool) if first else None
+        for k, (a, b, part) in enumerate(self.blocks):
+            if part.npairs == 0:
+                if first:
+                    flo, fhi = part.enclose(lo, hi)
+                    natural[:, a:b] = (flo > 0) | (fhi < 0)
+                continue
+            new_lo, new_hi, gone, nat = part._pass(cur_lo, cur_hi)
+            if first:
+                if k == 0:
+                    natural[:, a:b] = nat
+                elif not isinstance(part, LinearProjection):   # over the box given, not the contracted one
+                    flo, fhi = part.enclose(lo, hi)
+                    natural[:, a:b] = (flo > 0) | (fhi < 0)
+                # (a linear equation whose term sum misses 0 empties the box in its own projection: the
+                # natural enclosure of a later linear block is not needed)
+            empty |= gone
+            # a box proven empty may be inverted here: it stays empty, whatever the blocks after compute
+            cur_lo[:, :n] = new_lo
+            cur_hi[:, :n] = new_hi
+        return cur_lo[:, :n], cur_hi[:, :n], empty, natural
