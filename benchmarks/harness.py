@@ -155,11 +155,89 @@ def fmt(value, digits: int = 3) -> str:
     return str(value)
 
 
-def markdown_table(headers: list[str], rows: list[list]) -> str:
-    lines = ["| " + " | ".join(headers) + " |", "|" + "|".join("---" for _ in headers) + "|"]
-    for row in rows:
-        lines.append("| " + " | ".join(fmt(v) for v in row) + " |")
-    return "\n".join(lines)
+TERMINAL_COLUMNS = 100   # the README's tables are read in a terminal of this width, too
+
+
+def _numeric(cell: str) -> bool:
+    try:
+        float(cell.rstrip("x%"))
+    except ValueError:
+        return cell in ("—", "yes", "no")
+    return True
+
+
+def _key_columns(cells: list[list[str]]) -> int:
+    """How many leading columns name a row: those whose cells are not all numbers (at most 3, at least 1)."""
+    keys = 0
+    while keys < min(3, len(cells[0]) - 1) and not all(_numeric(row[keys]) for row in cells[1:]):
+        keys += 1
+    return max(keys, 1)
+
+
+def _render(cells: list[list[str]], columns: list[int]) -> list[str]:
+    widths = [max(len(row[c]) for row in cells) for c in columns]
+    lines = ["| " + " | ".join(cells[0][c].ljust(w) for c, w in zip(columns, widths)) + " |",
+             "|" + "|".join("-" * (w + 2) for w in widths) + "|"]
+    lines += ["| " + " | ".join(row[c].ljust(w) for c, w in zip(columns, widths)) + " |" for row in cells[1:]]
+    return lines
+
+
+def markdown_table(headers: list[str], rows: list[list], keys: int | None = None,
+                   width: int = TERMINAL_COLUMNS) -> str:
+    """A markdown table with aligned columns. Wider than ``width``, it is split into several tables
+    over the same rows, each repeating the ``keys`` leading columns that name a row (by default the
+    leading columns that are not all numbers), so that every line fits in ``width`` where a column can."""
+    cells = [list(headers)] + [[fmt(v) for v in row] for row in rows]
+    every = list(range(len(headers)))
+    if len(_render(cells, every)[0]) <= width or len(headers) < 3:
+        return "\n".join(_render(cells, every))
+    keys = _key_columns(cells) if keys is None else keys
+    if len(_render(cells, every[:keys + 1])[0]) > width:   # the names alone fill a line: one record per row
+        return _records(cells, keys, width)
+    groups, group = [], []
+    for c in every[keys:]:
+        trial = every[:keys] + group + [c]
+        if group and len(_render(cells, trial)[0]) > width:
+            groups.append(group)
+            group = [c]
+        else:
+            group.append(c)
+    groups.append(group)
+    tables = [_render(cells, every[:keys] + g) for g in groups]
+    if any(len(t[0]) > width for t in tables):   # a column too wide for any line: one record per row
+        return _records(cells, keys, width)
+    return "\n\n".join("\n".join(t) for t in tables)
+
+
+def _records(cells: list[list[str]], keys: int, width: int) -> str:
+    """One bullet per row: its names, then every other column as ``header value``, wrapped to ``width``."""
+    import textwrap
+
+    head = cells[0]
+    out = []
+    for row in cells[1:]:
+        name = " · ".join(row[:keys])
+        fields = "; ".join(f"{h}: {v}" for h, v in zip(head[keys:], row[keys:]))
+        out += textwrap.wrap(f"- **{name}** — {fields}", width, subsequent_indent="  ", break_long_words=False,
+                             break_on_hyphens=False)
+    return "\n".join(out)
+
+
+def wrap_prose(text: str, width: int = TERMINAL_COLUMNS) -> str:
+    """``text`` with its prose lines wrapped to ``width`` (table rows, headings and indented lines as
+    they are; a bullet's continuation lines indented by two spaces)."""
+    import textwrap
+
+    out = []
+    for line in text.split("\n"):
+        if len(line) <= width or line.startswith(("|", "#")):
+            out.append(line)
+            continue
+        lead = line[:len(line) - len(line.lstrip())]
+        indent = lead + ("  " if line.lstrip().startswith("- ") else "")
+        out += textwrap.wrap(line.lstrip(), width, initial_indent=lead, subsequent_indent=indent,
+                             break_long_words=False, break_on_hyphens=False)
+    return "\n".join(out)
 
 
 def write_json(name: str, payload: dict, outdir: Path = RESULTS) -> Path:

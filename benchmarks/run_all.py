@@ -98,8 +98,8 @@ def main(argv=None) -> int:
     for title, body, payload in sections:
         when = f" (measured {payload['date']})" if payload.get("_loaded") or payload is not first else ""
         when = when if args.only else ""
-        table += [f"### {title}{when}", "", body, ""]
-    (out / "TABLE.md").write_text("\n".join(table))
+        table += [f"### {title}", f"measured {when[len(' (measured '):-1]}" if when else "", "", body, ""]
+    (out / "TABLE.md").write_text(harness.wrap_prose("\n".join(table)))
     print(f"\nwrote {out / 'TABLE.md'}; total {time.perf_counter() - began:.1f} s")
     if failed:
         print(f"correctness checks FAILED in: {', '.join(failed)}", file=sys.stderr)
