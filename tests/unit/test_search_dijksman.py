@@ -138,3 +138,18 @@ def test_the_spec_s_random_starts_reach_dijksman_linkages(problem, tmp_path, cap
         assert_non_degenerate_through_the_points(problem, f)
         assert dijksman_member(problem, f.x) is not None
     check_proves_the_line(problem, found[0].x, tmp_path, capsys)
+
+
+def test_a_point_beyond_the_member_s_stroke_leaves_the_range_on_the_points_one_motion_passes(problem, reached):
+    """A thirteenth point of the line far beyond what the member's tracer reaches (x = 5): the driver range
+    is still one motion, through the twelve it reaches, and the file says why (float sweep, ~0.05 s)."""
+    import dataclasses
+    from fractions import Fraction
+
+    from kinecert.search.linkagefile import linkage_design
+
+    spec = dataclasses.replace(problem.spec, points=problem.spec.points + ((Fraction(5), Fraction(5, 8)),))
+    text, about = linkage_design(make_problem(spec), reached[0].x, "thirteen")
+    assert about["exact"] and about["points_passed"] == list(range(12))
+    assert "no motion of the member passes all of them" in about["why"] and "0-11" in about["why"]
+    assert f'range = ["{about["driver_range"][0]}", "{about["driver_range"][1]}"]' in text
