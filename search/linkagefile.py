@@ -8,6 +8,11 @@ A0, B0 (fixed), moving pivots A, B (``near`` their positions at the first driver
 crank), A-B, B0-B; the coupler point P attached to A-B. Driver range: the crank angles at the
 precision points (the smallest to the largest, measured from the crank angle at the first point).
 
+A Stephenson-I next to Dijksman's family is written as the exact member next to it (``dijksman_member``),
+over the crank range of one continuous motion of that member through the precision points
+(``dijksman_motion``: a float sweep; the decider proves or refutes the claim over the range written).
+``linkage_design`` returns the text with what it holds (numbers, driver range, points passed, why).
+
 Claim: collinear precision points give a straight-line claim on their line — within the synthesis
 file's ``tolerance`` (expect PROVED), or exact when it has none (expect REFUTED: a four-bar's coupler
 curve holds no segment of a line); other points an exact claim without a line (expect REFUTED: three
@@ -152,8 +157,7 @@ def _stephenson(problem, x: np.ndarray, name: str) -> tuple[str, dict]:
                                 "c, d rounded to 1e-12, the rest from Dijksman's formulas",
                      "exact": True, "points_passed": covered, "why": why, "witnesses": motion["witnesses"]}
             return _stephenson_lines(problem, name, nums, uE, uF, True, (lo, hi), motion["near"], about)
-        nums_exact = nums
-        text, about = _stephenson_float_motion(problem, x, name, nums_exact, uE, uF, True)
+        text, about = _stephenson_float_motion(problem, x, name, nums, uE, uF, True)
         about["why"] += " (the sweep of the exact member found no stretch of one motion on the line)"
         return text, about
     a, b, c, e, f, g, h, yA, xD, yD = (float(v) for v in x[:10])
