@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from kinecert.certificates.check import check_document
-from kinecert.search.campaign import Campaign, Design
 from kinecert.cli import main
+from kinecert.search.campaign import Campaign, Design
 from kinecert.search.linkagefile import dijksman_member, write_linkage_file
 from kinecert.search.lm import LMOptions, deflated_search
 from kinecert.search.passes import points_passed
