@@ -33,7 +33,10 @@ Each system is also solved in kinecert's lifted formulation (verify/robots/model
 written out in systems.py): the leg vector e_i of every leg whose platform point is not (0, 0) becomes
 two unknowns with two linear equations and |e_i|^2 - l_i^2 = 0 — the information of the factored
 form, as short sparse polynomials. Same box for (x, y, c, s), the same stopping rule; its poses are
-the (x, y, c, s) projections of its roots, checked against the expanded formulation's.
+the (x, y, c, s) projections of its roots, checked against the expanded formulation's. For the robot
+examples the lifted case is what ``kinecert check`` runs (verify/robots/check.py FK_FORMULATION), and
+the goal ratio is taken on it. Once more with ``solve_all(..., blocks=True)`` on the same equations,
+non-linear first (verify/robots/model.py gauss_seidel_order): Gauss-Seidel projection passes by blocks.
 
 Consistency check: every kinecert root enclosure meets some codac box (both enclose the same
 true roots). Run ``python benchmarks/bench_fk_paving.py [--quick]``.
@@ -56,7 +59,8 @@ from peers import codac_fk  # noqa: E402
 from kinecert.formats import load_design  # noqa: E402
 from kinecert.verify.arith.box import Box  # noqa: E402
 from kinecert.verify.arith.polynomial import PolySystem  # noqa: E402
-from kinecert.verify.robots.model import forward_kinematics, normalising_scale  # noqa: E402
+from kinecert.verify.robots.check import FK_FORMULATION  # noqa: E402
+from kinecert.verify.robots.model import forward_kinematics, gauss_seidel_order, normalising_scale  # noqa: E402
 from kinecert.verify.solve.branch_and_prune import Budget, solve_all  # noqa: E402
 
 NAME = "fk_paving"
@@ -89,8 +93,10 @@ def run(reps: int, quick: bool) -> dict:
     lifted_system = PolySystem.from_strings(systems.RPR_LIFTED_EQUATIONS, systems.RPR_LIFTED_VARIABLES)
     lifted_domain = Box.from_intervals(systems.RPR_LIFTED_DOMAIN)
     _check_lifted_3rpr(lifted_system, bs)
+    blocks_system = _blocks_order(lifted_system)
     tools = {"kinecert": lambda: solve_all(system, domain, budget=budget),
-             LIFTED: lambda: solve_all(lifted_system, lifted_domain, budget=budget)}
+             LIFTED: lambda: solve_all(lifted_system, lifted_domain, budget=budget),
+             BLOCKS: lambda: solve_all(blocks_system, lifted_domain, budget=budget, blocks=True)}
     settings = []
     if available:
         function = codac_fk.rpr_function()
@@ -131,8 +137,10 @@ def run(reps: int, quick: bool) -> dict:
     ok = result.complete and result.count == EXPECTED_COUNT
     ok = _lifted_case(payload, "3-RPR (benchmarks/systems.py)", last[LIFTED], times[LIFTED], roots, lifted_system,
                       lifted_domain, budget, EXPECTED_COUNT) and ok
+    ok = _lifted_case(payload, "3-RPR (benchmarks/systems.py)", last[BLOCKS], times[BLOCKS], roots, blocks_system,
+                      lifted_domain, budget, EXPECTED_COUNT, blocks=True) and ok
     if available:
-        for (eps, centred, form), key in zip(settings, [k for k in tools if k not in ("kinecert", LIFTED)]):
+        for (eps, centred, form), key in zip(settings, [k for k in tools if k not in ("kinecert", LIFTED, BLOCKS)]):
             pr = last[key]
             meets = all(any(codac_fk.box_meets(b, r.enclosure.lo, r.enclosure.hi) for b in pr.boxes)
                         for r in roots + last[LIFTED].distinct_roots)
@@ -182,8 +190,10 @@ def _example(payload: dict, path: str, expected: int, reps: int, available: bool
     roots = first.distinct_roots
     kc_width = max((float(r.enclosure.width()) for r in roots), default=1e-9)
     lifted = forward_kinematics(robot, scale, formulation="lifted")
+    blocks = gauss_seidel_order(lifted)
     tools = {"kinecert": lambda: solve_all(system, domain, budget=budget),
-             LIFTED: lambda: solve_all(lifted.system, lifted.domain, budget=budget)}
+             LIFTED: lambda: solve_all(lifted.system, lifted.domain, budget=budget),
+             BLOCKS: lambda: solve_all(blocks.system, blocks.domain, budget=budget, blocks=True)}
     settings = []
     if available:
         inv = 1 / float(scale)
@@ -214,8 +224,10 @@ def _example(payload: dict, path: str, expected: int, reps: int, available: bool
         "profile": profile(system, domain, budget),
         "proves": {"existence": True, "uniqueness": True, "no_other_roots": bool(result.complete)}})
     ok = _lifted_case(payload, name, last[LIFTED], times[LIFTED], roots, lifted.system, lifted.domain, budget,
-                      expected) and ok
-    for (form, _, eps), key in zip(settings, [k for k in tools if k not in ("kinecert", LIFTED)]):
+                      expected, check=FK_FORMULATION == "lifted") and ok
+    ok = _lifted_case(payload, name, last[BLOCKS], times[BLOCKS], roots, blocks.system, blocks.domain, budget,
+                      expected, blocks=True) and ok
+    for (form, _, eps), key in zip(settings, [k for k in tools if k not in ("kinecert", LIFTED, BLOCKS)]):
         pr = last[key]
         meets = all(any(codac_fk.box_meets(b, r.enclosure.lo, r.enclosure.hi) for b in pr.boxes) for r in roots)
         meets = meets and all(any(codac_fk.box_meets(b[:4], r.enclosure.lo[:4], r.enclosure.hi[:4]) for b in pr.boxes)
@@ -231,6 +243,15 @@ def _example(payload: dict, path: str, expected: int, reps: int, available: bool
 
 
 LIFTED = "kinecert lifted"
+BLOCKS = "kinecert lifted, Gauss-Seidel blocks"
+
+
+def _blocks_order(system: PolySystem) -> PolySystem:
+    """The lifted system with its non-linear equations first, then the linear ones (as
+    verify/robots/model.py gauss_seidel_order writes an FK system): two blocks for solve_all(blocks=True)."""
+    equations = list(system.equations)
+    return PolySystem.from_polys([e for e in equations if e.total_degree() > 1]
+                                 + [e for e in equations if e.total_degree() <= 1], system.variables)
 
 
 def _check_lifted_3rpr(lifted_system, bs) -> None:
@@ -244,7 +265,8 @@ def _check_lifted_3rpr(lifted_system, bs) -> None:
     assert [got[0], got[3], got[6], got[7]] == want, "lifted 3-RPR: the leg equations differ from the expanded ones"
 
 
-def _lifted_case(payload, name, result, timings, expanded_roots, system, domain, budget, expected) -> bool:
+def _lifted_case(payload, name, result, timings, expanded_roots, system, domain, budget, expected,
+                 blocks: bool = False, check: bool = False) -> bool:
     """The lifted formulation's case; True when it is complete with the expected count and every root
     projects into (meets) exactly one root enclosure of the expanded formulation, bijectively."""
     roots = result.distinct_roots
@@ -255,13 +277,16 @@ def _lifted_case(payload, name, result, timings, expanded_roots, system, domain,
     bijective = (len(roots) == len(expanded_roots) and all(len(m) == 1 for m in matches)
                  and len({m[0] for m in matches}) == len(roots))
     payload["cases"].append({
-        "tool": "kinecert", "system": name, "setting": "solve_all, lifted formulation, prec 53",
-        "formulation": "lifted", "unknowns": list(system.variables), **harness.summary_ms(timings),
+        "tool": "kinecert", "system": name,
+        "setting": "solve_all, lifted formulation" + (", Gauss-Seidel blocks" if blocks else "") + ", prec 53"
+                   + (" (what kinecert check runs)" if check else ""),
+        "formulation": "lifted", "blocks": blocks, "used_by_check": check,
+        "unknowns": list(system.variables), **harness.summary_ms(timings),
         "complete": result.complete, "count": result.count, "expected_count": expected, "reason": result.reason,
         "boxes_processed": result.boxes, "certified_boxes": len(roots), "stats": result.stats,
         "max_enclosure_width": max((float(r.enclosure.width()) for r in roots), default=1e-9),
         "undecided_boxes": len(result.undecided), "poses_match_expanded": bijective,
-        "profile": profile(system, domain, budget),
+        "profile": profile(system, domain, budget, blocks=blocks),
         "proves": {"existence": True, "uniqueness": True, "no_other_roots": bool(result.complete)}})
     return bool(result.complete and result.count == expected and bijective)
 
@@ -269,7 +294,7 @@ def _lifted_case(payload, name, result, timings, expanded_roots, system, domain,
 PROFILE_REPS = 5
 
 
-def profile(system, domain, budget: Budget, reps: int = PROFILE_REPS) -> dict:
+def profile(system, domain, budget: Budget, reps: int = PROFILE_REPS, blocks: bool = False) -> dict:
     """Where one solve_all spends its time, by phase (best of ``reps`` untimed-elsewhere runs, outside
     the interleaved timing): each phase's wall time measured by wrapping the solver's methods
     (nested phases are counted once, in the innermost); "bookkeeping" is the rest (the per-box
@@ -309,12 +334,12 @@ def profile(system, domain, budget: Budget, reps: int = PROFILE_REPS) -> dict:
         wrap(bp._Solver, name, "root certification: covers, registration (Python, float hints)")
     best = None
     try:
-        j_eval = bp._compiled(system)[2]
+        j_eval = bp._compiled(system, blocks)[2]
         wrap(j_eval, "evaluate", "J(B) enclosures (float engine)")
         for _ in range(reps):
             phases.clear()
             start = time.perf_counter()
-            solve_all(system, domain, budget=budget)
+            solve_all(system, domain, budget=budget, blocks=blocks)
             total = time.perf_counter() - start
             if best is None or total < best[0]:
                 best = (total, dict(phases))
@@ -357,8 +382,11 @@ def table(payload: dict) -> str:
         if c.get("system") not in systems_seen and "skipped" not in c:
             systems_seen.append(c.get("system"))
     for system in systems_seen:
-        kc = next(c for c in payload["cases"] if c.get("system") == system and c["tool"] == "kinecert"
-                  and c.get("formulation") != "lifted")
+        expanded_case = next(c for c in payload["cases"] if c.get("system") == system and c["tool"] == "kinecert"
+                             and c.get("formulation") != "lifted")
+        # the goal is measured on what `kinecert check` runs (the lifted formulation for the robot examples)
+        kc = next((c for c in payload["cases"] if c.get("system") == system and c.get("used_by_check")),
+                  expanded_case)
         lines.append(f"- {system}: kinecert count = {kc['count']}, complete = {kc['complete']} "
                      f"(expected count == {kc.get('expected_count', EXPECTED_COUNT)}, complete == True: "
                      f"{'OK' if kc['complete'] and kc['count'] == kc.get('expected_count', EXPECTED_COUNT) else 'FAILED'}).")
@@ -367,33 +395,36 @@ def table(payload: dict) -> str:
         if codac_rows:
             fastest = min(codac_rows, key=lambda c: c["median_ms"])
             ratio = kc["median_ms"] / fastest["median_ms"]
-            lines.append(f"  Goal <= 1x codac (done at <= 3x): kinecert {kc['median_ms']:.4g} ms vs codac "
+            lines.append(f"  Goal <= 1x codac (done at <= 3x): kinecert {kc['median_ms']:.4g} ms "
+                         f"({kc['setting']}) vs codac "
                          f"{fastest['median_ms']:.4g} ms ({fastest['setting']}): ratio {ratio:.3g} — "
                          f"{'met' if ratio <= 1 else 'done (<= 3x)' if ratio <= 3 else 'NOT met'}. "
                          "Every kinecert root enclosure meets a codac box: "
                          f"{'yes' if all(c['meets_every_kinecert_enclosure'] for c in codac_rows) else 'NO'}.")
-            lifted = next((c for c in payload["cases"] if c.get("system") == system and c.get("formulation") == "lifted"),
-                          None)
-            if lifted:
+            for lifted in [c for c in payload["cases"] if c.get("system") == system and c.get("formulation") == "lifted"]:
                 factored = [c for c in codac_rows if c.get("equations") == "factored"] or codac_rows
                 best = min(factored, key=lambda c: c["median_ms"])
-                lines.append(f"  Lifted formulation ({len(lifted['unknowns'])} unknowns): kinecert {lifted['median_ms']:.4g} ms, "
-                             f"{lifted['boxes_processed']} boxes, {lifted['stats'].get('levels')} levels, count "
+                lines.append(f"  Lifted formulation{', Gauss-Seidel blocks' if lifted.get('blocks') else ''} "
+                             f"({len(lifted['unknowns'])} unknowns): kinecert {lifted['median_ms']:.4g} ms, "
+                             f"{lifted['boxes_processed']} boxes, {lifted['stats'].get('levels')} levels, "
+                             f"{lifted['stats'].get('projection_passes')} projection box-passes, count "
                              f"{lifted['count']} (poses match the expanded formulation's: "
                              f"{'yes' if lifted['poses_match_expanded'] else 'NO'}); "
-                             f"{kc['median_ms'] / lifted['median_ms']:.3g}x faster than expanded; ratio to codac "
+                             f"{expanded_case['median_ms'] / lifted['median_ms']:.3g}x faster than expanded; ratio to codac "
                              f"{best['median_ms']:.4g} ms ({best['setting']}): {lifted['median_ms'] / best['median_ms']:.3g}.")
             same = [c for c in codac_rows if c.get("equations") == "expanded"]
             if same:
                 like = min(same, key=lambda c: c["median_ms"])
                 lines.append(f"  On the same expanded polynomials kinecert evaluates: codac {like['median_ms']:.4g} ms "
                              f"({like['setting']}, {like['contractor_calls']} contractor calls): ratio "
-                             f"{kc['median_ms'] / like['median_ms']:.3g}.")
+                             f"{expanded_case['median_ms'] / like['median_ms']:.3g} (kinecert expanded).")
     for c in payload["cases"]:
         prof = c.get("profile")
         if c["tool"] == "kinecert" and prof:
             parts = ", ".join(f"{k.split(' (')[0]} {100 * v:.0f}%" for k, v in prof["shares"].items() if v >= 0.005)
-            lines.append(f"- Profile, {c['system']} ({prof['total_ms']:.3g} ms, best of {prof['reps']}): {parts}.")
+            label = "expanded" if c.get("formulation") != "lifted" else \
+                "lifted, Gauss-Seidel blocks" if c.get("blocks") else "lifted"
+            lines.append(f"- Profile, {c['system']}, {label} ({prof['total_ms']:.3g} ms, best of {prof['reps']}): {parts}.")
     diag = payload.get("diagnostic_kinecert_under_codac_rounding")
     if diag:
         lines.append(f"- Caution: `import codac` switches the process to {diag['rounding_mode']} rounding; "

@@ -114,6 +114,10 @@ class ProjectionContractor:
         self.pair_slot = np.array([p[1] for p in pairs], dtype=np.int64)
         self.pair_var = np.array([p[2] for p in pairs], dtype=np.int64)
         self.pair_square = np.array([p[3] == 2 for p in pairs], dtype=bool)
+        # per factor slot j holding pairs: (j, those pairs, their terms)
+        self.slot_pairs = [(j, np.flatnonzero(self.pair_slot == j), self.pair_term[self.pair_slot == j])
+                           for j in range(width) if (self.pair_slot == j).any()]
+        self.any_square = bool(self.pair_square.any())
         self.pair_eq = self.eq_of[self.pair_term]      # the equation and position of each pair's term
         self.pair_pos = self.pos_of[self.pair_term]
         groups = [[k for k, p in enumerate(pairs) if p[2] == v] for v in range(nvars)]
@@ -133,6 +137,13 @@ class ProjectionContractor:
         table[1, :, 0] = -lo_t
         table[1, :, 1] = hi_t
         if self.degree < 2:
+            return table
+        if self.degree == 2:   # squares only: [min |x|^2 (0 if x holds 0), max |x|^2], the same bits as below
+            a, b = np.abs(lo_t), np.abs(hi_t)
+            small, big = np.fmin(a, b), np.fmax(a, b)
+            zero = (lo_t <= 0) & (hi_t >= 0)
+            table[2, :, 0] = -np.where(zero, 0.0, down(small * small))
+            table[2, :, 1] = _up(big * big)
             return table
         a, b = np.abs(lo_t), np.abs(hi_t)
         ad, au, bd, bu = a.copy(), a.copy(), b.copy(), b.copy()
@@ -195,11 +206,7 @@ class ProjectionContractor:
             suffix[j] = factors[j] if suffix[j + 1] is None else _mul(factors[j], suffix[j + 1])
         # the cofactor of each pair: the term without its factor v^e
         rest = np.empty((2, self.npairs, m))
-        for j in range(self.width):
-            rows = self.pair_slot == j
-            if not rows.any():
-                continue
-            t = self.pair_term[rows]
+        for j, rows, t in self.slot_pairs:
             before = prefix[j][:, t]
             rest[:, rows] = before if suffix[j + 1] is None else _mul(before, suffix[j + 1][:, t])
         # the sums of the terms before and after each term of its equation: inclusive prefix sums
@@ -235,7 +242,7 @@ class ProjectionContractor:
         q_lo = -q_neg_lo
         v = self.pair_var
         vlo, vhi = lo[:, v].T, hi[:, v].T                         # (npairs, m)
-        if self.pair_square.any():
+        if self.any_square:
             sq = self.pair_square[:, None]
             with np.errstate(invalid="ignore"):
                 r = _up(np.sqrt(np.fmax(q_hi, 0.0)))
