@@ -261,7 +261,7 @@ class Campaign:
         decided = decide_linkage_file(path, certificate=self.certdir / f"{d.id}.straight-line.json")
         proved = None
         if decided["certificate"] is not None and decided["verdict"] == "PROVED":
-            from .passes import points_passed
+            from kinecert.verify.linkages.passes import points_passed
 
             proved = points_passed(json.loads(Path(decided["certificate"]).read_text()), self.spec.points,
                                    about.get("witnesses", ()))

@@ -18,10 +18,10 @@ from kinecert.cli import main
 from kinecert.search.campaign import Campaign, Design
 from kinecert.search.linkagefile import dijksman_member, write_linkage_file
 from kinecert.search.lm import LMOptions, deflated_search
-from kinecert.search.passes import points_passed
 from kinecert.search.problems import make_problem
 from kinecert.search.spec import load_spec
 from kinecert.search.triage import REFUTED_NEAR_MISS, UNDECIDED, triage
+from kinecert.verify.linkages.passes import points_passed
 
 SPEC = Path(__file__).resolve().parents[2] / "examples" / "synthesis" / "planted-dijksman.synthesis"
 OPTIONS = LMOptions(iterations=300, batch=64)
@@ -102,10 +102,12 @@ def test_the_design_record_carries_the_straight_line_verdict_of_the_exact_member
     assert sl["points_passed_float"] == list(range(12)) and sl["points"] == 12
     assert sl["points_passed_proved"] == list(range(12))
     doc = json.loads(Path(sl["certificate"]).read_text())
-    assert doc["claim"]["tolerance"] is None       # points_passed ran the independent checker on it
+    assert doc["claim"]["tolerance"] is None and check_document(doc).valid    # the independent checker accepts it
     assert points_passed(doc, problem.spec.points) == list(range(1, 12))   # the pieces alone: not point 0
     forged = dict(doc, claim=dict(doc["claim"], range=[doc["claim"]["range"][0], "3"]))   # a longer stroke
-    assert points_passed(forged, problem.spec.points) is None                            # rejected, nothing concluded
+    assert not check_document(forged).valid                                              # rejected by the checker
+    assert points_passed(dict(doc, verdict="UNDECIDED"), problem.spec.points) is None     # nothing concluded
+    assert points_passed(dict(doc, claim=dict(doc["claim"], tolerance="1/1000")), problem.spec.points) is None
 
 
 @pytest.mark.slow

@@ -16,15 +16,16 @@ Krawczyk test (verify/solve/krawczyk.py) on the segment's own equations at t = t
 enclosure inside the piece's box X_k: x(t_w) is the only root there, so the enclosure holds the branch's
 configuration at t_w, and its s-interval counts like a piece's.
 
-The certificate is first accepted by the independent checker (certificates/check/); then every decision
-here is exact: rational box bounds, and Arb (flint) enclosures of θ = mπ + 2 atan(t) compared with the
-claim's rational range. Anything not of this shape (an attached tracer, a tolerance, another kind) gives
-None: nothing is concluded.
+The certificate is the decider's own (verify/linkages/check.py), taken as it was just written: this
+module adds a consequence of its proof, as trusted as the verdict itself, and re-verifying the file is
+the independent checker's part (``kinecert recheck``; the caller's record names the certificate).
+Every decision here is exact: rational box bounds, and Arb (flint) enclosures of θ = mπ + 2 atan(t)
+compared with the claim's rational range. Anything not of this shape (another kind, not PROVED, a
+tolerance, a tracer that is not a joint of the branch) gives None: nothing is concluded.
 """
 
 from __future__ import annotations
 
-import math
 from fractions import Fraction
 
 
@@ -46,6 +47,22 @@ def _theta_inside(half_turns: int, ta: Fraction, tb: Fraction, lo: Fraction, hi:
             return arb(fmpq(q.numerator, q.denominator))
 
         return bool(theta(ta) >= ball(lo)) and bool(theta(tb) <= ball(hi))
+    finally:
+        ctx.prec = old
+
+
+def _half_angle_tangent(theta: Fraction, half_turns: int) -> Fraction:
+    """t = tan((θ − mπ)/2) to about 2^-60, a dyadic (Arb's midpoint: the same bits on every machine; any t
+    of a piece's T serves, so its accuracy only steers where the witness is tried)."""
+    from flint import arb, ctx, fmpq
+
+    old = ctx.prec
+    ctx.prec = 128
+    try:
+        t = ((arb(fmpq(theta.numerator, theta.denominator)) - half_turns * arb.pi()) / 2).tan().mid()
+        man, exp = t.man_exp()
+        return Fraction(int(man)) * Fraction(2) ** int(exp) if int(exp) >= 0 else \
+            Fraction(int(man), 2 ** -int(exp))
     finally:
         ctx.prec = old
 
@@ -75,17 +92,13 @@ def _witness(seg: dict, piece: dict, t: Fraction, ix: int, iy: int) -> tuple[tup
 
 def points_passed(doc: dict, points, witnesses=()) -> list[int] | None:
     """The precision points (indices into ``points``, exact rationals on the claim's line) that the
-    certified motion provably passes, or None when the certificate does not support the argument above
-    (not accepted by the checker, not PROVED, a tolerance, a tracer that is not a joint of the branch).
-    ``witnesses``: float crank angles (hints) where a certified configuration is tried too."""
-    from kinecert.certificates.check import check_document
-
+    certified motion of the decider's certificate ``doc`` provably passes, or None when the certificate
+    does not support the argument above (not PROVED, a tolerance, a tracer that is not a joint of the
+    branch). ``witnesses``: float crank angles (hints) where a certified configuration is tried too."""
     if doc.get("kind") != "tower-norm" or doc.get("verdict") != "PROVED":
         return None
     claim = doc.get("claim") or {}
     if claim.get("tolerance") is not None or claim.get("unit") != "rad" or not claim.get("line"):
-        return None
-    if not check_document(doc).valid:
         return None
     a, b, c = (_q(v) for v in claim["line"])
     lo, hi = (_q(v) for v in claim["range"])
@@ -110,7 +123,7 @@ def points_passed(doc: dict, points, witnesses=()) -> list[int] | None:
             above.append(min(ends))
         for theta in witnesses:      # float crank angles (hints): certified configurations on the branch
             m = int(seg["half_turns"])
-            tw = Fraction(math.tan((float(theta) - m * math.pi) / 2))
+            tw = _half_angle_tangent(Fraction(theta), m)
             piece = next((pc for pc in seg["branch"]["pieces"] if _q(pc["t"][0]) <= tw <= _q(pc["t"][1])), None)
             if piece is None or not _theta_inside(m, tw, tw, lo, hi):
                 continue
