@@ -1,6 +1,8 @@
 """Decides the claims of a planar parallel robot design: forward kinematics (count of all poses).
 
 ``forward-kinematics``: the robot is divided by a power of two L at its size (verify/robots/model.py, exact),
+written in the lifted formulation (the leg vectors as unknowns: ``FK_FORMULATION``; the certificate's
+design says so and the checker rebuilds that system), and
 branch-and-prune over the workspace and the whole circle (verify/solve/branch_and_prune.py) finds every
 pose, certifies each by Krawczyk and excludes the rest of the box; a θ range then selects the roots
 whose (c, s) enclosure lies certainly on its arc (mod 2π). PROVED when the search is complete and the
@@ -25,6 +27,8 @@ from .model import Robot, arc_placement, certificate_design, forward_kinematics,
 
 # the formulation of the FK system a claim is decided (and certified) in: "lifted" (verify/robots/model.py:
 # the leg vectors as unknowns) paves the bundled examples in fewer boxes and less time than "expanded"
+# (benchmarks/bench_fk_paving.py, one loaded run: 3rpr-fk 31.8 against 58.6 ms, six poses 102 against 142 ms);
+# "expanded" stays available to forward_kinematics and certificate_design, and the checker reads both
 FK_FORMULATION = "lifted"
 
 

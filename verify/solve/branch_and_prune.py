@@ -543,7 +543,7 @@ class _Solver:
 
     def _ktest(self, system, box: Box, point, precond, parameters, prec):
         """The Arb Krawczyk test, once per (box, point, preconditioner): the same data, the same verdict."""
-        key = (box.lo, box.hi, tuple(point), tuple(map(tuple, precond)))
+        key = (_exact_key(box.lo), _exact_key(box.hi), _exact_key(point), tuple(map(_exact_key, precond)))
         hit = self.ktests.get(key)
         if hit is None:
             self.arb_tests += 1
@@ -780,6 +780,12 @@ class _Solver:
 
 
 _COMPILED: dict[tuple, tuple] = {}
+
+
+def _exact_key(values) -> tuple:
+    """A hashable key of exact values: an fmpq as its (numerator, denominator) (hashing an fmpq itself costs
+    ~5 µs: it builds a Fraction), anything else (a float, a Fraction) as itself. Equal keys, equal values."""
+    return tuple((v.p, v.q) if type(v) is fmpq else v for v in values)
 
 
 def _compiled(system: PolySystem, blocks: bool = False):
