@@ -382,8 +382,8 @@ class LinearProjection:
         # a term with an unknown whose coefficient enclosure excludes 0 (always: a_k != 0), in an equation
         # of two terms or more, projects onto that unknown
         self.usable = present[:, :nvars] & ((alo[:, :nvars] > 0) | (ahi[:, :nvars] < 0)) \
-            & (present.sum(axis=1) >= 2)[:, None]
-        self.npairs = int(self.usable.sum())
+            & (np.count_nonzero(present, axis=1) >= 2)[:, None]
+        self.npairs = int(np.count_nonzero(self.usable))
         r = self.coef[:, :, :nvars]
         self.r0 = np.where(self.usable, r[0], -1.0)            # -lo of the coefficient
         self.r1 = np.where(self.usable, r[1], 1.0)             # hi
