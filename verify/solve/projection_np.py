@@ -101,9 +101,14 @@ class ProjectionContractor:
                 self.slot_exp[t, j] = e
         self.coef = np.array([[-a for a, _ in coefs], [b for _, b in coefs]]).reshape(2, -1, 1) \
             if coefs else np.zeros((2, 0, 1))
+        exact = bool(coefs) and all(a == b for a, b in coefs)
+        self.coef_abs = np.array([[abs(a)] for a, _ in coefs]) if exact else None
+        self.coef_neg = np.array([[a < 0] for a, _ in coefs]) if exact else None
         self.eq_of = np.array(eq_of, dtype=np.int64)
         self.pos_of = np.array(pos_of, dtype=np.int64)
         self.flat = self.eq_of * tmax + self.pos_of
+        self.flat_at = self.eq_of * (tmax + 1) + self.pos_of      # rows of tmax + 1 slots (the sums' layout)
+        self.flat_after = self.flat_at + 1
         counts = [0] * self.neqs
         for i in eq_of:
             counts[i] += 1
@@ -170,7 +175,13 @@ class ProjectionContractor:
         factors = np.moveaxis(factors, 1, 0).transpose(0, 2, 1, 3)  # (width, 2, nterms, m)
         prefix = [np.broadcast_to(self.coef, (2, self.nterms, m))]
         for j in range(self.width):
-            prefix.append(_mul(prefix[-1], factors[j]))
+            if j == 0 and self.coef_abs is not None:
+                # every coefficient an exact double c: c * [lo, hi] is |c| * (the ends, swapped when c < 0),
+                # the products _mul would pick, one rounding each (the same bits)
+                f = factors[0]
+                prefix.append(_up(np.where(self.coef_neg, f[::-1], f) * self.coef_abs))
+            else:
+                prefix.append(_mul(prefix[-1], factors[j]))
         return factors, prefix
 
     def enclose(self, lo: np.ndarray, hi: np.ndarray):
@@ -213,13 +224,12 @@ class ProjectionContractor:
         # P[i] = t_0 + ... + t_{i-1} (P[0] = 0) and suffix sums Q[i] = t_i + ... (Q[T] = 0) by doubling
         # steps (Hillis-Steele: ceil(log2 T) array sums instead of T - 1), every sum rounded up
         T = self.tmax
-        padded = np.zeros((2, self.neqs * T, m))
-        padded[:, self.flat] = terms
-        padded = padded.reshape(2, self.neqs, T, m)
-        prefix_sums = np.zeros((2, self.neqs, T + 1, m))
-        prefix_sums[:, :, 1:] = padded
-        suffix_sums = np.zeros((2, self.neqs, T + 1, m))
-        suffix_sums[:, :, :T] = padded
+        prefix_sums = np.zeros((2, self.neqs * (T + 1), m))
+        prefix_sums[:, self.flat_after] = terms          # term k of equation i at slot k + 1 of row i
+        prefix_sums = prefix_sums.reshape(2, self.neqs, T + 1, m)
+        suffix_sums = np.zeros((2, self.neqs * (T + 1), m))
+        suffix_sums[:, self.flat_at] = terms             # ... and at slot k
+        suffix_sums = suffix_sums.reshape(2, self.neqs, T + 1, m)
         head, tail = prefix_sums[:, :, 1:], suffix_sums[:, :, :T]
         d = 1
         while d < T:
