@@ -362,13 +362,64 @@ def inverse_float(a) -> np.ndarray | None:
     return None if x is None else np.array(x, dtype=np.float64).reshape(n, n)
 
 
+def _gauss_inverse_scalar(rows: list[list[float]]) -> list[list[float]] | None:
+    """The inverse of one matrix (rows of Python floats) by the elimination of :func:`_gauss_arrays`
+    (b the identity), operation for operation in CPython float scalars (IEEE round-to-nearest, no FMA:
+    the same bits), or None where _gauss_arrays finds a vanishing pivot (its ok False)."""
+    n = len(rows)
+    w = [list(row) + [1.0 if j == i else 0.0 for j in range(n)] for i, row in enumerate(rows)]
+    width = 2 * n
+    for k in range(n):
+        best, p = -1.0, k
+        for i in range(k, n):          # the first of the largest |entry| (a NaN counts as -1)
+            v = abs(w[i][k])
+            if v != v:
+                v = -1.0
+            if v > best:
+                best, p = v, i
+        if not best > 0.0:
+            return None
+        w[k], w[p] = w[p], w[k]
+        pivot_row, pivot = w[k], w[k][k]
+        for i in range(k + 1, n):
+            row = w[i]
+            f = row[k] / pivot
+            for j in range(k + 1, width):
+                row[j] = row[j] - f * pivot_row[j]
+    x = [w[i][n:] for i in range(n)]
+    for i in range(n - 1, -1, -1):
+        d = w[i][i]
+        xi = x[i] = [v / d for v in x[i]]
+        for r in range(i):
+            c = w[r][i]
+            x[r] = [u - c * v for u, v in zip(x[r], xi)]
+    return x
+
+
+def _scalar_inverses_cheaper(m: int, n: int) -> bool:
+    """Whether m matrices n x n cost less in float scalars than in arrays (a speed choice only: both
+    give the same bits). Measured, n = 8: scalars ~100 us per matrix, arrays ~280 us per stack of a few;
+    n = 4: 43 us, 160 us."""
+    return m * (n ** 3 / 5 + 25) < 35 * n
+
+
 def batch_inverse_float(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Inverses of a stack ``a`` (m, n, n) by :func:`_gauss_arrays` (numpy elementwise, for screening
-    many boxes at once): (inverses, ok); ok is False where a matrix or its inverse is not finite or a
+    many boxes at once; a stack of a few small matrices by :func:`_gauss_inverse_scalar`, the same
+    bits): (inverses, ok); ok is False where a matrix or its inverse is not finite or a
     pivot vanishes."""
     a = np.asarray(a, dtype=np.float64)
     m, n = a.shape[0], a.shape[1]
     finite = np.all(np.isfinite(a.reshape(m, -1)), axis=1)
+    if _scalar_inverses_cheaper(m, n):
+        inv = np.zeros((m, n, n))
+        ok = np.zeros(m, dtype=bool)
+        for k, (matrix, fin) in enumerate(zip(a.tolist(), finite.tolist())):
+            x = _gauss_inverse_scalar(matrix) if fin else None
+            if x is not None:
+                inv[k] = x
+                ok[k] = bool(np.all(np.isfinite(inv[k])))
+        return inv, ok
     inv, ok = _gauss_arrays(np.where(finite[:, None, None], a, 1.0), np.broadcast_to(np.eye(n), (m, n, n)))
     ok &= finite & np.all(np.isfinite(inv.reshape(m, -1)), axis=1)
     return inv, ok

@@ -4,7 +4,7 @@ After an IEEE operation in round-to-nearest, the computed upper bound c of an ex
 below v by at most half an ulp; the next float above c, succ(c), is >= v. :func:`up` replaces each c
 by succ(c) (:func:`down` by pred(c)), exactly as ``numpy.nextafter(c, ±inf)`` does, but for large
 arrays with integer operations on the bit patterns (a few vectorised passes instead of one libm call
-per element, ~6x faster from a few hundred elements on):
+per element, faster from ~700 elements on, ~4x from 8,000):
 
 - for IEEE doubles, the order of the finite floats and ±inf is the order of their bit patterns read
   as sign-magnitude integers; so succ(c) is the pattern + 1 for c >= +0 and the pattern - 1 for
@@ -26,7 +26,8 @@ from __future__ import annotations
 import numpy as np
 
 _INF = np.inf
-_INT_PATH_FROM = 384   # elements: below, one nextafter call is cheaper than the integer passes
+_INT_PATH_FROM = 768   # elements: below, one nextafter call is cheaper than the integer passes (measured
+#                        on 2 shared cores: nextafter 9.7 us vs 11.3 us at 512 elements, 16 vs 12.6 at 1024)
 
 
 def up(x: np.ndarray) -> np.ndarray:

@@ -230,11 +230,14 @@ class ProjectionContractor:
         suffix_sums = np.zeros((2, self.neqs * (T + 1), m))
         suffix_sums[:, self.flat_at] = terms             # ... and at slot k
         suffix_sums = suffix_sums.reshape(2, self.neqs, T + 1, m)
+        # (each sum stepped up by nextafter alone: a NaN, from inf - inf, is mapped to +inf by the _up of
+        # ``others``, and a step from +inf or NaN stays +inf or NaN whatever is added, so the bits are
+        # those of mapping it at every step; ``natural`` reads NaN and +inf alike: neither is < 0)
         head, tail = prefix_sums[:, :, 1:], suffix_sums[:, :, :T]
         d = 1
         while d < T:
-            head[:, :, d:] = _up(head[:, :, d:] + head[:, :, :-d])
-            tail[:, :, :-d] = _up(tail[:, :, :-d] + tail[:, :, d:])
+            head[:, :, d:] = np.nextafter(head[:, :, d:] + head[:, :, :-d], _INF)
+            tail[:, :, :-d] = np.nextafter(tail[:, :, :-d] + tail[:, :, d:], _INF)
             d *= 2
         others = _up(prefix_sums[:, self.pair_eq, self.pair_pos] + suffix_sums[:, self.pair_eq, self.pair_pos + 1])
         # q = -(others) / rest, for a cofactor excluding 0 (and both finite)
