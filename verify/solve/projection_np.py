@@ -99,6 +99,8 @@ class ProjectionContractor:
             for j, (v, e) in enumerate(s):
                 self.slot_name[t, j] = v
                 self.slot_exp[t, j] = e
+        self.slot_name_t = np.ascontiguousarray(self.slot_name.T)    # (width, nterms): the gather's layout
+        self.slot_exp_t = np.ascontiguousarray(self.slot_exp.T)
         self.coef = np.array([[-a for a, _ in coefs], [b for _, b in coefs]]).reshape(2, -1, 1) \
             if coefs else np.zeros((2, 0, 1))
         exact = bool(coefs) and all(a == b for a, b in coefs)
@@ -169,11 +171,9 @@ class ProjectionContractor:
 
     def _factors(self, lo, hi):
         """The factor enclosures (width, 2, nterms, m) and prefix products (coefficient first)."""
-        m = lo.shape[0]
         table = self._powers(lo, hi)
-        factors = table[self.slot_exp, self.slot_name]           # (nterms, width, 2, m)
-        factors = np.moveaxis(factors, 1, 0).transpose(0, 2, 1, 3)  # (width, 2, nterms, m)
-        prefix = [np.broadcast_to(self.coef, (2, self.nterms, m))]
+        factors = table[self.slot_exp_t, self.slot_name_t].transpose(0, 2, 1, 3)   # (width, 2, nterms, m)
+        prefix = [self.coef]     # (2, nterms, 1): every use broadcasts it over the boxes
         for j in range(self.width):
             if j == 0 and self.coef_abs is not None:
                 # every coefficient an exact double c: c * [lo, hi] is |c| * (the ends, swapped when c < 0),
