@@ -317,10 +317,10 @@ class _Solver:
             flo, fhi = self.projector.enclose(lo, hi)
             excluded = (flo > 0) | (fhi < 0)
         self.contractions += calls
-        gone = excluded.any(axis=1)
-        for k in np.flatnonzero(gone).tolist():
+        gone = _any_row(excluded)
+        for k in _nonzero(gone).tolist():
             self._exclude(cur[k], ("exclude", int(np.argmax(excluded[k]))))
-        live = np.flatnonzero(~gone)
+        live = _nonzero(~gone)
         if not len(live):
             return [], []
         plo, phi, pempty, passes = plo[live], phi[live], pempty[live], passes[live]
@@ -329,9 +329,9 @@ class _Solver:
         slots = [slots[k] for k in live_list]
         clo, chi = lo[live], hi[live]
         old_w = chi[:, :n] - clo[:, :n]
-        shrunk = ((phi[:, :n] - plo[:, :n]) <= 0.8 * old_w).any(axis=1)
+        shrunk = _any_row((phi[:, :n] - plo[:, :n]) <= 0.8 * old_w)
         keep = ~pempty
-        rows = np.flatnonzero(shrunk & keep)
+        rows = _nonzero(shrunk & keep)
         if len(rows):
             # the projection nodes of all contracted boxes at once: a little slack (2^-40 relative,
             # inside the box): a component contracted to a few ulps would leave a later Krawczyk
@@ -349,10 +349,10 @@ class _Solver:
                                                      up.tolist(), inner_lo.tolist(), inner_hi.tolist(),
                                                      flo_c.tolist(), fhi_c.tolist()):
                 cur[r] = self._project(cur[r], p, dl, uh, il, ih, tuple(fl), tuple(fh))
-        for r in np.flatnonzero(pempty).tolist():
+        for r in _nonzero(pempty).tolist():
             self.nodes[cur[r]] = ("project", int(passes[r]), None, None)
             self._drop_floats(cur[r])
-        sel = np.flatnonzero(keep)
+        sel = _nonzero(keep)
         self.count += len(rows)  # a contracted box is screened again
         sel_list = sel.tolist()
         cur = [cur[r] for r in sel_list]
@@ -379,18 +379,18 @@ class _Solver:
         blo, bhi = clo[:, :n], chi[:, :n]
         klo, khi = screen.klo, screen.khi
         with np.errstate(all="ignore"):
-            finite = ~excluded_centred.any(axis=1) & usable & np.isfinite(klo).all(axis=1) \
-                & np.isfinite(khi).all(axis=1)
-            k_empty = finite & ((klo > bhi) | (khi < blo)).any(axis=1)
-            k_inside = finite & ~k_empty & ((klo > blo) & (khi < bhi)).all(axis=1)
+            centred_rows = _any_row(excluded_centred)
+            finite = ~centred_rows & usable & _all_row(np.isfinite(klo)) & _all_row(np.isfinite(khi))
+            k_empty = finite & _any_row((klo > bhi) | (khi < blo))
+            k_inside = finite & ~k_empty & _all_row((klo > blo) & (khi < bhi))
             # slack for a checker that evaluates K with other rounding: 2^-36 of the summed magnitudes
             pad = np.nextafter(2.0 ** -36 * screen.mag, np.inf)
             k_down, k_up = klo - pad, khi + pad
             inner_lo, inner_hi = k_down > blo, k_up < bhi
             k_lo, k_hi = np.where(inner_lo, k_down, blo), np.where(inner_hi, k_up, bhi)
-            k_shrink = finite & ~k_empty & ~k_inside & ((k_hi - k_lo) <= 0.8 * (bhi - blo)).any(axis=1)
+            k_shrink = finite & ~k_empty & ~k_inside & _any_row((k_hi - k_lo) <= 0.8 * (bhi - blo))
         nxt, nslots = [], []
-        centred_any = excluded_centred.any(axis=1).tolist()
+        centred_any = centred_rows.tolist()
         smear_l = smear.tolist()
         centred_first = np.argmax(excluded_centred, axis=1).tolist()
         k_empty_l, k_shrink_l, k_inside_l = k_empty.tolist(), k_shrink.tolist(), k_inside.tolist()
@@ -838,7 +838,7 @@ def _krawczyk_promising(jlo: np.ndarray, jhi: np.ndarray, with_inverses: bool = 
     with np.errstate(all="ignore"):
         mid = (jlo + jhi) / 2
         rad = (jhi - jlo) / 2
-        finite = np.all(np.isfinite(mid), axis=(1, 2)) & np.all(np.isfinite(rad), axis=(1, 2))
+        finite = np.logical_and.reduce(np.isfinite(mid), axis=(1, 2)) & np.logical_and.reduce(np.isfinite(rad), axis=(1, 2))
         if finite.any():
             m = mid[finite]
             r = rad[finite]
@@ -848,15 +848,30 @@ def _krawczyk_promising(jlo: np.ndarray, jhi: np.ndarray, with_inverses: bool = 
             product = absinv[:, :, 0, None] * r[:, None, 0, :]     # |Y| rad J, summed over k in order
             for k in range(1, n):
                 product += absinv[:, :, k, None] * r[:, None, k, :]
-            good = ok & (cond < 1e12) & np.all(np.isfinite(inv), axis=(1, 2))
+            good = ok & (cond < 1e12) & np.logical_and.reduce(np.isfinite(inv), axis=(1, 2))
             norms = np.where(good, row_sums_float(product).max(axis=1), np.inf)
-            where = np.flatnonzero(finite)
+            where = _nonzero(finite)
             result[where] = norms < 1.0
             inverses[where] = np.where(good[:, None, None], inv, 0.0)
             usable[where] = good
     if with_inverses:
         return result, inverses, usable
     return result
+
+
+def _nonzero(mask: np.ndarray) -> np.ndarray:
+    """The indices where a 1-D mask is True (np.flatnonzero without its Python-level wrappers)."""
+    return mask.nonzero()[0]
+
+
+def _any_row(mask: np.ndarray) -> np.ndarray:
+    """mask.any(axis=1) by the C-level reduction (numpy's .any/.all go through Python wrappers)."""
+    return np.logical_or.reduce(mask, axis=1)
+
+
+def _all_row(mask: np.ndarray) -> np.ndarray:
+    """mask.all(axis=1) by the C-level reduction."""
+    return np.logical_and.reduce(mask, axis=1)
 
 
 def _exact_point(values: np.ndarray) -> tuple[fmpq, ...]:

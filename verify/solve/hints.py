@@ -410,7 +410,7 @@ def batch_inverse_float(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     pivot vanishes."""
     a = np.asarray(a, dtype=np.float64)
     m, n = a.shape[0], a.shape[1]
-    finite = np.all(np.isfinite(a.reshape(m, -1)), axis=1)
+    finite = np.logical_and.reduce(np.isfinite(a.reshape(m, -1)), axis=1)
     if _scalar_inverses_cheaper(m, n):
         inv = np.zeros((m, n, n))
         ok = np.zeros(m, dtype=bool)
@@ -420,8 +420,8 @@ def batch_inverse_float(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
                 inv[k] = x
                 ok[k] = bool(np.all(np.isfinite(inv[k])))
         return inv, ok
-    inv, ok = _gauss_arrays(np.where(finite[:, None, None], a, 1.0), np.broadcast_to(np.eye(n), (m, n, n)))
-    ok &= finite & np.all(np.isfinite(inv.reshape(m, -1)), axis=1)
+    inv, ok = _gauss_arrays(np.where(finite[:, None, None], a, 1.0), np.eye(n)[None].repeat(m, axis=0))
+    ok &= finite & np.logical_and.reduce(np.isfinite(inv.reshape(m, -1)), axis=1)
     return inv, ok
 
 

@@ -270,8 +270,9 @@ class ProjectionContractor:
             s_hi = np.where(none, -_INF, s_hi)
             q_lo = np.where(sq, s_lo, q_lo)
             q_hi = np.where(sq, s_hi, q_hi)
-        ext_lo = np.full((self.npairs + 1, m), -_INF)
-        ext_hi = np.full((self.npairs + 1, m), _INF)
+        ext_lo = np.empty((self.npairs + 1, m))
+        ext_hi = np.empty((self.npairs + 1, m))
+        ext_lo[-1], ext_hi[-1] = -_INF, _INF
         ext_lo[:-1] = np.where(usable, q_lo, -_INF)
         ext_hi[:-1] = np.where(usable, q_hi, _INF)
         # NaN (never expected from finite data) is skipped by fmax/fmin: no contraction from it
