@@ -319,7 +319,7 @@ class _Solver:
         self.contractions += calls
         gone = _any_row(excluded)
         for k in _nonzero(gone).tolist():
-            self._exclude(cur[k], ("exclude", int(np.argmax(excluded[k]))))
+            self._exclude(cur[k], ("exclude", int(excluded[k].argmax())))
         live = _nonzero(~gone)
         if not len(live):
             return [], []
@@ -373,7 +373,7 @@ class _Solver:
         excluded_centred = (screen.centred_lo > 0) | (screen.centred_hi < 0)
         widths = chi[:, :n] - clo[:, :n]
         with np.errstate(all="ignore"):
-            smear = np.nanmax(np.maximum(np.abs(jlo), np.abs(jhi)) * widths[:, None, :], axis=1)
+            smear = np.fmax.reduce(np.maximum(np.abs(jlo), np.abs(jhi)) * widths[:, None, :], axis=1)   # nanmax
         smear = np.where(np.isfinite(smear), smear, np.inf)
         # the Krawczyk verdicts, as masks: image misses the box, lies strictly inside, or contracts it
         blo, bhi = clo[:, :n], chi[:, :n]
@@ -392,7 +392,7 @@ class _Solver:
         nxt, nslots = [], []
         centred_any = centred_rows.tolist()
         smear_l = smear.tolist()
-        centred_first = np.argmax(excluded_centred, axis=1).tolist()
+        centred_first = excluded_centred.argmax(axis=1).tolist()
         k_empty_l, k_shrink_l, k_inside_l = k_empty.tolist(), k_shrink.tolist(), k_inside.tolist()
         promising_l = promising.tolist()
         for k, ident in enumerate(cur):

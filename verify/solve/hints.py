@@ -308,7 +308,7 @@ def _gauss_arrays(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]
         for k in range(n):
             col = np.abs(w[:, k:, k])
             col[np.isnan(col)] = -1.0
-            p = np.argmax(col, axis=1)              # the first of the largest
+            p = col.argmax(axis=1)                  # the first of the largest
             ok &= col[batch, p] > 0.0
             p += k
             pivot_rows = w[batch, p].copy()

@@ -31,6 +31,18 @@ _INF = np.inf
 _up, _down = up, down   # one step outward, in place (verify/solve/outward_np.py)
 
 
+_IDENTITIES: dict[int, np.ndarray] = {}
+
+
+def _identity(n: int) -> np.ndarray:
+    """The n x n identity as a (1, n, n) array, made once per n (read only)."""
+    eye = _IDENTITIES.get(n)
+    if eye is None:
+        eye = _IDENTITIES[n] = np.eye(n)[None]
+        eye.flags.writeable = False
+    return eye
+
+
 def _point_times(a, lo, hi):
     """Outward [lo, hi] * a for a point a (broadcasting)."""
     p, q = a * lo, a * hi
@@ -97,7 +109,7 @@ def _image(flo, fhi, jlo, jhi, dlo, dhi, y, Y, n):
         for k in range(1, n):
             yj_lo = _down(yj_lo + qlo[:, :, k])
             yj_hi = _up(yj_hi + qhi[:, :, k])
-        eye = np.eye(n)[None]
+        eye = _identity(n)
         mlo, mhi = _down(eye - yj_hi), _up(eye - yj_lo)         # I - Y J(X)
         rlo, rhi = _times(mlo, mhi, dlo[:, None, :], dhi[:, None, :])  # (m, i, j)
         s_lo, s_hi = rlo[:, :, 0].copy(), rhi[:, :, 0].copy()
