@@ -43,6 +43,31 @@ def _identity(n: int) -> np.ndarray:
     return eye
 
 
+def _outward_sum(lo_parts, hi_parts, lo_start=None, hi_start=None, axis: int = -1):
+    """Outward (lo, hi) of the sums over ``axis`` of [lo_parts, hi_parts], in index order after the
+    optional start: the bits of ``s = down(s + lo_k)``, ``t = up(t + hi_k)`` step by step (NaN mapped
+    to -inf / +inf), in four array operations per step instead of six.
+
+    Each step is an IEEE sum and one ``nextafter`` outward (which never makes a NaN); a NaN (inf - inf)
+    is mapped once, at the end: a lower sum at -inf (or NaN) stays -inf or NaN whatever is added, so
+    mapping it at every step or at the end gives the same ends. The parts and the start hold no NaN
+    (outward products and enclosures map NaN away)."""
+    axis %= lo_parts.ndim
+    at = [(slice(None),) * axis + (k,) for k in range(lo_parts.shape[axis])]
+    if lo_start is None:
+        lo, hi, first = lo_parts[at[0]].copy(), hi_parts[at[0]].copy(), 1
+    else:
+        lo, hi, first = lo_start.copy(), hi_start.copy(), 0
+    for k in at[first:]:
+        np.add(lo, lo_parts[k], out=lo)
+        np.nextafter(lo, -_INF, out=lo)
+        np.add(hi, hi_parts[k], out=hi)
+        np.nextafter(hi, _INF, out=hi)
+    np.fmax(lo, -_INF, out=lo)
+    np.fmin(hi, _INF, out=hi)
+    return lo, hi
+
+
 def _point_times(a, lo, hi):
     """Outward [lo, hi] * a for a point a (broadcasting)."""
     p, q = a * lo, a * hi
@@ -86,10 +111,7 @@ def krawczyk_screen(f_eval, lo, hi, y, jlo, jhi, Y, nvars: int) -> Screen:
         fhi = np.where(np.isnan(fhi), _INF, fhi)
         dlo, dhi = _down(lo[:, :n] - y), _up(hi[:, :n] - y)     # X - y
         plo, phi = _times(jlo, jhi, dlo[:, None, :], dhi[:, None, :])
-        c_lo, c_hi = flo.copy(), fhi.copy()
-        for j in range(n):
-            c_lo = _down(c_lo + plo[:, :, j])
-            c_hi = _up(c_hi + phi[:, :, j])
+        c_lo, c_hi = _outward_sum(plo, phi, flo, fhi)
         c_lo = np.where(np.isnan(c_lo), -_INF, c_lo)
         c_hi = np.where(np.isnan(c_hi), _INF, c_hi)
     klo, khi, mag = _image(flo, fhi, jlo.reshape(m, n, n), jhi.reshape(m, n, n), dlo, dhi, y, Y, n)
@@ -100,22 +122,13 @@ def _image(flo, fhi, jlo, jhi, dlo, dhi, y, Y, n):
     """K = y - Y F(y) + (I - Y J)(X - y), outward, with the magnitude estimate (see krawczyk_images)."""
     with np.errstate(all="ignore"):
         plo, phi = _point_times(Y, flo[:, None, :], fhi[:, None, :])    # (m, i, k)
-        yf_lo, yf_hi = plo[:, :, 0].copy(), phi[:, :, 0].copy()
-        for k in range(1, n):
-            yf_lo = _down(yf_lo + plo[:, :, k])
-            yf_hi = _up(yf_hi + phi[:, :, k])
+        yf_lo, yf_hi = _outward_sum(plo, phi)
         qlo, qhi = _point_times(Y[:, :, :, None], jlo[:, None, :, :], jhi[:, None, :, :])  # (m, i, k, j)
-        yj_lo, yj_hi = qlo[:, :, 0].copy(), qhi[:, :, 0].copy()
-        for k in range(1, n):
-            yj_lo = _down(yj_lo + qlo[:, :, k])
-            yj_hi = _up(yj_hi + qhi[:, :, k])
+        yj_lo, yj_hi = _outward_sum(qlo, qhi, axis=2)
         eye = _identity(n)
         mlo, mhi = _down(eye - yj_hi), _up(eye - yj_lo)         # I - Y J(X)
         rlo, rhi = _times(mlo, mhi, dlo[:, None, :], dhi[:, None, :])  # (m, i, j)
-        s_lo, s_hi = rlo[:, :, 0].copy(), rhi[:, :, 0].copy()
-        for j in range(1, n):
-            s_lo = _down(s_lo + rlo[:, :, j])
-            s_hi = _up(s_hi + rhi[:, :, j])
+        s_lo, s_hi = _outward_sum(rlo, rhi)
         klo = _down(_down(y - yf_hi) + s_lo)
         khi = _up(_up(y - yf_lo) + s_hi)
         # magnitudes of the summed terms (a slack estimate, not a bound anyone relies on)
@@ -123,11 +136,11 @@ def _image(flo, fhi, jlo, jhi, dlo, dhi, y, Y, n):
         jmag = np.fmax(np.abs(jlo), np.abs(jhi))
         yjmag = absy[:, :, 0, None] * jmag[:, None, 0, :]
         for k in range(1, n):
-            yjmag = yjmag + absy[:, :, k, None] * jmag[:, None, k, :]
+            yjmag += absy[:, :, k, None] * jmag[:, None, k, :]
         dmag = np.fmax(np.abs(dlo), np.abs(dhi))
         mag = np.abs(y) + np.fmax(np.abs(yf_lo), np.abs(yf_hi)) + (yjmag[:, :, 0] + 1.0) * dmag[:, 0, None]
         for j in range(1, n):
-            mag = mag + (yjmag[:, :, j] + 1.0) * dmag[:, j, None]
+            mag += (yjmag[:, :, j] + 1.0) * dmag[:, j, None]
     return klo, khi, mag
 
 
