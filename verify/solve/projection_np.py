@@ -111,6 +111,8 @@ class ProjectionContractor:
         self.flat = self.eq_of * tmax + self.pos_of
         self.flat_at = self.eq_of * (tmax + 1) + self.pos_of      # rows of tmax + 1 slots (the sums' layout)
         self.flat_after = self.flat_at + 1
+        self.flat_reversed = self.eq_of * (tmax + 1) + tmax - self.pos_of   # the suffix sums' reversed layout
+        self.flat_total = np.arange(self.neqs) * (tmax + 1) + tmax           # P[T]: each equation's term sum
         counts = [0] * self.neqs
         for i in eq_of:
             counts[i] += 1
@@ -127,6 +129,9 @@ class ProjectionContractor:
         self.any_square = bool(self.pair_square.any())
         self.pair_eq = self.eq_of[self.pair_term]      # the equation and position of each pair's term
         self.pair_pos = self.pos_of[self.pair_term]
+        # P[pos] and Q[pos + 1] of each pair's term: the terms before it and after it, flat in the sums
+        self.pair_before = self.pair_eq * (tmax + 1) + self.pair_pos
+        self.pair_after = self.pair_eq * (tmax + 1) + tmax - (self.pair_pos + 1)
         groups = [[k for k, p in enumerate(pairs) if p[2] == v] for v in range(nvars)]
         gmax = max([len(g) for g in groups] + [1])
         # each unknown's pairs, padded with the sentinel row npairs (the whole line)
@@ -223,23 +228,25 @@ class ProjectionContractor:
         # the sums of the terms before and after each term of its equation: inclusive prefix sums
         # P[i] = t_0 + ... + t_{i-1} (P[0] = 0) and suffix sums Q[i] = t_i + ... (Q[T] = 0) by doubling
         # steps (Hillis-Steele: ceil(log2 T) array sums instead of T - 1), every sum rounded up
+        # Both run as one doubling over a stacked array: the suffix sums in reversed slot order are prefix
+        # sums too (term k of an equation at reversed slot T - k: Q[k] is reversed slot T - k after the
+        # steps, with the same additions, IEEE addition being commutative), so each step is one sum and
+        # one step up for both.
         T = self.tmax
-        prefix_sums = np.zeros((2, self.neqs * (T + 1), m))
-        prefix_sums[:, self.flat_after] = terms          # term k of equation i at slot k + 1 of row i
-        prefix_sums = prefix_sums.reshape(2, self.neqs, T + 1, m)
-        suffix_sums = np.zeros((2, self.neqs * (T + 1), m))
-        suffix_sums[:, self.flat_at] = terms             # ... and at slot k
-        suffix_sums = suffix_sums.reshape(2, self.neqs, T + 1, m)
+        sums = np.zeros((2, 2, self.neqs * (T + 1), m))
+        sums[:, 0, self.flat_after] = terms              # term k of equation i at slot k + 1 of row i
+        sums[:, 1, self.flat_reversed] = terms           # ... and at reversed slot T - k
+        sums = sums.reshape(2, 2, self.neqs, T + 1, m)
         # (each sum stepped up by nextafter alone: a NaN, from inf - inf, is mapped to +inf by the _up of
         # ``others``, and a step from +inf or NaN stays +inf or NaN whatever is added, so the bits are
         # those of mapping it at every step; ``natural`` reads NaN and +inf alike: neither is < 0)
-        head, tail = prefix_sums[:, :, 1:], suffix_sums[:, :, :T]
+        head = sums[:, :, :, 1:]
         d = 1
         while d < T:
-            head[:, :, d:] = np.nextafter(head[:, :, d:] + head[:, :, :-d], _INF)
-            tail[:, :, :-d] = np.nextafter(tail[:, :, :-d] + tail[:, :, d:], _INF)
+            head[:, :, :, d:] = np.nextafter(head[:, :, :, d:] + head[:, :, :, :-d], _INF)
             d *= 2
-        others = _up(prefix_sums[:, self.pair_eq, self.pair_pos] + suffix_sums[:, self.pair_eq, self.pair_pos + 1])
+        sums = sums.reshape(2, 2, self.neqs * (T + 1), m)
+        others = _up(sums[:, 0, self.pair_before] + sums[:, 1, self.pair_after])
         # q = -(others) / rest, for a cofactor excluding 0 (and both finite)
         neg_lo, hi_r = rest[0], rest[1]
         usable = ((neg_lo < 0) | (hi_r < 0)) & np.isfinite(neg_lo) & np.isfinite(hi_r)
@@ -280,7 +287,7 @@ class ProjectionContractor:
         new_hi = np.fmin(hi[:, :n], np.fmin.reduce(ext_hi[self.groups], axis=1).T)
         empty = (new_lo > new_hi).any(axis=1)
         # the natural enclosure of each equation over the box: the sum of all its terms
-        total = prefix_sums[:, :, T]                                            # (2, neqs, m)
+        total = sums[:, 0, self.flat_total]                                     # (2, neqs, m)
         natural = ((total[0] < 0) | (total[1] < 0)).T                            # (m, neqs): misses 0
         return new_lo, new_hi, empty, natural
 
