@@ -19,7 +19,7 @@ and scaling from 1 to 2 local workers.
    every kept near miss) timed end to end, against their "couple of days".
 6. The planted Dijksman instance (examples/synthesis/planted-dijksman.synthesis: 12 points of a Dijksman
    six-bar's line, Stephenson-I, over-determined): ``kinecert search`` on the file as it is (its seed,
-   starts and iterations), 1 worker, timed end to end: the family candidate, the straight-line checker's
+   starts, iterations and point continuation ``first_points``), 1 worker, timed end to end: the family candidate, the straight-line checker's
    verdict on the exact member written, and how many precision points its proved motion passes.
 
 Run ``python benchmarks/bench_search.py [--quick]``; writes benchmarks/results/search.json.
@@ -165,7 +165,8 @@ def dijksman_case() -> dict:
         seconds = time.perf_counter() - t
         family = [r for r in c.triaged.values() if r.get("family") == "dijksman"]
     sl = family[0]["straight_line"] if family else {}
-    return {"starts": summ["starts"], "iterations": spec.iterations, "seconds": round(seconds, 2),
+    return {"starts": summ["starts"], "iterations": spec.iterations, "first_points": spec.first_points,
+            "first_stage_roots": summ["lm"].get("first_stage_roots"), "seconds": round(seconds, 2),
             "designs": summ["designs"], "family_candidates": len(family), "verdicts": summ["verdicts"],
             "straight_line": sl.get("verdict"), "driver_range": sl.get("driver_range"), "points": spec.npoints,
             "points_passed_float": len(sl.get("points_passed_float") or []),

@@ -33,9 +33,9 @@ import numpy as np
 from kinecert.certificates.canonical import write_certificate
 from kinecert.verify.errors import InputError
 
-from .lm import LMOptions, deflated_search
+from .lm import ROOT, LMOptions, deflated_search, lm_batch
 from .problems import make_problem
-from .spec import ITERATIONS, SynthesisSpec
+from .spec import FIRST_POINTS, ITERATIONS, SynthesisSpec
 from .triage import CERTIFIED_DESIGN, REFUTED_NEAR_MISS, UNDECIDED, VERDICTS, triage
 
 RESULTS_FORMAT = "kinecert.search-results/1"
@@ -65,11 +65,31 @@ def run_chunk(spec_dict: dict, starts: int, k: int) -> dict:
     X0 = problem.sample(rng, hi - lo)
     keep = spec.near_miss if problem.shape == "over" else None
     opts = LMOptions(batch=128, iterations=spec.iterations)
+    rows, first = np.arange(hi - lo), None
+    if getattr(problem, "first_stage", lambda: None)() is not None:    # spec.first_points: point continuation
+        X0, rows, first = first_stage(problem, X0, opts)
     found, counts = deflated_search(problem.lm_system, X0, opts, scale=problem.scale, accept=problem.accept,
                                     images=problem.images, keep_stationary=keep)
-    sols = [{"x": [float(v) for v in f.x], "residual": float(f.residual), "starts": [lo + s for s in f.starts],
-             "via": f.via} for f in found]
+    if first is not None:
+        counts.update(first)
+    sols = [{"x": [float(v) for v in f.x], "residual": float(f.residual),
+             "starts": [lo + int(rows[s]) for s in f.starts], "via": f.via} for f in found]
     return {"type": "chunk", "chunk": k, "starts": hi - lo, "counts": counts, "solutions": sols}
+
+
+def first_stage(problem, X0: np.ndarray, opts: LMOptions) -> tuple[np.ndarray, np.ndarray, dict]:
+    """The point continuation (``spec.first_points``): LM (undeflated, every start independent) on the
+    problem restricted to a few of the points; the starts that reach an accepted root there go on, their
+    other points' angles solved for the design they reached (``problem.extend``), to the search on all the
+    points. Returns those starts, their rows in ``X0`` and the counts of the first stage. Measured on
+    planted-dijksman.synthesis: see its header."""
+    sub, idx = problem.first_stage()
+    out = lm_batch(sub.lm_system, problem.restrict(X0, idx),
+                   LMOptions(iterations=opts.iterations, deflate=False, accelerate=True, down=3.0),
+                   scale=sub.scale)
+    rows = np.array([i for i in range(X0.shape[0]) if out.status[i] == ROOT and sub.accept(out.x[i])], dtype=int)
+    X = problem.extend(out.x[rows], idx) if rows.size else np.zeros((0, problem.nvars))
+    return X, rows, {"first_stage_roots": int(rows.size), "first_stage_dropped": int(X0.shape[0] - rows.size)}
 
 
 def run_triage(spec_dict: dict, x: list[float]) -> dict:
@@ -174,6 +194,7 @@ class Campaign:
                                  field="--out", file=str(self.out))
         theirs = {k: v for k, v in head.get("spec", {}).items() if k != "path"}
         theirs.setdefault("iterations", ITERATIONS)   # a results file from before the field: the default
+        theirs.setdefault("first_points", FIRST_POINTS)
         if theirs != {k: v for k, v in mine["spec"].items() if k != "path"}:
             raise InputError("the file is the search of another synthesis file (spec differs)", field="--out",
                              file=str(self.out))

@@ -81,6 +81,9 @@ class LMOptions:
     shift: float = 1.0           # deflation shift sigma
     radius: float = 0.05         # deflation radius rho (scaled units): M ~ 1 farther than this from the roots
     deflate: bool = True
+    accelerate: bool = False     # geodesic acceleration (Transtrum & Sethna 2012), only where no roots deflate
+    accel_h: float = 0.1         # its finite-difference step (fraction of the LM step)
+    accel_ratio: float = 0.75    # a step is rejected when 2 |a| > accel_ratio |v| (a: the acceleration)
 
 
 ROOT, STATIONARY, DIVERGED, MAXITER = "root", "stationary", "diverged", "maxiter"
@@ -182,6 +185,29 @@ def _arrow_step(Jb, F, g, lam, layout: ArrowLayout):
     return Zb - (ZU @ t)[:, :, 0]
 
 
+def _accelerated(ev, arrow, X, F, J, v, ok, lam, options: LMOptions):
+    """The LM step v with geodesic acceleration (Transtrum & Sethna 2012, arXiv:1201.5885, eq. (15)):
+    a solves the same damped normal equations for the second directional derivative of F along v,
+    F'' ≈ (2/h) ((F(x + h v) − F(x))/h − J v), and the step is v + a/2. A step whose acceleration is
+    large (2 |a| > accel_ratio |v|: the quadratic model is not to be trusted) is rejected (``ok`` False).
+    Along the narrow curved valleys of an ill-conditioned system LM alone crawls; this follows them."""
+    h = options.accel_h
+    Fh, _ = ev(X + h * v)
+    if arrow is not None:
+        S, K, r, _ = J.shape
+        ng, nl = arrow.shared, arrow.own
+        vb = np.concatenate([np.broadcast_to(v[:, None, :ng], (S, K, ng)), v[:, ng:].reshape(S, K, nl)], axis=2)
+        Jv = (J @ vb[..., None])[..., 0].reshape(S, K * r)
+        a = _arrow_step(J, (2 / h) * ((Fh - F) / h - Jv), None, lam, arrow)
+    else:
+        Jv = (J @ v[:, :, None])[:, :, 0]
+        a = _dense_step(J, (2 / h) * ((Fh - F) / h - Jv), None, lam)
+    fine = np.all(np.isfinite(a), axis=1)
+    a[~fine] = 0.0
+    trust = 2 * np.sqrt((a * a).sum(axis=1)) <= options.accel_ratio * np.sqrt((v * v).sum(axis=1))
+    return v + 0.5 * a, ok & fine & trust
+
+
 def lm_batch(evaluate: Evaluate | ArrowSystem, X0: np.ndarray, options: LMOptions = LMOptions(),
              roots: np.ndarray | None = None, scale: np.ndarray | None = None) -> BatchResult:
     """Levenberg–Marquardt from every row of ``X0`` at once (deflated by ``roots`` when given).
@@ -220,6 +246,8 @@ def lm_batch(evaluate: Evaluate | ArrowSystem, X0: np.ndarray, options: LMOption
                 step = _dense_step(J[idx], F[idx], ga, lam[idx])
             ok = np.all(np.isfinite(step), axis=1)
             step[~ok] = 0.0
+            if options.accelerate and g is None:
+                step, ok = _accelerated(ev, arrow, X[idx], F[idx], J[idx], step, ok, lam[idx], options)
             Xn = X[idx] + step
             Fn, Jn = ev(Xn)
             Mn, gn = _deflation(Xn, roots, *defl)

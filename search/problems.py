@@ -9,6 +9,7 @@ cognates) and the design key that deduplicates. Floats here are hints; the exact
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from fractions import Fraction
 
@@ -276,6 +277,42 @@ class StephensonProblem(_Problem):
         if not (y0 <= x[7] <= y1 and x0 <= x[8] <= x1 and y0 <= x[9] <= y1):
             return "a ground pivot outside bounds.region"
         return None
+
+    # point continuation (spec.first_points) ----------------------------------------------------------------
+    def first_stage(self) -> tuple["StephensonProblem", list[int]] | None:
+        """The problem on ``spec.first_points`` of the precision points, spread evenly over the file's order
+        (the first and the last among them), and their indices; None without a continuation. With fewer
+        points the system is under-determined (a solution manifold of Stephenson-I linkages through them),
+        so LM reaches it from far more starts than the over-determined whole."""
+        n, N = self.spec.first_points, self.npoints
+        if not n:
+            return None
+        if not hasattr(self, "_first_stage"):
+            idx = [(2 * i * (N - 1) + n - 1) // (2 * (n - 1)) for i in range(n)]    # round(i (N − 1)/(n − 1))
+            sub = dataclasses.replace(self.spec, points=tuple(self.spec.points[i] for i in idx), first_points=0)
+            self._first_stage = (StephensonProblem(sub), idx)
+        return self._first_stage
+
+    def restrict(self, X: np.ndarray, idx: list[int]) -> np.ndarray:
+        """Rows of this problem's unknowns → the unknowns of the problem on the points ``idx``."""
+        w = 2 * st.ANGLES
+        cols = list(range(10)) + [10 + w * k + j for k in idx for j in range(w)]
+        return X[:, cols]
+
+    def extend(self, Y: np.ndarray, idx: list[int]) -> np.ndarray:
+        """Rows of unknowns of the problem on the points ``idx`` → this problem's: the structural parameters
+        and those points' angles kept, every other point's angles solved for the design alone (the crank
+        angle and assemblies bringing its coupler point closest: ``stephenson.coupler_angles``)."""
+        w = 2 * st.ANGLES
+        X = np.empty((Y.shape[0], self.nvars))
+        X[:, :10] = Y[:, :10]
+        where = {k: j for j, k in enumerate(idx)}
+        for k in range(self.npoints):
+            if k in where:
+                X[:, 10 + w * k:10 + w * (k + 1)] = Y[:, 10 + w * where[k]:10 + w * (where[k] + 1)]
+            else:
+                X[:, 10 + w * k:10 + w * (k + 1)] = st.coupler_angles(Y[:, :10], self.points[k])
+        return X
 
     def design_key(self, x: np.ndarray) -> np.ndarray:
         return st.design_key(x)

@@ -1,5 +1,5 @@
 """``kinecert.synthesis/1`` files: what to synthesise (linkage type, precision points, bounds, seed, starts,
-Levenberg–Marquardt iterations per start).
+Levenberg–Marquardt iterations per start, the point continuation's first stage).
 
 Parsing only; every error is an InputError naming the file, the field and the value (docs/formats.md,
 section *Synthesis files*). The spec is also a plain JSON-able dict (``to_dict``/``from_dict``) so that
@@ -22,6 +22,7 @@ MAX_POINTS = 40
 MAX_STARTS = 10 ** 9
 ITERATIONS = 160          # Levenberg–Marquardt iterations per start (LMOptions' default)
 MAX_ITERATIONS = 100_000
+FIRST_POINTS = 0          # no point continuation: every start runs on all the precision points
 
 
 def _show(q: Fraction) -> str:
@@ -46,6 +47,7 @@ class SynthesisSpec:
     near_miss: float
     tolerance: Fraction | None
     iterations: int = ITERATIONS
+    first_points: int = FIRST_POINTS
 
     @property
     def npoints(self) -> int:
@@ -66,7 +68,7 @@ class SynthesisSpec:
                    tuple((Fraction(a), Fraction(b)) for a, b in d["region"]),
                    Fraction(d["max_length"]), Fraction(d["min_length"]), d["seed"], d["starts"], d["chunk"],
                    d["near_miss"], None if d["tolerance"] is None else Fraction(d["tolerance"]),
-                   d.get("iterations", ITERATIONS))
+                   d.get("iterations", ITERATIONS), d.get("first_points", FIRST_POINTS))
 
 
 def load_spec(path: str | Path) -> SynthesisSpec:
@@ -80,7 +82,7 @@ def load_spec(path: str | Path) -> SynthesisSpec:
 
 def parse_spec(doc: dict, path: str, sha256: str = "") -> SynthesisSpec:
     top = Fields(doc, "", ("format", "name", "linkage", "points", "bounds", "seed", "starts", "chunk",
-                           "near_miss", "tolerance", "iterations"))
+                           "near_miss", "tolerance", "iterations", "first_points"))
     fmt = top.raw("format")
     if fmt != FORMAT:
         raise DesignError(f"expected {FORMAT!r}, got {fmt!r}", field="format")
@@ -122,6 +124,13 @@ def parse_spec(doc: dict, path: str, sha256: str = "") -> SynthesisSpec:
     if iterations > MAX_ITERATIONS:
         raise DesignError(f"expected at most {MAX_ITERATIONS} iterations per start, got {iterations}",
                           field="iterations")
+    first_points = top.integer("first_points", FIRST_POINTS, minimum=0)
+    if first_points and linkage != "stephenson-i":
+        raise DesignError(f"expected 0: the point continuation is implemented for linkage \"stephenson-i\" only, "
+                          f"got {first_points} ({linkage})", field="first_points")
+    if first_points and not 2 <= first_points < len(points):
+        raise DesignError(f"expected 0 (off) or 2 to {len(points) - 1} (fewer than the {len(points)} points), "
+                          f"got {first_points}", field="first_points")
     near_miss = float(top.rational("near_miss", Fraction(1, 10 ** 8)))
     if not 0 < near_miss < 1:
         raise DesignError(f"expected a residual in (0, 1), got {near_miss!r}", field="near_miss")
@@ -129,4 +138,4 @@ def parse_spec(doc: dict, path: str, sha256: str = "") -> SynthesisSpec:
     if tolerance is not None and tolerance <= 0:
         raise DesignError(f"expected a positive tolerance, got {_show(tolerance)}", field="tolerance")
     return SynthesisSpec(path, sha256, name, linkage, points, region, max_length, min_length, seed, starts,
-                         chunk, near_miss, tolerance, iterations)
+                         chunk, near_miss, tolerance, iterations, first_points)

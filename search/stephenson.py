@@ -110,3 +110,42 @@ def _circle_meet(P: complex, r: float, R: complex, s: float, branch: int) -> com
     ex = (R - P) / d
     along = (r * r - s * s + d * d) / (2 * d)
     return P + ex * (along + branch * 1j * math.sqrt(max(r * r - along * along, 0.0)))
+
+
+def coupler_angles(S: np.ndarray, target: complex, grid: int = 96) -> np.ndarray:
+    """Angle unknowns (C1, S1, …, C5, S5) (n, 10) putting the coupler point Q of each design ``S`` (n, 10
+    structural parameters) closest to ``target``: the crank angle θ1 on a grid of ``grid`` values, the four
+    assemblies (A-B-C-D and E-Q-F each on either branch), θ2…θ5 from the circle meets. A start for a
+    precision point added to a design (the point continuation of ``problems.StephensonProblem.extend``);
+    where the circles miss, the nearest meet (tangency) is taken and penalised."""
+    a, b, c, e, f, g, h, yA, xD, yD = (S[:, i][:, None, None] for i in range(10))
+    A, D = 1j * yA, xD + 1j * yD
+    u1 = np.exp(1j * np.linspace(-math.pi, math.pi, grid, endpoint=False))[None, :, None]
+    branch = np.array([1, 1, -1, -1])[None, None, :]
+    dyad_branch = np.array([1, -1, 1, -1])[None, None, :]
+    with np.errstate(all="ignore"):
+        B = A + a * u1
+        C, miss1 = _circle_meets(B, np.abs(b), D, np.abs(c), branch)
+        u2, u3 = (C - B) / b, (C - D) / c
+        E, F = A + (a + e) * u1, D + (c + h) * u3
+        Q, miss2 = _circle_meets(E, np.abs(f), F, np.abs(g), dyad_branch)
+        u4, u5 = (Q - E) / f, (Q - F) / g
+        dist = np.abs(Q - target) + 10 * np.sqrt(miss1 + miss2)
+    n = S.shape[0]
+    dist = np.where(np.isfinite(dist), dist, np.inf).reshape(n, -1)
+    best = np.argmin(dist, axis=1)
+    U = np.stack([np.broadcast_to(u1, Q.shape), u2, u3, u4, u5], axis=-1).reshape(n, -1, ANGLES)
+    U = U[np.arange(n), best]
+    out = np.empty((n, 2 * ANGLES))
+    out[:, 0::2], out[:, 1::2] = U.real, U.imag
+    return np.where(np.isfinite(out), out, 0.0)
+
+
+def _circle_meets(P: np.ndarray, r: np.ndarray, R: np.ndarray, s: np.ndarray, branch: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """``_circle_meet`` on arrays; also how far the circles miss (r² − along², clipped at 0, negated)."""
+    d = np.maximum(np.abs(R - P), 1e-300)
+    ex = (R - P) / d
+    along = (r * r - s * s + d * d) / (2 * d)
+    h2 = r * r - along * along
+    return P + ex * (along + branch * 1j * np.sqrt(np.maximum(h2, 0.0))), np.maximum(-h2, 0.0)

@@ -15,7 +15,7 @@ import pytest
 
 from kinecert.certificates.check import check_document
 from kinecert.cli import main
-from kinecert.search.campaign import Campaign, Design
+from kinecert.search.campaign import Campaign, Design, first_stage
 from kinecert.search.linkagefile import dijksman_member, write_linkage_file
 from kinecert.search.lm import LMOptions, deflated_search
 from kinecert.search.problems import make_problem
@@ -24,7 +24,6 @@ from kinecert.search.triage import REFUTED_NEAR_MISS, UNDECIDED, triage
 from kinecert.verify.linkages.passes import points_passed
 
 SPEC = Path(__file__).resolve().parents[2] / "examples" / "synthesis" / "planted-dijksman.synthesis"
-OPTIONS = LMOptions(iterations=300, batch=64)
 
 
 @pytest.fixture(scope="module")
@@ -32,9 +31,15 @@ def problem():
     return make_problem(load_spec(SPEC))
 
 
-def search(problem, rows):
-    X0 = problem.sample(np.random.default_rng(problem.spec.seed), problem.spec.starts)[rows]
-    return deflated_search(problem.lm_system, X0, OPTIONS, scale=problem.scale, accept=problem.accept)
+def search(problem, seed, rows):
+    """What ``campaign.run_chunk`` runs, on ``rows`` of chunk 0 of ``seed``'s draw: the point continuation
+    (``first_points``; its first stage treats every start alone, so a row gives what it gives in the whole
+    chunk), then the deflated search on all twelve points."""
+    X0 = problem.sample(np.random.default_rng([seed, 0]), problem.spec.chunk)[rows]
+    opts = LMOptions(batch=128, iterations=problem.spec.iterations)
+    X, _, first = first_stage(problem, X0, opts)
+    found, counts = deflated_search(problem.lm_system, X, opts, scale=problem.scale, accept=problem.accept)
+    return found, {**counts, **first}
 
 
 def assert_non_degenerate_through_the_points(problem, found):
@@ -66,13 +71,37 @@ def check_proves_the_line_file(path, tmp_path, capsys):
 
 @pytest.fixture(scope="module")
 def reached(problem):
-    """Starts 48..55 of the spec's seeded draw (start 53 reaches the family; ~0.5 s search)."""
-    found, counts = search(problem, slice(48, 56))
+    """Starts 0..3 of seed 2's chunk 0 (start 1 reaches the family; ~0.5 s search)."""
+    found, counts = search(problem, 2, slice(0, 4))
     assert found, counts
     return found
 
 
-def test_eight_seeded_starts_reach_a_dijksman_linkage_and_triage_notes_the_family(problem, reached):
+@pytest.fixture(scope="module")
+def reached_chain(problem):
+    """The member the searcher found before the point continuation (seed 20's draw of 64 starts, rows
+    48..55, 300 plain LM iterations on all twelve points; start 53; ~0.5 s): one motion through the
+    twelve points crosses θ = π, so its line certificate is a chain of chart segments, which
+    ``points_passed`` reads (the members above prove their line in one chart)."""
+    X0 = problem.sample(np.random.default_rng(20), 64)[48:56]
+    found, counts = deflated_search(problem.lm_system, X0, LMOptions(iterations=300, batch=64), scale=problem.scale,
+                                    accept=problem.accept)
+    assert found, counts
+    return found
+
+
+@pytest.mark.parametrize("seed", [8, 12])
+def test_other_seeds_reach_the_family_within_their_first_four_starts(problem, seed):
+    """Not one chosen seed: measured, 12 of 3,072 starts of seeds 1-12 reach a Dijksman member (one or
+    more in 9 of the 12 seeds; seeds 2, 8 and 12 at starts 1, 2 and 3). ~0.3 s a seed."""
+    found, counts = search(problem, seed, slice(0, 4))
+    assert found, counts
+    for f in found:
+        assert_non_degenerate_through_the_points(problem, f)
+        assert dijksman_member(problem, f.x) is not None
+
+
+def test_four_seeded_starts_reach_a_dijksman_linkage_and_triage_notes_the_family(problem, reached):
     for f in reached:
         assert_non_degenerate_through_the_points(problem, f)
         assert dijksman_member(problem, f.x) is not None
@@ -83,15 +112,16 @@ def test_eight_seeded_starts_reach_a_dijksman_linkage_and_triage_notes_the_famil
         assert check_document(out["certificate"]).valid
 
 
-def test_the_design_record_carries_the_straight_line_verdict_of_the_exact_member_written(problem, reached, tmp_path):
+def test_the_design_record_carries_the_straight_line_verdict_of_the_exact_member_written(problem, reached_chain,
+                                                                                         tmp_path):
     """The campaign's record of the family candidate: the exact member's file, the decider's PROVED with a
     certificate the independent checker accepts, the driver range of one motion through all twelve points
     (the float sweep's), and the points that motion provably passes: all twelve (from the certificate's
     branch pieces, and for point 0, 6.4e-4 from the tracer's turning point on the line, a Krawczyk witness
     on the branch at the crank angle where the sweep puts the tracer farthest)."""
-    x = reached[0].x
+    x = reached_chain[0].x
     c = Campaign(problem.spec, tmp_path / "r.jsonl", starts=1)
-    d = Design("c0-0", x, problem.design_key(x), problem.cognate_key(x), 0, reached[0].residual, None)
+    d = Design("c0-0", x, problem.design_key(x), problem.cognate_key(x), 0, reached_chain[0].residual, None)
     rec = c._design_record(d, triage(problem, x))
     assert rec["family"] == "dijksman" and rec["linkage"].endswith("r.linkages/c0-0.toml")
     sl = rec["straight_line"]
@@ -129,12 +159,12 @@ def test_kinecert_search_on_the_example_finds_the_candidate_and_proves_its_line(
 
 
 @pytest.mark.slow
-def test_the_spec_s_random_starts_reach_dijksman_linkages(problem, tmp_path, capsys):
-    """All the spec's seeded starts (64; ~4 s): every accepted root is non-degenerate, on the Dijksman
-    family, and the first one's line is proved. Measured yield (loaded machine): 21 seeds x 64 starts
-    gave 4 roots on the Dijksman family (2 accepted, 2 with a link beyond bounds.max_length), no
-    degenerate root; the other starts hit the 300-iteration cap."""
-    found, counts = search(problem, slice(None))
+def test_a_whole_chunk_s_random_starts_reach_dijksman_linkages(problem, tmp_path, capsys):
+    """Seed 6's chunk 0 (256 starts, ~13 s): every accepted root is non-degenerate, on the Dijksman family,
+    and the first one's line is proved. Measured (loaded machine, seeds 1-12 x 256 starts): 116 starts of
+    the 3,072 reach a root on the eight points of the first stage, 12 of those a Dijksman member on all
+    twelve, none degenerate; the others hit the iteration cap on the twelve."""
+    found, counts = search(problem, 6, slice(None))
     assert found, counts
     for f in found:
         assert_non_degenerate_through_the_points(problem, f)
@@ -142,7 +172,21 @@ def test_the_spec_s_random_starts_reach_dijksman_linkages(problem, tmp_path, cap
     check_proves_the_line(problem, found[0].x, tmp_path, capsys)
 
 
-def test_a_point_beyond_the_member_s_stroke_leaves_the_range_on_the_points_one_motion_passes(problem, reached):
+def test_a_member_whose_line_is_proved_in_one_chart_gets_its_record_without_the_points_passed_proved(
+        problem, reached, tmp_path):
+    """The seed-2 member's motion through the twelve points stays in one chart (θ in (1.41, 1.61)): the
+    checker proves its line with a single-chart certificate, which ``points_passed`` does not read (None:
+    nothing concluded, not an error; the float sweep's points passed are still recorded)."""
+    x = reached[0].x
+    c = Campaign(problem.spec, tmp_path / "r.jsonl", starts=1)
+    d = Design("c0-0", x, problem.design_key(x), problem.cognate_key(x), 0, reached[0].residual, None)
+    sl = c._design_record(d, triage(problem, x))["straight_line"]
+    assert sl["verdict"] == "PROVED" and sl["points_passed_float"] == list(range(12))
+    assert sl["points_passed_proved"] is None
+    assert check_document(json.loads(Path(sl["certificate"]).read_text())).valid
+
+
+def test_a_point_beyond_the_member_s_stroke_leaves_the_range_on_the_points_one_motion_passes(problem, reached_chain):
     """A thirteenth point of the line far beyond what the member's tracer reaches (x = 5): the driver range
     is still one motion, through the twelve it reaches, and the file says why (float sweep, ~0.05 s)."""
     import dataclasses
@@ -151,7 +195,7 @@ def test_a_point_beyond_the_member_s_stroke_leaves_the_range_on_the_points_one_m
     from kinecert.search.linkagefile import linkage_design
 
     spec = dataclasses.replace(problem.spec, points=problem.spec.points + ((Fraction(5), Fraction(5, 8)),))
-    text, about = linkage_design(make_problem(spec), reached[0].x, "thirteen")
+    text, about = linkage_design(make_problem(spec), reached_chain[0].x, "thirteen")
     assert about["exact"] and about["points_passed"] == list(range(12))
     assert "no motion of the member passes all of them" in about["why"] and "0-11" in about["why"]
     assert f'range = ["{about["driver_range"][0]}", "{about["driver_range"][1]}"]' in text

@@ -21,6 +21,10 @@ GENERIC = dict(a=1.0, b=3.0, c=2.5, e=0.7, f=2.2, g=2.6, h=0.5, yA=0.3, xD=3.0, 
 ANGLES = np.linspace(0, 2 * math.pi, 10, endpoint=False) + 0.1
 
 
+SPEC_DOC = {"format": "kinecert.synthesis/1", "linkage": "stephenson-i", "points": [[str(k), "1/2"] for k in range(10)],
+            "bounds": {"region": [[-6, 8], [-6, 8]], "max_length": 20}}
+
+
 def problem_through(points):
     pts = [[str(x), str(y)] for x, y in points]
     doc = {"format": "kinecert.synthesis/1", "linkage": "stephenson-i", "points": pts,
@@ -105,3 +109,43 @@ def test_a_certified_stephenson_design_becomes_a_linkage_file_that_kinecert_read
     design = load_design(write_linkage_file(problem, x, tmp_path / "s1.toml", name='Stephenson "I"'))
     assert design.format == "kinecert.linkage/1" and design.name == 'Stephenson "I"'
     assert design.claims[0].kind == "straight-line"
+
+
+def test_an_added_point_s_angles_put_the_design_s_coupler_point_on_it(generic):
+    """The point continuation's extension: a design through points 0, 3, 6, 9 given the other six points'
+    angles by ``coupler_angles`` (crank grid, four assemblies) lies close to the planted solution (grid
+    resolution), and a few LM iterations on all ten points bring it back to the planted design."""
+    from kinecert.search.lm import ROOT, LMOptions, lm_batch
+
+    problem, x = generic
+    idx = [0, 3, 6, 9]
+    Y = problem.restrict(x[None, :], idx)
+    assert Y.shape == (1, 50) and np.array_equal(problem.restrict(problem.extend(Y, idx), idx), Y)
+    X = problem.extend(Y, idx)
+    assert np.array_equal(X[0, :10], x[:10])
+    for k in set(range(10)) - set(idx):
+        q = st.configuration(X[0], k)["Q"]
+        assert abs(q - problem.points[k]) < 0.2                                   # 96 crank angles a turn
+    out = lm_batch(problem.lm_system, X, LMOptions(iterations=30))
+    assert out.status[0] == ROOT and np.allclose(st.design_key(out.x[0]), st.design_key(x), atol=1e-6)
+
+
+def test_the_first_stage_is_the_problem_on_evenly_spread_points():
+    spec = dict(SPEC_DOC, first_points=4)
+    problem = make_problem(parse_spec(spec, "s.toml"))
+    sub, idx = problem.first_stage()
+    assert idx == [0, 3, 6, 9] and sub.npoints == 4 and sub.spec.first_points == 0
+    assert sub.points == [problem.points[i] for i in idx] and sub.first_stage() is None
+    assert make_problem(parse_spec(SPEC_DOC, "s.toml")).first_stage() is None
+
+
+@pytest.mark.parametrize("change, value", [
+    ({"first_points": 10}, "10"), ({"first_points": 1}, "1"), ({"first_points": -1}, "-1"),
+    ({"first_points": "some"}, "some"), ({"first_points": 3, "linkage": "four-bar"}, "four-bar"),
+])
+def test_a_bad_first_points_names_the_field_and_the_value(change, value):
+    from kinecert.verify.errors import InputError
+
+    with pytest.raises(InputError) as err:
+        parse_spec(dict(SPEC_DOC, **change), "s.toml")
+    assert err.value.field == "first_points" and value in str(err.value)

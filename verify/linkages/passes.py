@@ -107,8 +107,11 @@ def points_passed(doc: dict, points, witnesses=()) -> list[int] | None:
     tracer = doc["data"].get("tracer")
     if not (isinstance(tracer, list) and len(tracer) == 3 and tracer[2] == "1"):
         return None
+    segments = (doc["data"].get("branch") or {}).get("segments")
+    if segments is None:       # a single-chart certificate (no chain of chart segments): not read here
+        return None
     below, above = [], []      # per inner piece: the max and the min of s over its box
-    for seg in doc["data"]["branch"]["segments"]:
+    for seg in segments:
         names = seg["problem"]["variables"]
         if tracer[0] not in names or tracer[1] not in names:
             return None
