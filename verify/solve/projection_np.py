@@ -127,6 +127,12 @@ class ProjectionContractor:
         self.slot_pairs = [(j, np.flatnonzero(self.pair_slot == j), self.pair_term[self.pair_slot == j])
                            for j in range(width) if (self.pair_slot == j).any()]
         self.any_square = bool(self.pair_square.any())
+        # every pair's term c v^e with c an exact double (c != 0): its cofactor is the point c, (npairs, 1)
+        self.point_cofactor = None
+        if exact and pairs and all(len(slots[p[0]]) == 1 for p in pairs):
+            cof = np.array([[coefs[p[0]][0]] for p in pairs])
+            if np.all(cof != 0) and np.all(np.isfinite(cof)):
+                self.point_cofactor = cof
         self.pair_eq = self.eq_of[self.pair_term]      # the equation and position of each pair's term
         self.pair_pos = self.pos_of[self.pair_term]
         # P[pos] and Q[pos + 1] of each pair's term: the terms before it and after it, flat in the sums
@@ -220,11 +226,13 @@ class ProjectionContractor:
         suffix[self.width] = None   # the empty product
         for j in range(self.width - 1, 0, -1):
             suffix[j] = factors[j] if suffix[j + 1] is None else _mul(factors[j], suffix[j + 1])
-        # the cofactor of each pair: the term without its factor v^e
-        rest = np.empty((2, self.npairs, m))
-        for j, rows, t in self.slot_pairs:
-            before = prefix[j][:, t]
-            rest[:, rows] = before if suffix[j + 1] is None else _mul(before, suffix[j + 1][:, t])
+        # the cofactor of each pair: the term without its factor v^e (the coefficient itself when every
+        # pair's term is c v^e with c an exact double: no array of cofactors then)
+        if self.point_cofactor is None:
+            rest = np.empty((2, self.npairs, m))
+            for j, rows, t in self.slot_pairs:
+                before = prefix[j][:, t]
+                rest[:, rows] = before if suffix[j + 1] is None else _mul(before, suffix[j + 1][:, t])
         # the sums of the terms before and after each term of its equation: inclusive prefix sums
         # P[i] = t_0 + ... + t_{i-1} (P[0] = 0) and suffix sums Q[i] = t_i + ... (Q[T] = 0) by doubling
         # steps (Hillis-Steele: ceil(log2 T) array sums instead of T - 1), every sum rounded up
@@ -248,17 +256,27 @@ class ProjectionContractor:
         sums = sums.reshape(2, 2, self.neqs * (T + 1), m)
         others = _up(sums[:, 0, self.pair_before] + sums[:, 1, self.pair_after])
         # q = -(others) / rest, for a cofactor excluding 0 (and both finite)
-        neg_lo, hi_r = rest[0], rest[1]
-        usable = ((neg_lo < 0) | (hi_r < 0)) & np.isfinite(neg_lo) & np.isfinite(hi_r)
-        usable &= np.isfinite(others[0]) & np.isfinite(others[1])
-        r0 = np.where(usable, neg_lo, -1.0)
-        r1 = np.where(usable, hi_r, 1.0)
-        n0 = np.where(usable, others[1], 0.0)   # -(others) stacked: (-lo, hi) = (hi_o, -lo_o)
-        n1 = np.where(usable, others[0], 0.0)
-        # lo_N = -n0, hi_N = n1, lo_R = -r0, hi_R = r1: quotients n0/r0, -n0/r1, -n1/r0, n1/r1
-        a, b, c, d = n0 / r0, n0 / r1, n1 / r0, n1 / r1
-        q_neg_lo = _up(np.fmax(np.fmax(-a, b), np.fmax(c, -d)))
-        q_hi = _up(np.fmax(np.fmax(a, -b), np.fmax(-c, d)))
+        if self.point_cofactor is not None:
+            # the cofactor a point c != 0 (r0 = -c, r1 = c below): x / (-c) = -(x / c) exactly in
+            # round-to-nearest, so of the four quotients two are the others negated, and
+            # max(-a, b, c, -d) = max(n0 / c, -(n1 / c)), max(a, -b, -c, d) = max(-(n0 / c), n1 / c): the same bits
+            usable = np.isfinite(others[0]) & np.isfinite(others[1])
+            b = others[1] / self.point_cofactor
+            d = others[0] / self.point_cofactor
+            q_neg_lo = _up(np.fmax(b, -d))
+            q_hi = _up(np.fmax(-b, d))
+        else:
+            neg_lo, hi_r = rest[0], rest[1]
+            usable = ((neg_lo < 0) | (hi_r < 0)) & np.isfinite(neg_lo) & np.isfinite(hi_r)
+            usable &= np.isfinite(others[0]) & np.isfinite(others[1])
+            r0 = np.where(usable, neg_lo, -1.0)
+            r1 = np.where(usable, hi_r, 1.0)
+            n0 = np.where(usable, others[1], 0.0)   # -(others) stacked: (-lo, hi) = (hi_o, -lo_o)
+            n1 = np.where(usable, others[0], 0.0)
+            # lo_N = -n0, hi_N = n1, lo_R = -r0, hi_R = r1: quotients n0/r0, -n0/r1, -n1/r0, n1/r1
+            a, b, c, d = n0 / r0, n0 / r1, n1 / r0, n1 / r1
+            q_neg_lo = _up(np.fmax(np.fmax(-a, b), np.fmax(c, -d)))
+            q_hi = _up(np.fmax(np.fmax(a, -b), np.fmax(-c, d)))
         q_lo = -q_neg_lo
         v = self.pair_var
         vlo, vhi = lo[:, v].T, hi[:, v].T                         # (npairs, m)
