@@ -142,16 +142,18 @@ def test_the_design_record_carries_the_straight_line_verdict_of_the_exact_member
 
 @pytest.mark.slow
 def test_kinecert_search_on_the_example_finds_the_candidate_and_proves_its_line(tmp_path, capsys, monkeypatch):
-    """`kinecert search examples/synthesis/planted-dijksman.synthesis` as a user runs it (64 starts, 300
-    iterations; ~5 s): one design, on the Dijksman family, its exact member's line PROVED over one motion
-    through every precision point; every certificate rechecks."""
+    """`kinecert search examples/synthesis/planted-dijksman.synthesis` as a user runs it (1,024 starts, 8 first
+    points, 200 iterations; ~65 s loaded): designs on the Dijksman family (measured: two, c1-0 and c2-0),
+    the line of one exact member PROVED over one motion through every precision point (c1-0's stays
+    UNDECIDED: its certified branch stops near a singular configuration before the end of the driver range
+    the float sweep chose); every certificate rechecks."""
     monkeypatch.chdir(tmp_path)
     assert main(["search", str(SPEC), "--json", "--quiet", "--out", "r.jsonl"]) == 0
     rows = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
     summary, designs = rows[-1], rows[:-1]
     assert summary["designs"] == len(designs) >= 1 and summary["straight_line"]["PROVED"] >= 1
-    rec = next(r for r in designs if r.get("family") == "dijksman")
-    assert rec["straight_line"]["verdict"] == "PROVED" and rec["straight_line"]["points_passed_float"] == list(range(12))
+    rec = next(r for r in designs if r.get("family") == "dijksman" and r["straight_line"]["verdict"] == "PROVED")
+    assert rec["straight_line"]["points_passed_float"] == list(range(12))
     for cert in sorted(Path("r.certificates").glob("*.json")):
         report = check_document(json.loads(cert.read_text()))
         assert report.valid, (cert, report.reasons)
@@ -160,7 +162,7 @@ def test_kinecert_search_on_the_example_finds_the_candidate_and_proves_its_line(
 
 @pytest.mark.slow
 def test_a_whole_chunk_s_random_starts_reach_dijksman_linkages(problem, tmp_path, capsys):
-    """Seed 6's chunk 0 (256 starts, ~13 s): every accepted root is non-degenerate, on the Dijksman family,
+    """Seed 6's chunk 0 (256 starts, ~18 s loaded): every accepted root is non-degenerate, on the Dijksman family,
     and the first one's line is proved. Measured (loaded machine, seeds 1-12 x 256 starts): 116 starts of
     the 3,072 reach a root on the eight points of the first stage, 12 of those a Dijksman member on all
     twelve, none degenerate; the others hit the iteration cap on the twelve."""
