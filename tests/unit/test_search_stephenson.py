@@ -149,3 +149,20 @@ def test_a_bad_first_points_names_the_field_and_the_value(change, value):
     with pytest.raises(InputError) as err:
         parse_spec(dict(SPEC_DOC, **change), "s.toml")
     assert err.value.field == "first_points" and value in str(err.value)
+
+
+def test_a_chunk_with_the_point_continuation_depends_only_on_its_starts(generic):
+    """run_chunk with first_points: the same record twice (so with any number of workers: a chunk is one
+    task), the first stage's counts in it, and the starts of every solution index the chunk's draw."""
+    import dataclasses
+
+    from kinecert.search.campaign import run_chunk
+
+    problem, _ = generic
+    spec = dataclasses.replace(problem.spec, first_points=5, iterations=40, chunk=6).to_dict()
+    one, two = run_chunk(spec, 12, 1), run_chunk(spec, 12, 1)
+    assert one == two and one["starts"] == 6
+    counts = one["counts"]
+    assert counts["first_stage_roots"] + counts["first_stage_dropped"] == 6
+    assert sum(counts[k] for k in ("root", "stationary", "diverged", "maxiter")) == counts["first_stage_roots"]
+    assert all(6 <= s < 12 for sol in one["solutions"] for s in sol["starts"])
