@@ -74,6 +74,7 @@ from .krawczyk_batch import krawczyk_images, krawczyk_screen
 from .projection_np import BlockProjection, ProjectionContractor, linear_runs
 
 FEW_BOXES = ((2, 4), (8, 3))  # (level size at most, components cut per box)
+INFLATE_CHUNK = 12  # candidate boxes of a root per batch of float Krawczyk images (_inflate)
 ROUNDS = 1  # screening rounds per batch (a box contracted by Krawczyk in the last one is queued)
 
 
@@ -708,7 +709,7 @@ class _Solver:
         """A larger Krawczyk box of the same root: the widest of the boxes centred on ``point`` with
         half-widths 2^-k of the domain's widths (k = 1, 2, ...) that contains ``box`` and passes the
         Krawczyk test with the root's point and preconditioner; ``box`` itself when none does. The
-        float Krawczyk images of all candidates at once (verify/solve/krawczyk_batch.py, with this
+        float Krawczyk images of the candidates, by chunks (verify/solve/krawczyk_batch.py, with this
         point and preconditioner) pick the candidates, widest first; Arb decides (at most two
         tests). Every box inside the result is then a root leaf at once, so the search stops
         bisecting near the root much earlier.
@@ -733,23 +734,31 @@ class _Solver:
             hi = np.empty_like(lo)
             lo[:, :n], hi[:, :n] = c - half, c + half
             lo[:, n:], hi[:, n:] = self.plo, self.phi
-            y = np.broadcast_to(c, (m, n))
-            Y = np.broadcast_to(np.array([[float(v) for v in row] for row in precond]), (m, n, n))
-            klo, khi, _ = krawczyk_images(self.projector, self.j_eval, lo, hi, y, Y, n)
-            inside = (np.isfinite(klo).all(axis=1) & np.isfinite(khi).all(axis=1)
-                      & (klo > lo[:, :n]).all(axis=1) & (khi < hi[:, :n]).all(axis=1))
+        Y = np.array([[float(v) for v in row] for row in precond])
         tries = 0
-        for k in np.flatnonzero(inside).tolist():
-            candidate = Box._trusted(_exact_point(lo[k, :n]), _exact_point(hi[k, :n]))
-            if not (candidate.contains(box) and candidate.contains_point(point)):
-                continue
-            self.inflations += 1
-            if self._ktest(self.system, candidate, point, precond, self.parameters, self.prec).status \
-                    is Status.CERTIFIED:
-                return candidate
-            tries += 1
-            if tries == 2:
-                break
+        # the float images by chunks, widest first (each box's image does not depend on the others in its
+        # batch): the same candidates in the same order as one batch of all, without the images of the
+        # narrow ones when a wide one passes
+        for start in range(0, m, INFLATE_CHUNK):
+            rows = slice(start, min(m, start + INFLATE_CHUNK))
+            clo, chi = lo[rows], hi[rows]
+            size = len(clo)
+            with np.errstate(all="ignore"):
+                klo, khi, _ = krawczyk_images(self.projector, self.j_eval, clo, chi, np.broadcast_to(c, (size, n)),
+                                              np.broadcast_to(Y, (size, n, n)), n)
+                inside = (_all_row(np.isfinite(klo)) & _all_row(np.isfinite(khi))
+                          & _all_row(klo > clo[:, :n]) & _all_row(khi < chi[:, :n]))
+            for k in _nonzero(inside).tolist():
+                candidate = Box._trusted(_exact_point(clo[k, :n]), _exact_point(chi[k, :n]))
+                if not (candidate.contains(box) and candidate.contains_point(point)):
+                    continue
+                self.inflations += 1
+                if self._ktest(self.system, candidate, point, precond, self.parameters, self.prec).status \
+                        is Status.CERTIFIED:
+                    return candidate
+                tries += 1
+                if tries == 2:
+                    return box
         return box
 
     # the certificate tree --------------------------------------------------------------------
