@@ -109,10 +109,6 @@ class ProjectionContractor:
         self.eq_of = np.array(eq_of, dtype=np.int64)
         self.pos_of = np.array(pos_of, dtype=np.int64)
         self.flat = self.eq_of * tmax + self.pos_of
-        self.flat_at = self.eq_of * (tmax + 1) + self.pos_of      # rows of tmax + 1 slots (the sums' layout)
-        self.flat_after = self.flat_at + 1
-        self.flat_reversed = self.eq_of * (tmax + 1) + tmax - self.pos_of   # the suffix sums' reversed layout
-        self.flat_total = np.arange(self.neqs) * (tmax + 1) + tmax           # P[T]: each equation's term sum
         counts = [0] * self.neqs
         for i in eq_of:
             counts[i] += 1
@@ -135,9 +131,6 @@ class ProjectionContractor:
                 self.point_cofactor = cof
         self.pair_eq = self.eq_of[self.pair_term]      # the equation and position of each pair's term
         self.pair_pos = self.pos_of[self.pair_term]
-        # P[pos] and Q[pos + 1] of each pair's term: the terms before it and after it, flat in the sums
-        self.pair_before = self.pair_eq * (tmax + 1) + self.pair_pos
-        self.pair_after = self.pair_eq * (tmax + 1) + tmax - (self.pair_pos + 1)
         groups = [[k for k, p in enumerate(pairs) if p[2] == v] for v in range(nvars)]
         gmax = max([len(g) for g in groups] + [1])
         # each unknown's pairs, padded with the sentinel row npairs (the whole line)
@@ -241,20 +234,23 @@ class ProjectionContractor:
         # steps, with the same additions, IEEE addition being commutative), so each step is one sum and
         # one step up for both.
         T = self.tmax
-        sums = np.zeros((2, 2, self.neqs * (T + 1), m))
-        sums[:, 0, self.flat_after] = terms              # term k of equation i at slot k + 1 of row i
-        sums[:, 1, self.flat_reversed] = terms           # ... and at reversed slot T - k
-        sums = sums.reshape(2, 2, self.neqs, T + 1, m)
+        # slots first (sums[slot, prefix or reversed suffix, -lo or hi, equation, box]): each doubling step
+        # then reads and writes contiguous blocks
+        sums = np.zeros((T + 1, 2, 2, self.neqs, m))
+        terms_t = terms.transpose(1, 0, 2)                    # (nterms, 2, m)
+        sums[self.pos_of + 1, 0, :, self.eq_of] = terms_t     # term k of equation i at slot k + 1
+        sums[T - self.pos_of, 1, :, self.eq_of] = terms_t     # ... and at reversed slot T - k
         # (each sum stepped up by nextafter alone: a NaN, from inf - inf, is mapped to +inf by the _up of
         # ``others``, and a step from +inf or NaN stays +inf or NaN whatever is added, so the bits are
         # those of mapping it at every step; ``natural`` reads NaN and +inf alike: neither is < 0)
-        head = sums[:, :, :, 1:]
+        head = sums[1:]
         d = 1
         while d < T:
-            head[:, :, :, d:] = np.nextafter(head[:, :, :, d:] + head[:, :, :, :-d], _INF)
+            step = head[d:] + head[:-d]
+            np.nextafter(step, _INF, out=head[d:])
             d *= 2
-        sums = sums.reshape(2, 2, self.neqs * (T + 1), m)
-        others = _up(sums[:, 0, self.pair_before] + sums[:, 1, self.pair_after])
+        others = sums[self.pair_pos, 0, :, self.pair_eq] + sums[T - 1 - self.pair_pos, 1, :, self.pair_eq]
+        others = _up(others.transpose(1, 0, 2))               # (2, npairs, m): P[pos] + Q[pos + 1]
         # q = -(others) / rest, for a cofactor excluding 0 (and both finite)
         if self.point_cofactor is not None:
             # the cofactor a point c != 0 (r0 = -c, r1 = c below): x / (-c) = -(x / c) exactly in
@@ -305,7 +301,7 @@ class ProjectionContractor:
         new_hi = np.fmin(hi[:, :n], np.fmin.reduce(ext_hi[self.groups], axis=1).T)
         empty = (new_lo > new_hi).any(axis=1)
         # the natural enclosure of each equation over the box: the sum of all its terms
-        total = sums[:, 0, self.flat_total]                                     # (2, neqs, m)
+        total = sums[T, 0]                                                      # (2, neqs, m): P[T]
         natural = ((total[0] < 0) | (total[1] < 0)).T                            # (m, neqs): misses 0
         return new_lo, new_hi, empty, natural
 
