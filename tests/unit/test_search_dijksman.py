@@ -174,18 +174,30 @@ def test_a_whole_chunk_s_random_starts_reach_dijksman_linkages(problem, tmp_path
     check_proves_the_line(problem, found[0].x, tmp_path, capsys)
 
 
-def test_a_member_whose_line_is_proved_in_one_chart_gets_its_record_without_the_points_passed_proved(
-        problem, reached, tmp_path):
+def test_a_member_whose_line_is_proved_in_one_chart_gets_the_points_its_motion_passes(problem, reached, tmp_path):
     """The seed-2 member's motion through the twelve points stays in one chart (θ in (1.41, 1.61)): the
-    checker proves its line with a single-chart certificate, which ``points_passed`` does not read (None:
-    nothing concluded, not an error; the float sweep's points passed are still recorded)."""
+    decider proves its line with a single-chart certificate (θ = 2 atan τ, the certificate's own problem),
+    which ``points_passed`` reads like a one-segment chain."""
     x = reached[0].x
     c = Campaign(problem.spec, tmp_path / "r.jsonl", starts=1)
     d = Design("c0-0", x, problem.design_key(x), problem.cognate_key(x), 0, reached[0].residual, None)
     sl = c._design_record(d, triage(problem, x))["straight_line"]
     assert sl["verdict"] == "PROVED" and sl["points_passed_float"] == list(range(12))
-    assert sl["points_passed_proved"] is None
-    assert check_document(json.loads(Path(sl["certificate"]).read_text())).valid
+    doc = json.loads(Path(sl["certificate"]).read_text())
+    assert "segments" not in doc["data"]["branch"] and check_document(doc).valid
+    assert sl["points_passed_proved"] == list(range(12))
+
+
+def test_points_passed_reads_a_single_chart_certificate_of_the_catalog():
+    """dijksman.toml's certificate (one chart, claim range [-1, 43/64]): the planted points lie on its line at
+    crank angles -1 + k (1 + 43/64)/11; the ten inner ones are proved passed, the two at the ends of the range
+    (their x rounded to 6 decimals may lie just beyond the stroke) are not claimed."""
+    doc = json.loads((Path(__file__).resolve().parents[2] / "certificates" / "catalog"
+                      / "dijksman.0.straight-line.json").read_text())
+    spec = load_spec(SPEC)
+    assert "segments" not in doc["data"]["branch"]
+    assert points_passed(doc, spec.points) == list(range(1, 11))
+    assert points_passed(dict(doc, data=dict(doc["data"], branch={})), spec.points) is None
 
 
 def test_a_point_beyond_the_member_s_stroke_leaves_the_range_on_the_points_one_motion_passes(problem, reached_chain):

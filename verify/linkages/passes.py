@@ -107,9 +107,12 @@ def points_passed(doc: dict, points, witnesses=()) -> list[int] | None:
     tracer = doc["data"].get("tracer")
     if not (isinstance(tracer, list) and len(tracer) == 3 and tracer[2] == "1"):
         return None
-    segments = (doc["data"].get("branch") or {}).get("segments")
-    if segments is None:       # a single-chart certificate (no chain of chart segments): not read here
-        return None
+    branch = doc["data"].get("branch") or {}
+    segments = branch.get("segments")
+    if segments is None:       # a single chart: θ = 2 atan(τ), the certificate's own problem (check/branches.py)
+        if "pieces" not in branch:
+            return None
+        segments = [{"problem": doc["problem"], "branch": branch, "half_turns": 0}]
     below, above = [], []      # per inner piece: the max and the min of s over its box
     for seg in segments:
         names = seg["problem"]["variables"]
