@@ -19,8 +19,10 @@ and scaling from 1 to 2 local workers.
    every kept near miss) timed end to end, against their "couple of days".
 6. The planted Dijksman instance (examples/synthesis/planted-dijksman.synthesis: 12 points of a Dijksman
    six-bar's line, Stephenson-I, over-determined): ``kinecert search`` on the file as it is (its seed,
-   starts, iterations and point continuation ``first_points``), 1 worker, timed end to end: the family candidate, the straight-line checker's
-   verdict on the exact member written, and how many precision points its proved motion passes.
+   starts, iterations and point continuation ``first_points``), 1 worker, timed end to end: the family
+   candidates, the straight-line checker's verdict on each exact member written, and how many precision
+   points its proved motion passes; the check passes when one member's line is PROVED with every point
+   proved passed.
 
 Run ``python benchmarks/bench_search.py [--quick]``; writes benchmarks/results/search.json.
 
@@ -164,13 +166,17 @@ def dijksman_case() -> dict:
         summ = c.run(workers=1)
         seconds = time.perf_counter() - t
         family = [r for r in c.triaged.values() if r.get("family") == "dijksman"]
-    sl = family[0]["straight_line"] if family else {}
+    members = [{"straight_line": r["straight_line"].get("verdict"), "driver_range": r["straight_line"].get("driver_range"),
+                "points_passed_float": len(r["straight_line"].get("points_passed_float") or []),
+                "points_passed_proved": len(r["straight_line"].get("points_passed_proved") or [])}
+               for r in family]
+    best = max(members, key=lambda m: (m["straight_line"] == "PROVED", m["points_passed_proved"]), default={})
     return {"starts": summ["starts"], "iterations": spec.iterations, "first_points": spec.first_points,
             "first_stage_roots": summ["lm"].get("first_stage_roots"), "seconds": round(seconds, 2),
             "designs": summ["designs"], "family_candidates": len(family), "verdicts": summ["verdicts"],
-            "straight_line": sl.get("verdict"), "driver_range": sl.get("driver_range"), "points": spec.npoints,
-            "points_passed_float": len(sl.get("points_passed_float") or []),
-            "points_passed_proved": len(sl.get("points_passed_proved") or [])}
+            "members": members, "points": spec.npoints, "straight_line": best.get("straight_line"),
+            "driver_range": best.get("driver_range"), "points_passed_float": best.get("points_passed_float", 0),
+            "points_passed_proved": best.get("points_passed_proved", 0)}
 
 
 def watt_campaign(starts: int, workers: int, chunk: int = 64) -> dict:
@@ -282,9 +288,10 @@ def table(payload: dict) -> str:
     if d:
         body += (f"\n- Planted Dijksman (12 points of its line, Stephenson-I): `kinecert search` on the example "
                  f"({d['starts']} starts, {d['iterations']} iterations, 1 worker) {d['seconds']} s end to end: "
-                 f"{d['family_candidates']} family candidate(s); the straight-line checker on the exact member "
-                 f"written: {d['straight_line']} over crank {d['driver_range']}, the proved motion passes "
-                 f"{d['points_passed_proved']} of {d['points']} precision points.")
+                 f"{d['family_candidates']} family candidate(s); the straight-line checker on the exact members "
+                 f"written: " + "; ".join(f"{m['straight_line']} over crank {m['driver_range']}, the proved motion "
+                                           f"passes {m['points_passed_proved']} of {d['points']} precision points"
+                                           for m in d.get("members", [d])) + ".")
     return body
 
 
