@@ -17,6 +17,7 @@ from kinecert.certificates.check import family as checker
 from kinecert.certificates.check.reading import Limits
 from kinecert.verify.linkages import family_catalog as catalog
 from kinecert.verify.linkages import family_spec as spec
+from linkage_texts import peaucellier_text  # noqa: E402  (tests/ is on sys.path)
 
 
 @pytest.fixture(scope="module")
@@ -160,60 +161,21 @@ def test_instances_specialise_the_family(r4, d4, q4):
     assert spec.certificate_data(instance)["line"] == [spec._text(2 * q), "0", spec._text(r * r - L * L)]
 
 
-def _dyad(P, r1, Q, r2, sign):
-    dx, dy = Q[0] - P[0], Q[1] - P[1]
-    dist = math.hypot(dx, dy)
-    along = (r1 * r1 - r2 * r2 + dist * dist) / (2 * dist)
-    h = math.sqrt(r1 * r1 - along * along)
-    return (P[0] + (along * dx - sign * h * dy) / dist, P[1] + (along * dy + sign * h * dx) / dist)
-
-
-def peaucellier_design(L: Fraction, r: Fraction, q: Fraction) -> str:
-    theta = -0.5
-    C = (float(q) + float(q) * math.cos(theta), float(q) * math.sin(theta))
-    A, B = _dyad((0.0, 0.0), float(L), C, float(r), 1), _dyad((0.0, 0.0), float(L), C, float(r), -1)
-    P = (A[0] + B[0] - C[0], A[1] + B[1] - C[1])
-    near = lambda p: f"[{p[0]:.9f}, {p[1]:.9f}]"   # noqa: E731
-    t = spec._text
-    return f"""format = "kinecert.linkage/1"
-name = "Peaucellier L={t(L)} r={t(r)} q={t(q)}"
-[joints]
-O = {{ fixed = [0, 0] }}
-M = {{ fixed = ["{t(q)}", 0] }}
-C = {{ near = {near(C)} }}
-A = {{ near = {near(A)} }}
-B = {{ near = {near(B)} }}
-P = {{ near = {near(P)} }}
-[bars]
-"M-C" = "{t(q)}"
-"O-A" = "{t(L)}"
-"O-B" = "{t(L)}"
-"A-C" = "{t(r)}"
-"B-C" = "{t(r)}"
-"A-P" = "{t(r)}"
-"B-P" = "{t(r)}"
-[driver]
-crank = "M-C"
-range = ["-1/2", "1/2"]
-[[claims]]
-kind = "straight-line"
-tracer = "P"
-line = [1, 0, "{t(-(L * L - r * r) / (2 * q))}"]
-expect = "PROVED"
-"""
-
-
 @pytest.mark.slow
 @settings(max_examples=3, deadline=None)
 @given(st.integers(4, 8), st.integers(2, 6))
 def test_instances_agree_with_the_per_instance_proof(r4, d4):
     """Random instances (q = 1, 1 <= r <= 2, r + 1/2 <= L <= r + 3/2: assembled over θ in [-1/2, 1/2]): the
-    per-instance proof (kinecert check: tower-norm with the branch pin) PROVES the family's line."""
+    per-instance proof (kinecert check: tower-norm with the branch pin; the family-instance path, on by
+    default, turned off) PROVES the family's line."""
     from kinecert.api import check
+    from kinecert.verify.linkages import family_instance
 
     r, q = Fraction(r4, 4), Fraction(1)
     L = r + Fraction(d4, 4)
-    claim = check(peaucellier_design(L, r, q)).claims[0]
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(family_instance, "ENABLED", False)
+        claim = check(peaucellier_text(q, L, r)).claims[0]
     assert claim.verdict == "PROVED" and claim.certificate["kind"] == "tower-norm"
     assert check_document(claim.certificate).valid
     # the family's line (2q, 0, r^2 - L^2) at the instance, scaled to a = 1, is the instance's proved line
@@ -243,7 +205,6 @@ def test_mutations_of_every_number_are_rejected(peaucellier):
     targets = []
     for k, step in enumerate(peaucellier["data"]["steps"]):
         kind = next(key for key in step if key != "name")
-        body = step[kind]
         if kind == "fixed":
             targets += [("steps", k, kind, i) for i in range(2)]
         elif kind == "crank":

@@ -18,6 +18,7 @@ from kinecert.certificates.check import check_document
 from kinecert.certificates.check.family_instance import roots_in
 from kinecert.verify.linkages import check as linkage_check
 from kinecert.verify.linkages import family_instance
+from linkage_texts import peaucellier_text  # noqa: E402  (tests/ is on sys.path)
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -162,48 +163,6 @@ def test_sturm_decisions():
     assert roots_in([], F(0), F(1)) and not roots_in([F(3)], F(0), F(1))
 
 
-def _peaucellier(L: Fraction, r: Fraction) -> str:
-    """A Peaucellier design (O = (0, 0), crank pivot Q = (1, 0), radius 1) with near positions at θ = -1/2."""
-    import math
-
-    theta = -0.5
-    C = (1 + math.cos(theta), math.sin(theta))
-    d = math.hypot(*C)
-    along = (float(L) ** 2 - float(r) ** 2 + d * d) / (2 * d)
-    h = math.sqrt(float(L) ** 2 - along * along)
-    A = ((along * C[0] - h * C[1]) / d, (along * C[1] + h * C[0]) / d)
-    B = ((along * C[0] + h * C[1]) / d, (along * C[1] - h * C[0]) / d)
-    P = (A[0] + B[0] - C[0], A[1] + B[1] - C[1])
-    near = lambda p: f"[{p[0]:.9f}, {p[1]:.9f}]"   # noqa: E731
-    c = (r * r - L * L) / 2
-    return f"""format = "kinecert.linkage/1"
-name = "Peaucellier L={L} r={r}"
-[joints]
-O = {{ fixed = [0, 0] }}
-Q = {{ fixed = [1, 0] }}
-C = {{ near = {near(C)} }}
-A = {{ near = {near(A)} }}
-B = {{ near = {near(B)} }}
-P = {{ near = {near(P)} }}
-[bars]
-"Q-C" = "1"
-"O-A" = "{L}"
-"O-B" = "{L}"
-"A-C" = "{r}"
-"B-C" = "{r}"
-"A-P" = "{r}"
-"B-P" = "{r}"
-[driver]
-crank = "Q-C"
-range = ["-1/2", "1/2"]
-[[claims]]
-kind = "straight-line"
-tracer = "P"
-line = [1, 0, "{c}"]
-expect = "PROVED"
-"""
-
-
 @pytest.mark.slow
 @settings(max_examples=4, deadline=None)
 @given(st.integers(4, 8), st.integers(2, 6))
@@ -221,7 +180,7 @@ def test_random_instances_inside_the_region_are_proved_without_the_pin(r4, d4):
         _no_per_instance_pin(mp)
         r = Fraction(r4, 4)
         L = r + Fraction(d4, 4)
-        claim = _check(_peaucellier(L, r))
+        claim = _check(peaucellier_text(1, L, r))
     assert claim.verdict == "PROVED" and claim.certificate["kind"] == "family-instance"
     assert claim.figures["per_instance_pin"] is False
     assert check_document(seal(claim.certificate)).valid
@@ -242,5 +201,5 @@ def test_a_singular_instance_is_not_proved(monkeypatch):
     """L = 5/2, r = 3/2, q = 1: the cell folds flat at θ = 0 (L² − r² = 4q²). The family path's Jacobian
     condition has a root there, so it declines; the per-instance proof stops at the singularity: UNDECIDED."""
     monkeypatch.setattr(family_instance, "ENABLED", True)
-    claim = _check(_peaucellier(Fraction(5, 2), Fraction(3, 2)))
+    claim = _check(peaucellier_text(1, Fraction(5, 2), Fraction(3, 2)))
     assert claim.verdict == "UNDECIDED" and claim.figures.get("exact_method") != "family-instance"
