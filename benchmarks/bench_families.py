@@ -84,7 +84,7 @@ def _case(name: str, reps: int, ok: list) -> dict:
         t_inst_re = harness.summary_ms(t["r"]) if per_doc else None
     t_fam = t_fam_re = None
     fam_kind = None
-    if instance and name in family_instance.EVERY_CONJUGATE:
+    if instance and name in family_instance.every_conjugate():
         saved = family_instance.ENABLED
         family_instance.ENABLED = True
         try:

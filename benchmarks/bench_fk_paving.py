@@ -60,7 +60,9 @@ from kinecert.formats import load_design  # noqa: E402
 from kinecert.verify.arith.box import Box  # noqa: E402
 from kinecert.verify.arith.polynomial import PolySystem  # noqa: E402
 from kinecert.verify.robots.check import FK_FORMULATION  # noqa: E402
-from kinecert.verify.robots.model import forward_kinematics, gauss_seidel_order, normalising_scale  # noqa: E402
+from kinecert.verify.robots.model import (  # noqa: E402
+    forward_kinematics, gauss_seidel_order, nonlinear_first, normalising_scale,
+)
 from kinecert.verify.solve.branch_and_prune import Budget, solve_all  # noqa: E402
 
 NAME = "fk_paving"
@@ -93,7 +95,7 @@ def run(reps: int, quick: bool) -> dict:
     lifted_system = PolySystem.from_strings(systems.RPR_LIFTED_EQUATIONS, systems.RPR_LIFTED_VARIABLES)
     lifted_domain = Box.from_intervals(systems.RPR_LIFTED_DOMAIN)
     _check_lifted_3rpr(lifted_system, bs)
-    blocks_system = _blocks_order(lifted_system)
+    blocks_system = nonlinear_first(lifted_system)
     tools = {"kinecert": lambda: solve_all(system, domain, budget=budget),
              LIFTED: lambda: solve_all(lifted_system, lifted_domain, budget=budget),
              BLOCKS: lambda: solve_all(blocks_system, lifted_domain, budget=budget, blocks=True)}
@@ -244,14 +246,6 @@ def _example(payload: dict, path: str, expected: int, reps: int, available: bool
 
 LIFTED = "kinecert lifted"
 BLOCKS = "kinecert lifted, Gauss-Seidel blocks"
-
-
-def _blocks_order(system: PolySystem) -> PolySystem:
-    """The lifted system with its non-linear equations first, then the linear ones (as
-    verify/robots/model.py gauss_seidel_order writes an FK system): two blocks for solve_all(blocks=True)."""
-    equations = list(system.equations)
-    return PolySystem.from_polys([e for e in equations if e.total_degree() > 1]
-                                 + [e for e in equations if e.total_degree() <= 1], system.variables)
 
 
 def _check_lifted_3rpr(lifted_system, bs) -> None:

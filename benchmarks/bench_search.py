@@ -20,7 +20,7 @@ and scaling from 1 to 2 local workers.
 6. The planted Dijksman instance (examples/synthesis/planted-dijksman.synthesis: 12 points of a Dijksman
    six-bar's line, Stephenson-I, over-determined): ``kinecert search`` on the file as it is (its seed,
    starts, iterations and point continuation ``first_points``), 1 worker, timed end to end: the family
-   candidates, the straight-line checker's verdict on each exact member written, and how many precision
+   candidates, the straight-line decider's verdict on each exact member written, and how many precision
    points its proved motion passes; the check passes when one member's line is PROVED with every point
    proved passed.
 
@@ -155,7 +155,7 @@ def stephenson_case(quick: bool, reps: int) -> dict:
 
 
 def dijksman_case() -> dict:
-    """Case 6: the example file's campaign end to end (LM, triage, the straight-line checker)."""
+    """Case 6: the example file's campaign end to end (LM, triage, the straight-line decider)."""
     from kinecert.search.campaign import Campaign
     from kinecert.search.spec import load_spec
 
@@ -288,7 +288,7 @@ def table(payload: dict) -> str:
     if d:
         body += (f"\n- Planted Dijksman (12 points of its line, Stephenson-I): `kinecert search` on the example "
                  f"({d['starts']} starts, {d['iterations']} iterations, 1 worker) {d['seconds']} s end to end: "
-                 f"{d['family_candidates']} family candidate(s); the straight-line checker on the exact members "
+                 f"{d['family_candidates']} family candidate(s); the straight-line decider on the exact members "
                  f"written: " + "; ".join(f"{m['straight_line']} over crank {m['driver_range']}, the proved motion "
                                            f"passes {m['points_passed_proved']} of {d['points']} precision points"
                                            for m in d.get("members", [d])) + ".")

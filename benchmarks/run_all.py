@@ -96,9 +96,8 @@ def main(argv=None) -> int:
               f"{' --quick' if args.quick else ''}.")
     table = [header, ""]
     for title, body, payload in sections:
-        when = f" (measured {payload['date']})" if payload.get("_loaded") or payload is not first else ""
-        when = when if args.only else ""
-        table += [f"### {title}", f"measured {when[len(' (measured '):-1]}" if when else "", "", body, ""]
+        dated = args.only and (payload.get("_loaded") or payload is not first)
+        table += [f"### {title}", f"measured {payload['date']}" if dated else "", "", body, ""]
     (out / "TABLE.md").write_text(harness.wrap_prose("\n".join(table)))
     print(f"\nwrote {out / 'TABLE.md'}; total {time.perf_counter() - began:.1f} s")
     if failed:

@@ -260,7 +260,7 @@ class Campaign:
         return rec
 
     def _handed_over(self, result: dict) -> bool:
-        """Whether a design goes to the straight-line checker: a candidate next to a positive-dimensional
+        """Whether a design goes to the straight-line decider: a candidate next to a positive-dimensional
         family (its verdict is the checker's on the exact member written) always; a CERTIFIED_DESIGN when
         the precision points are collinear (a straight-line synthesis) or with ``--linkages``."""
         if result.get("family"):
@@ -474,7 +474,7 @@ def verdict_table(summary: dict) -> str:
     lines = [f"{name:<18} {count:>6}  {what}" for name, count, what in rows]
     sl = summary.get("straight_line") or {}
     if any(sl.values()):
-        lines.append("straight-line checker on the design files written (the exact designs in them): "
+        lines.append("straight-line decider on the design files written (the exact designs in them): "
                      + ", ".join(f"{n} {v}" for v, n in sl.items() if n))
     lines.append(f"{summary['designs']} distinct designs in {summary['cognate_classes']} Roberts-cognate classes "
                  f"({summary['certified_cognate_classes']} certified) from {summary['starts']} starts")

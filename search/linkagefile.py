@@ -128,13 +128,6 @@ def dijksman_member(problem, x: np.ndarray) -> dict[str, Fraction] | None:
             "yD": qyA + qd}
 
 
-def stephenson_text(problem, x: np.ndarray, name: str) -> str:
-    """A Stephenson-I of ``stephenson.py`` (Luo & Dai, Fig. 2(b)): crank A-B, E on A-B, F on D-C, dyad E-Q-F.
-    A float design within ``SNAP`` of the Dijksman family on the points' line is written as the exact
-    member next to it (``dijksman_member``) with an exact straight-line claim."""
-    return _stephenson(problem, x, name)[0]
-
-
 def _stephenson(problem, x: np.ndarray, name: str) -> tuple[str, dict]:
     """The file's text and what it holds (``about``: the numbers written, the driver range and the
     precision points one motion over it passes, and why)."""
@@ -364,9 +357,8 @@ def linkage_design(problem, x: np.ndarray, name: str) -> tuple[str, dict]:
 
 
 def linkage_text(problem, x: np.ndarray, name: str) -> str:
-    """The design file of solution ``x`` of ``problem`` (ValueError when a bar of it has length 0)."""
-    if getattr(problem, "kind", "four-bar") == "stephenson-i":
-        return stephenson_text(problem, x, name)
+    """The design file of solution ``x`` of a four-bar or Watt-I2 ``problem`` (ValueError when a bar of it
+    has length 0); a Stephenson-I goes through :func:`linkage_design`."""
     if getattr(problem, "kind", "four-bar") == "watt-i2":
         return watt_text(problem, x, name)
     pts = problem.points

@@ -70,12 +70,12 @@ def triage(problem, x: np.ndarray, prec: int = 53, max_prec: int = 212) -> dict:
         return {"verdict": UNDECIDED, "reason": "the candidate is not finite"}
     out = _refute(problem, x, prec) if problem.shape == "over" else _certify(problem, x, prec, max_prec)
     if getattr(problem, "kind", "") == "stephenson-i":
-        from .linkagefile import dijksman_member
+        from .linkagefile import SNAP, dijksman_member
         if dijksman_member(problem, x) is not None:
-            note = ("the candidate satisfies Dijksman's conditions (Luo & Dai case (e)) to float precision: "
-                    "next to a positive-dimensional solution set (Dijksman's straight-line family), not an "
-                    "isolated design; handed to the straight-line checker (the linkage file holds the exact "
-                    "member next to it, with an exact line claim)")
+            note = (f"the candidate satisfies Dijksman's conditions (Luo & Dai case (e)) within {SNAP:g} relative "
+                    "(a float test, not evidence): probably next to a positive-dimensional solution set "
+                    "(Dijksman's straight-line family), not an isolated design; handed to the straight-line "
+                    "decider (the linkage file holds the exact member next to it, with an exact line claim)")
             out["note"] = note
             out["family"] = "dijksman"
             if out["verdict"] == UNDECIDED:

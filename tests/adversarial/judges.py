@@ -492,11 +492,14 @@ def design_key(design: dict):
         rad = list(design.get("radicals", {}))
         num = lambda v: _number(v, rad)  # noqa: E731
         if design["format"] == "kinecert.robot/1":
+            # a leg's number fields by value; a 3-RRR's crank (a table) as written
+            field = lambda v: num(v) if isinstance(v, str) else json.dumps(v, sort_keys=True)  # noqa: E731
             return ("robot", design["architecture"], tuple(sorted(design["radicals"].items())),
                     tuple((tuple(map(num, p)), tuple(map(num, leg["base"])),
-                           tuple(sorted((k, num(v)) for k, v in leg.items() if k != "base")))
+                           tuple(sorted((k, field(v)) for k, v in leg.items() if k != "base")))
                           for p, leg in zip(design["platform"], design["legs"])),
-                    json.dumps(design["workspace"], sort_keys=True), design["unit"], design["scale"])
+                    json.dumps(design["workspace"], sort_keys=True), design["unit"], design["scale"],
+                    design.get("formulation", "expanded"))
         drv = design["driver"]
         return ("linkage", tuple(sorted(design["radicals"].items())),
                 tuple(sorted((j, tuple(map(num, xy))) for j, xy in design["fixed"].items())),
@@ -524,9 +527,11 @@ def judge_design(original, original_report, mutated, report) -> bool:
     if _start(od) != _start(md):
         # the sentence names the branch "through the assembly at θ = start'": the same (unchanged, verified)
         # branch passes through it when tan(start'/2) lies inside the branch's τ range
-        if mutated["data"]["branch"] != original["data"]["branch"] or "segments" in original["data"]["branch"]:
+        key = "branch" if "branch" in original["data"] else "start"   # (family-instance: its start branch)
+        if key not in original["data"] or mutated["data"][key] != original["data"][key] \
+                or "segments" in original["data"][key]:
             return False   # (a chain of chart segments: a changed start is not judged)
-        t0, t1 = (mp(canonical.parse_rational(v)) for v in original["data"]["branch"]["range"])
+        t0, t1 = (mp(canonical.parse_rational(v)) for v in original["data"][key]["range"])
         unit = md["driver"]["unit"]
         if not t0 < _tau(_angle(_start(md)), unit) < t1:
             return False
@@ -535,6 +540,18 @@ def judge_design(original, original_report, mutated, report) -> bool:
                           and _same_up_to_factor(op["equations"], mpb["equations"],
                                                  op["variables"] + op["parameters"])):
         return False
+    if original["kind"] == "partial":
+        # UNDECIDED: "nothing is decided about <the claim as written>; what was established: <facts about the
+        # problem and its branch>" -- true, whatever the claim says, when the established facts are the original's
+        # (each fact "[k] ..." one of the original's: a part listed twice states nothing new)
+        mark = "; what was established: "
+        got, was = report.established or "", original_report.established or ""
+        if mark not in got or mark not in was:
+            return False
+        # (the producer's reason, quoted at the end as "not verified", asserts nothing)
+        facts = lambda text: re.split(r"(?:^|; )\[\d+\] ", re.sub(  # noqa: E731
+            r" \(the producer's reason, not verified: .*\)$", "", text.split(mark, 1)[1]))[1:]
+        return bool(facts(got)) and set(facts(got)) <= set(facts(was))
     oc, mc = original["claim"], mutated["claim"]
     if set(oc) != set(mc) or any(oc[k] != mc[k] for k in oc if k not in ("range", "tolerance")):
         return False
@@ -545,7 +562,7 @@ def judge_design(original, original_report, mutated, report) -> bool:
     m_range = [_angle(v) for v in mc["range"]]
     if "segments" in original["data"].get("branch", {}) and m_range != o_range:
         return False   # a chain of chart segments: only the unchanged range is judged
-    if kind == "tower-norm":   # an exact line over the whole branch: any covered sub-range, any tolerance
+    if kind in ("tower-norm", "family-instance"):   # an exact line over the whole branch: any covered sub-range
         if not (o_range[0] <= m_range[0] < m_range[1] <= o_range[1]):
             return False
         return _normalise(report.established) == _normalise(original_report.established)
@@ -565,10 +582,11 @@ def judge_design(original, original_report, mutated, report) -> bool:
             return False
         if mhi is not None and (hi is None or mhi < hi):
             return False
-        ta, tb = _tau(m_range[0], mc["unit"]), _tau(m_range[1], mc["unit"])
-        with mpmath.workdps(DPS):
-            if not all(ta < mp(canonical.parse_rational(w["t"])) < tb for w in mutated["data"]["witnesses"]):
-                return False
+        if "segments" not in original["data"]["branch"]:   # (a chain: the range is the original's, above)
+            ta, tb = _tau(m_range[0], mc["unit"]), _tau(m_range[1], mc["unit"])
+            with mpmath.workdps(DPS):
+                if not all(ta < mp(canonical.parse_rational(w["t"])) < tb for w in mutated["data"]["witnesses"]):
+                    return False
     stated = report.established
     if f"θ in [{mc['range'][0]}, {mc['range'][1]}] {mc['unit']}" not in stated:
         return False

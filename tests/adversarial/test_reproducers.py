@@ -44,7 +44,7 @@ def _invalid(doc) -> list:
 
 def _swap(name: str) -> list:
     doc = catalog(name)
-    doc["verdict"] = {"PROVED": "REFUTED", "REFUTED": "PROVED"}[doc["verdict"]]
+    doc["verdict"] = {"PROVED": "REFUTED", "REFUTED": "PROVED", "UNDECIDED": "PROVED"}[doc["verdict"]]
     return _invalid(doc)
 
 

@@ -37,8 +37,16 @@ from .model import branch, certificate_design
 # branch, norm and pin then decide every exact claim, as for designs that are no family's instance).
 ENABLED = os.environ.get("KINECERT_FAMILY_INSTANCES", "1") != "0"
 START_WIDTH = Fraction(1, 10 ** 6)   # the τ width of the start branch (the assembly's piece)
-EVERY_CONJUGATE = ("peaucellier", "hart-inversor", "sylvester-kempe")   # level = radicals, radicands in Q[τ, p]
 _FAMILY_DOCS: dict = {}
+
+
+def every_conjugate() -> list[str]:
+    """The catalog's families whose line holds in every conjugate: level = radicals, the checker's criterion
+    (certificates/check/family_instance.py) for the symbolic pin."""
+    from . import family_catalog, family_spec
+
+    return [name for name, family in family_catalog.FAMILIES.items()
+            if family_spec.level_of(family) == family_spec.radicals_of(family)]
 
 
 def _family_doc(name: str) -> dict:
@@ -151,7 +159,7 @@ def prove_instance(decision):
         return None
     line = [v.as_rational() for v in sl.line]
     system = linkage.model.system
-    for name in EVERY_CONJUGATE:
+    for name in every_conjugate():
         found = recognise(linkage, name)
         if found is None:
             continue
@@ -176,6 +184,16 @@ def prove_instance(decision):
                        "per_instance_pin": False, "start_pieces": len(br.pieces)}
             return doc, figures
     return None
+
+
+def _value_at(poly, t):
+    """poly (fmpq_mpoly in τ alone) at τ = t (an fmpq), exactly."""
+    from flint import fmpq
+
+    total = fmpq(0)
+    for (e,), c in poly.to_dict().items():
+        total += c * t ** e
+    return total
 
 
 def _no_real_root(poly, lo, hi) -> bool:
@@ -241,7 +259,9 @@ def _verify(decision, family_name: str, values: list, assign: dict, line: list):
     t_start, t_end = decision.tau_lo, decision.claim_tau[1]
     lo, hi = min(t_start, decision.claim_tau[0]), t_end
     conditions = [R.get(0) for R in T.radicands]
-    if any(R is None or not _no_real_root(R, lo, hi) for R in conditions):
+    # every radicand without a real root on the τ range and positive at its start (so positive throughout:
+    # a real assembly), as the checker requires
+    if any(R is None or not _no_real_root(R, lo, hi) or not _value_at(R, lo) > 0 for R in conditions):
         return None
     n = len(system.variables)
     if len(system.equations) != n:

@@ -345,11 +345,14 @@ def gauss_seidel_order(fk: ForwardKinematics) -> ForwardKinematics:
     ones (in theirs): two blocks for a Gauss-Seidel projection pass (solve_all(..., blocks=True)), the
     leg circles, expanded legs and c² + s² = 1 contracted first and the leg vectors' linear equations on
     their result in the same pass. The same equations, unknowns and domain: the same roots."""
-    equations = list(fk.system.equations)
-    linear = [eq for eq in equations if eq.total_degree() <= 1]
-    others = [eq for eq in equations if eq.total_degree() > 1]
-    system = PolySystem.from_polys(others + linear, fk.system.variables)
-    return ForwardKinematics(system, fk.domain, fk.radicals, fk.theta, fk.scale)
+    return ForwardKinematics(nonlinear_first(fk.system), fk.domain, fk.radicals, fk.theta, fk.scale)
+
+
+def nonlinear_first(system: PolySystem) -> PolySystem:
+    """``system`` with its equations that are not linear first, then the linear ones (each in its order)."""
+    equations = list(system.equations)
+    return PolySystem.from_polys([eq for eq in equations if eq.total_degree() > 1]
+                                 + [eq for eq in equations if eq.total_degree() <= 1], system.variables)
 
 
 def _reduce_radicals(poly: fmpq_mpoly, rads: list[int]) -> fmpq_mpoly:

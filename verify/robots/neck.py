@@ -26,6 +26,7 @@ from fractions import Fraction
 from flint import arb, fmpq
 
 from ..arith.precision import workprec
+from ..solve.hints import sum_in_order
 from .clearance import ClearanceModel, segment_prover
 
 __all__ = ["neck_path"]
@@ -186,7 +187,7 @@ class _Walker:
             y = _solve2(m, [-v for v in res])
             if y is None:
                 return q
-            q = tuple(q[k] + sum(y[j] * rows[j][k] for j in range(len(rows))) for k in range(3))
+            q = tuple(q[k] + sum_in_order(y[j] * rows[j][k] for j in range(len(rows))) for k in range(3))
         return q
 
     def walk(self, start, kick, seed, other):

@@ -31,15 +31,13 @@ from itertools import combinations
 import numpy as np
 from flint import arb, fmpq
 
-from ..arith.box import Box
 from ..arith.polynomial import PolySystem
 from ..arith.precision import workprec
 from ..arith.radicals import lift as lift_surd
-from ..arith.radicals import radical_equation, radical_interval, radical_name
-from ..solve.hints import solve_float
+from ..arith.radicals import radical_equation, radical_name
+from ..solve.hints import solve_float, sum_in_order
 from ..solve.krawczyk import certify_root
-from .clearance import ClearanceModel, clearance_model
-from .model import Robot, _reduce_radicals
+from .model import Robot
 
 __all__ = ["Saddle", "GridEstimate", "grid_minimax", "find_saddle", "leg_functions"]
 
@@ -259,8 +257,8 @@ def _nu_hint(robot: Robot, scale: float, hint, active, signs):
     rhs = [-signs[0] * v for v in a]
     # normal equations M ν = r, M = Rᵀ R, r = Rᵀ rhs (explicit loops: fixed order)
     m = len(rest)
-    M = [[sum(rest[p][k] * rest[q][k] for k in range(3)) for q in range(m)] for p in range(m)]
-    r = [sum(rest[p][k] * rhs[k] for k in range(3)) for p in range(m)]
+    M = [[sum_in_order(rest[p][k] * rest[q][k] for k in range(3)) for q in range(m)] for p in range(m)]
+    r = [sum_in_order(rest[p][k] * rhs[k] for k in range(3)) for p in range(m)]
     sol = solve_float(np.array(M), np.array(r))
     return None if sol is None else [float(v) for v in sol]
 

@@ -71,7 +71,7 @@ from .hints import (
 from .krawczyk import Status, certify_root, krawczyk_test, widen_within
 from .progress import tick
 from .krawczyk_batch import krawczyk_images, krawczyk_screen
-from .projection_np import BlockProjection, ProjectionContractor, linear_runs
+from .projection_np import BlockProjection, ProjectionContractor, linear_runs, passes_for
 
 FEW_BOXES = ((2, 4), (8, 3))  # (level size at most, components cut per box)
 INFLATE_CHUNK = 12  # candidate boxes of a root per batch of float Krawczyk images (_inflate)
@@ -313,7 +313,7 @@ class _Solver:
         n = self.n
         # contract every box to a fixpoint of the projection before anything else; its first pass
         # also gives each equation's natural enclosure (the term sum) over the box
-        plo, phi, pempty, passes, calls, excluded = self.projector.fixpoint(lo, hi)
+        plo, phi, pempty, passes, calls, excluded = self.projector.fixpoint(lo, hi, passes_for(len(lo)))
         if excluded is None:  # no projection (no usable term): the natural enclosure of the term sums
             flo, fhi = self.projector.enclose(lo, hi)
             excluded = (flo > 0) | (fhi < 0)

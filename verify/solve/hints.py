@@ -434,6 +434,15 @@ def row_sums_float(a: np.ndarray) -> np.ndarray:
     return total
 
 
+def sum_in_order(values) -> float:
+    """0.0 + v_0 + v_1 + ... added left to right, one IEEE addition each: the bits of the built-in ``sum``
+    of floats up to Python 3.11 (from 3.12 ``sum`` is compensated, so its bits depend on the interpreter)."""
+    total = 0.0
+    for v in values:
+        total += v
+    return total
+
+
 def matvec_float(a, x) -> np.ndarray:
     """a x with each row summed in column order (``np.bincount``: a sequential loop), reproducibly."""
     a = np.asarray(a, dtype=np.float64)

@@ -965,7 +965,9 @@ def _certify_float_one(system: PolySystem, start, parameters: Box | None, inflat
 
 def _advance(r, system, parameters, klo, khi, krad, finite: bool, inside: bool) -> None:
     """One root's step after its Krawczyk image: the next inflation radius, the next tightening,
-    or the conclusion (shared by the batch and the single root, so both take the same steps)."""
+    or the conclusion, for the single root (:func:`_certify_float_one`); the batch takes the same steps
+    vectorised over its roots (:func:`_inflate_and_tighten_batch`: a second copy of this state machine,
+    kept in step by the tests that compare a root's bits alone and in a batch)."""
     if r.tight is None:
         if inside:
             r.tight = (klo, khi, krad)

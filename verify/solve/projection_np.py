@@ -32,11 +32,11 @@ a sub-box of the box the producer's block started from (induction over the block
 is inclusion-isotone; k such passes contain the checker's k.
 
 :meth:`ProjectionContractor.fixpoint` runs passes on each box while the previous pass still removed
-a tenth of some component (at most ``MAX_PASSES``, the checker's limit; at most ``SMALL_PASSES`` on a
-call of at most ``SMALL_LEVEL`` boxes: a pass costs about the same for one box as for a hundred, and a
-level that small is typically the boxes near a root, which the Krawczyk image contracts faster), and
-says how many passes each box used. Determinism: only elementwise ufuncs, exact maxima/minima and fancy indexing, in a
-fixed order (verify/README.md).
+a tenth of some component (at most ``max_passes``: ``MAX_PASSES``, the checker's limit, by default;
+:func:`passes_for` gives ``SMALL_PASSES`` to a call of at most ``SMALL_LEVEL`` boxes: a pass costs about
+the same for one box as for a hundred, and a level that small is typically the boxes near a root, which
+the Krawczyk image contracts faster), and says how many passes each box used. Determinism: only
+elementwise ufuncs, exact maxima/minima and fancy indexing, in a fixed order (verify/README.md).
 """
 
 from __future__ import annotations
@@ -54,6 +54,11 @@ SMALL_LEVEL = 4     # a level of at most this many boxes (near a root, typically
 SMALL_PASSES = 2    # ... runs at most this many passes
 
 _INF = np.inf
+
+
+def passes_for(boxes: int) -> int:
+    """The most projection passes a branch-and-prune level of ``boxes`` boxes runs (module docstring)."""
+    return SMALL_PASSES if boxes <= SMALL_LEVEL else MAX_PASSES
 
 
 _up = up     # succ() of every element, in place (verify/solve/outward_np.py)
@@ -341,8 +346,6 @@ class ProjectionContractor:
         n = self.nvars
         active = np.arange(m)
         calls = 0
-        if m <= SMALL_LEVEL:
-            max_passes = min(max_passes, SMALL_PASSES)
         natural = None
         with np.errstate(all="ignore"):
             for _ in range(max_passes):
